@@ -1,0 +1,57 @@
+# SPDX-License-Identifier: MIT
+cmake_minimum_required(VERSION 3.25)
+project(gazebank VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(GAZEBANK_NATIVE "Compile for the host CPU (-march=native); dlib's templates and the kNN scan gain most" ON)
+option(GAZEBANK_WERROR "Treat warnings as errors" OFF)
+option(GAZEBANK_BUILD_TESTS "Build the tests" ON)
+option(GAZEBANK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+# Warnings for our own targets only (never for third-party headers).
+add_library(gazebank_warnings INTERFACE)
+target_compile_options(gazebank_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Wunused
+                       -Woverloaded-virtual -Wformat=2)
+if(GAZEBANK_WERROR)
+  target_compile_options(gazebank_warnings INTERFACE -Werror)
+endif()
+if(GAZEBANK_NATIVE)
+  target_compile_options(gazebank_warnings INTERFACE -march=native)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(glm REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
+
+# Includes are rooted at the repository: #include "core/angles.h".
+set(GAZEBANK_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_subdirectory(core)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/synth/CMakeLists.txt)
+  add_subdirectory(synth)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tracker/CMakeLists.txt)
+  add_subdirectory(tracker)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/CMakeLists.txt)
+  add_subdirectory(app)
+endif()
+
+if(GAZEBANK_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

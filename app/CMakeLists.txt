@@ -1,0 +1,3 @@
+# SPDX-License-Identifier: MIT
+add_executable(gazebank gazebank_main.cpp inspect_command.cpp)
+target_link_libraries(gazebank PRIVATE gazebank_core CLI11::CLI11 gazebank_warnings)

@@ -1,0 +1,16 @@
+// SPDX-License-Identifier: MIT
+// The `gazebank` CLI's subcommands. Each Register* adds one subcommand to the CLI11 app and returns
+// the function that runs it; argv is parsed only in this layer.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace gazebank::app {
+
+using Runner = std::function<int()>;
+
+Runner RegisterInspect(CLI::App& app);
+
+}  // namespace gazebank::app

@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: MIT
+// Runtime failures as values. A Status carries a message written for the user ("what is wrong,
+// what to do"); StatusOr<T> carries either a value or such a Status. No exception crosses a
+// per-frame loop or a library boundary: functions that can fail for reasons outside the
+// programmer's control return one of these.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <variant>
+
+#include "core/check.h"
+
+namespace gazebank {
+
+class [[nodiscard]] Status {
+ public:
+  Status() = default;  // OK
+  static Status Ok() { return Status(); }
+  static Status Error(std::string message) { return Status(std::move(message), false); }
+
+  bool ok() const { return ok_; }
+  const std::string& message() const { return message_; }
+
+  // Prefixes the message with context ("reading 1.json: " + message). No-op when OK.
+  Status WithContext(const std::string& context) const {
+    return ok_ ? *this : Error(context + ": " + message_);
+  }
+
+ private:
+  Status(std::string message, bool ok) : message_(std::move(message)), ok_(ok) {}
+  std::string message_;
+  bool ok_ = true;
+};
+
+template <typename T>
+class [[nodiscard]] StatusOr {
+ public:
+  StatusOr(T value) : value_(std::move(value)) {}         // NOLINT: implicit by design
+  StatusOr(Status status) : status_(std::move(status)) {  // NOLINT: implicit by design
+    GB_CHECK_MSG(!status_.ok(), "StatusOr built from an OK status without a value");
+  }
+
+  bool ok() const { return value_.has_value(); }
+  const Status& status() const { return status_; }
+  const std::string& message() const { return status_.message(); }
+
+  T& value() & {
+    GB_CHECK_MSG(ok(), status_.message());
+    return *value_;
+  }
+  const T& value() const& {
+    GB_CHECK_MSG(ok(), status_.message());
+    return *value_;
+  }
+  T&& value() && {
+    GB_CHECK_MSG(ok(), status_.message());
+    return std::move(*value_);
+  }
+  T* operator->() { return &value(); }
+  const T* operator->() const { return &value(); }
+  T& operator*() & { return value(); }
+  const T& operator*() const& { return value(); }
+
+ private:
+  std::optional<T> value_;
+  Status status_;
+};
+
+}  // namespace gazebank
+
+// Returns early from the enclosing function when `expr` (a Status) is an error.
+#define GB_RETURN_IF_ERROR(expr)             \
+  do {                                       \
+    ::gazebank::Status gb_status_ = (expr);  \
+    if (!gb_status_.ok()) return gb_status_; \
+  } while (false)
