@@ -21,3 +21,7 @@ gazebank_test(core_test
   SOURCES core/angles_test.cpp core/geometry_test.cpp core/eye_sample_test.cpp
           core/random_test.cpp core/progress_test.cpp core/file_io_test.cpp core/status_test.cpp
   LIBS gazebank_core)
+
+gazebank_test(synth_geometry_test
+  SOURCES synth/geometry_test.cpp
+  LIBS gazebank_synth)

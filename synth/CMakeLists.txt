@@ -1,0 +1,14 @@
+# SPDX-License-Identifier: MIT
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+
+add_library(gazebank_synth
+  eye_geometry.cpp
+  mesh.cpp
+  model_pack.cpp
+  scene.cpp
+)
+target_include_directories(gazebank_synth PUBLIC ${GAZEBANK_ROOT})
+target_compile_definitions(gazebank_synth PRIVATE GAZEBANK_SOURCE_DIR="${GAZEBANK_ROOT}")
+target_link_libraries(gazebank_synth
+  PUBLIC gazebank_core OpenGL::OpenGL OpenGL::EGL
+  PRIVATE gazebank_warnings)

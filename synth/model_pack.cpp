@@ -1,0 +1,273 @@
+// SPDX-License-Identifier: MIT
+// Loader for the original UnityEyes asset pack. File formats and the topology lists are those of
+// ../shared/unityeyes/SPEC.md sections 2-3 and 8.
+#include "synth/model_pack.h"
+
+#include <charconv>
+#include <cstdlib>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "core/file_io.h"
+
+#ifndef GAZEBANK_SOURCE_DIR
+#define GAZEBANK_SOURCE_DIR "."
+#endif
+
+namespace gazebank::synth {
+namespace fs = std::filesystem;
+namespace {
+
+glm::dvec3 FileToUnity(const glm::dvec3& p) { return {-p.x, p.z, -p.y}; }
+
+// Parses every number in a text file (separators: space, comma, newline).
+StatusOr<std::vector<double>> ReadNumbers(const fs::path& path, size_t* rows = nullptr) {
+  auto text = ReadFile(path);
+  if (!text.ok()) return text.status();
+  std::vector<double> out;
+  size_t row_count = 0;
+  const char* p = text->data();
+  const char* end = p + text->size();
+  while (p < end) {
+    while (p < end && (*p == ' ' || *p == ',' || *p == '\t' || *p == '\r' || *p == '\n')) {
+      if (*p == '\n') ++row_count;
+      ++p;
+    }
+    if (p >= end) break;
+    double v;
+    auto [next, ec] = std::from_chars(p, end, v);
+    if (ec != std::errc())
+      return Status::Error(fmt::format("{}: not a number at byte {}", path.string(), p - text->data()));
+    out.push_back(v);
+    p = next;
+  }
+  if (rows) *rows = row_count;
+  return out;
+}
+
+StatusOr<Subdivision> ReadSubdivision(const fs::path& dir, const std::string& name,
+                                      size_t control_count) {
+  Subdivision s;
+  size_t rows = 0;
+  auto idx = ReadNumbers(dir / ("new_v_idxs_" + name + ".txt"), &rows);
+  if (!idx.ok()) return idx.status();
+  auto w = ReadNumbers(dir / ("new_v_weights_" + name + ".txt"));
+  if (!w.ok()) return w.status();
+  auto tris = ReadNumbers(dir / ("new_tris_" + name + ".txt"));
+  if (!tris.ok()) return tris.status();
+  if (rows == 0 || idx->size() % rows != 0 || w->size() != idx->size())
+    return Status::Error(fmt::format("{}: subdivision tables for '{}' have inconsistent sizes",
+                                     dir.string(), name));
+  s.max_terms = static_cast<int>(idx->size() / rows);
+  s.control_count = control_count;
+  for (double v : *idx) {
+    if (v < 0 || v >= control_count)
+      return Status::Error(fmt::format("{}: subdivision index {} outside the {} control vertices",
+                                       dir.string(), v, control_count));
+    s.indices.push_back(static_cast<uint32_t>(v));
+  }
+  s.weights = std::move(*w);
+  if (tris->size() % 3 != 0)
+    return Status::Error(fmt::format("{}: new_tris_{} is not a list of triangles", dir.string(), name));
+  for (size_t i = 0; i < tris->size(); i += 3) {
+    std::array<uint32_t, 3> t;
+    for (int k = 0; k < 3; ++k) {
+      const double v = (*tris)[i + k];
+      if (v < 0 || v >= rows)
+        return Status::Error(fmt::format("{}: new_tris_{} index {} past {} vertices", dir.string(),
+                                         name, v, rows));
+      t[k] = static_cast<uint32_t>(v);
+    }
+    s.triangles.push_back(t);
+  }
+  return s;
+}
+
+StatusOr<Mesh> ReadSingleMesh(const fs::path& path) {
+  auto meshes = Read3ds(path);
+  if (!meshes.ok()) return meshes.status();
+  Mesh m = std::move(meshes->front());
+  for (auto& p : m.positions) p = FileToUnity(p);
+  return m;
+}
+
+EyeTopology UnityEyesTopology() {
+  EyeTopology t;
+  t.interior_margin = {12, 13, 14, 15, 16, 17, 18, 132, 131, 130, 6, 2, 1, 7, 8, 0};
+  t.anterior_margin = {27, 24, 23, 22, 21, 20, 19, 93, 112, 113, 5, 4, 3, 9, 10, 11};
+  t.caruncle = {28, 27, 25, 32, 31, 30, 33};
+  t.loops = {{
+      {33, 32, 25, 13, 14, 15, 16, 17, 18, 132, 131, 130, 6, 2, 1, 7, 8, 0, 28, 30},
+      {35, 36, 26, 24, 23, 22, 21, 20, 19, 93, 112, 113, 5, 4, 3, 9, 10, 11, 29, 34},
+      {83, 82, 77, 62, 61, 60, 37, 38, 39, 92, 139, 136, 40, 41, 42, 43, 44, 45, 46, 84},
+      {86, 85, 78, 72, 71, 70, 47, 48, 49, 135, 141, 140, 53, 54, 55, 56, 57, 58, 59, 87},
+      {80, 79, 76, 75, 74, 73, 50, 51, 52, 137, 138, 142, 63, 64, 65, 66, 67, 68, 69, 81},
+      {101, 102, 103, 104, 105, 88, 89, 90, 91, 146, 145, 143, 94, 95, 96, 217, 97, 98, 99, 100},
+  }};
+  t.ring_weights = {1.0, 1.0, 1.0, 0.8, 0.4, 0.2};
+  t.middleness = {0, .2, .4, .6, .8, 1, 1, .75, .5, .25, 0, .25, .5, .75, 1, 1, .8, .6, .4, .2};
+  t.iris = {3,  7,  11, 14, 18, 21, 25, 29, 33,  37,  41,  45,  49,  52,  56,  60,
+            64, 68, 72, 76, 80, 84, 88, 92, 96, 100, 104, 108, 112, 116, 120, 124};
+  t.wetness_eyeball_ring = {13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0, 15, 14};
+  t.wetness_middle_ring = {46, 44, 42, 40, 38, 34, 35, 47, 45, 43, 41, 39, 36, 37, 32, 33};
+  t.wetness_anterior_ring = {29, 28, 27, 26, 25, 24, 23, 22, 21, 20, 19, 18, 17, 16, 31, 30};
+  t.wetness_weights = {0.25, 0.3, 0.1, 0, 0, 0, 0, 0.2, 0.5, 0.6, 0.8, 0.8, 0.8, 0.8, 0.8, 0.5};
+  return t;
+}
+
+Status RequireFile(const fs::path& p) {
+  std::error_code ec;
+  if (!fs::is_regular_file(p, ec))
+    return Status::Error(fmt::format("the eye model pack is incomplete: {} is missing", p.string()));
+  return Status::Ok();
+}
+
+}  // namespace
+
+std::vector<glm::dvec3> ShapeModel::Shape(const std::vector<double>& coeffs) const {
+  std::vector<glm::dvec3> out = mean;
+  for (size_t j = 0; j < components.size() && j < coeffs.size(); ++j) {
+    const double c = coeffs[j];
+    if (c == 0.0) continue;
+    for (size_t i = 0; i < out.size(); ++i) out[i] += c * components[j][i];
+  }
+  return out;
+}
+
+StatusOr<fs::path> FindUnityEyesPack(const std::string& explicit_dir) {
+  std::vector<fs::path> tried;
+  auto usable = [](const fs::path& p) {
+    std::error_code ec;
+    return fs::is_regular_file(p / "ShapePCA" / "mesh_mean.txt", ec);
+  };
+  if (!explicit_dir.empty()) {
+    if (usable(explicit_dir)) return fs::path(explicit_dir);
+    return Status::Error(fmt::format(
+        "--assets {}: not a UnityEyes asset pack (no ShapePCA/mesh_mean.txt there)", explicit_dir));
+  }
+  if (const char* env = std::getenv("GAZEBANK_ASSETS")) {
+    if (usable(env)) return fs::path(env);
+    tried.push_back(fmt::format("$GAZEBANK_ASSETS={}", env));
+  }
+  if (const char* env = std::getenv("GAZEBANK_SHARED")) {
+    if (usable(fs::path(env) / "unityeyes")) return fs::path(env) / "unityeyes";
+    tried.push_back(fmt::format("$GAZEBANK_SHARED/unityeyes={}/unityeyes", env));
+  }
+  for (const fs::path& p : {fs::path(GAZEBANK_SOURCE_DIR) / ".." / "shared" / "unityeyes",
+                            fs::path("..") / "shared" / "unityeyes"}) {
+    if (usable(p)) return fs::weakly_canonical(p);
+    tried.push_back(p.string());
+  }
+  std::string list;
+  for (const auto& t : tried) list += "\n  " + t.string();
+  return Status::Error(
+      "the UnityEyes asset pack was not found. Tried:" + list +
+      "\nPoint at it with --assets DIR or GAZEBANK_ASSETS=DIR (the folder holding ShapePCA/, "
+      "SkinTextures/, Eyeball/ ...).");
+}
+
+StatusOr<EyeModelPack> LoadUnityEyesPack(const fs::path& dir) {
+  EyeModelPack pack;
+  pack.name = "unityeyes";
+  pack.root = dir;
+  pack.topology = UnityEyesTopology();
+  const fs::path pca = dir / "ShapePCA";
+
+  // Shape model.
+  auto mean = ReadNumbers(pca / "mesh_mean.txt");
+  if (!mean.ok()) return mean.status();
+  auto comps = ReadNumbers(pca / "pca_components.txt");
+  if (!comps.ok()) return comps.status();
+  auto cmean = ReadNumbers(pca / "transformed_mean.txt");
+  if (!cmean.ok()) return cmean.status();
+  auto cstd = ReadNumbers(pca / "transformed_std.txt");
+  if (!cstd.ok()) return cstd.status();
+  const size_t v = mean->size() / 3, k = cstd->size();
+  if (mean->size() % 3 || v == 0 || k == 0 || comps->size() != v * 3 * k || cmean->size() != k)
+    return Status::Error(fmt::format("{}: PCA files disagree in size ({} mean values, {} component "
+                                     "values, {} stds)", pca.string(), mean->size(), comps->size(), k));
+  pack.shape.coeff_mean = *cmean;
+  pack.shape.coeff_std = *cstd;
+  const glm::dvec3 offset(0.0, 0.0, pack.skin_offset_z_m);
+  for (size_t i = 0; i < v; ++i)
+    pack.shape.mean.push_back(
+        FileToUnity({(*mean)[3 * i], (*mean)[3 * i + 1], (*mean)[3 * i + 2]}) + offset);
+  pack.shape.components.assign(k, std::vector<glm::dvec3>(v));
+  for (size_t i = 0; i < v; ++i)
+    for (size_t j = 0; j < k; ++j)
+      pack.shape.components[j][i] = FileToUnity(
+          {(*comps)[(3 * i) * k + j], (*comps)[(3 * i + 1) * k + j], (*comps)[(3 * i + 2) * k + j]});
+
+  // Meshes.
+  auto region = ReadSingleMesh(dir / "eye_region.3ds");
+  if (!region.ok()) return region.status();
+  pack.eye_region = std::move(*region);
+  if (pack.eye_region.positions.size() != v || pack.eye_region.uvs.size() != v)
+    return Status::Error(fmt::format("{}: eye_region.3ds has {} vertices, the PCA model {}",
+                                     dir.string(), pack.eye_region.positions.size(), v));
+  auto eyeball = ReadSingleMesh(dir / "Eyeball" / "eyeball.3ds");
+  if (!eyeball.ok()) return eyeball.status();
+  pack.eyeball = std::move(*eyeball);
+  auto wet = ReadSingleMesh(dir / "Wetness" / "eye_wetness_1.3ds");
+  if (!wet.ok()) return wet.status();
+  pack.wetness = std::move(*wet);
+  auto lashes = ReadSingleMesh(dir / "Lashes" / "eye_lashes.3ds");
+  if (!lashes.ok()) return lashes.status();
+  pack.lash_template = std::move(*lashes);
+
+  auto sub = ReadSubdivision(dir / "SubdivData", "eye_region", v);
+  if (!sub.ok()) return sub.status();
+  pack.eye_region_subdivision = std::move(*sub);
+  auto wsub = ReadSubdivision(dir / "SubdivData", "eye_wetness", pack.wetness.positions.size());
+  if (!wsub.ok()) return wsub.status();
+  pack.wetness_subdivision = std::move(*wsub);
+
+  // Validate topology indices against the meshes.
+  for (const auto& loop : pack.topology.loops)
+    for (int i : loop)
+      if (i < 0 || static_cast<size_t>(i) >= v)
+        return Status::Error("eye-region topology index out of range for this pack");
+  for (int i : pack.topology.iris)
+    if (static_cast<size_t>(i) >= pack.eyeball.positions.size())
+      return Status::Error("iris index out of range for this pack's eyeball mesh");
+
+  // Textures (located and checked, loaded on demand by the renderer).
+  static const char* kSkins[] = {"f01", "f02", "f03", "f04", "f05", "m01", "m02",
+                                 "m03", "m04", "m05", "m06", "m07", "m08", "m09",
+                                 "m10", "m11", "m12", "m13", "m14", "m15"};
+  const fs::path skin_dir = dir / "SkinTextures";
+  for (const char* id : kSkins) {
+    SkinTextureSet s;
+    s.id = id;
+    s.color = skin_dir / fmt::format("{}_color.png", id);
+    s.color_look_down = skin_dir / fmt::format("{}_color_look_down.png", id);
+    s.height = skin_dir / fmt::format("{}_disp.png", id);
+    const std::string sid = id;
+    s.bumpiness = (sid == "f04" || sid == "m02" || sid == "m05") ? 0.10
+                  : (sid == "f05" || sid == "m03")                ? 0.12
+                                                                  : 0.15;
+    for (const auto& p : {s.color, s.color_look_down, s.height}) GB_RETURN_IF_ERROR(RequireFile(p));
+    pack.skins.push_back(std::move(s));
+  }
+  for (const char* name :
+       {"eyeball_amber", "eyeball_brown", "eyeball_green", "eyeball_grey", "eyeball_grey_1"}) {
+    IrisTexture t{name, dir / "IrisTextures" / (std::string(name) + ".png")};
+    GB_RETURN_IF_ERROR(RequireFile(t.path));
+    pack.irises.push_back(std::move(t));
+  }
+  pack.eyeball_gloss = dir / "Eyeball" / "eyeball_glossmap.png";
+  pack.eyeball_height = dir / "Eyeball" / "eyeball_heightmap.png";
+  pack.lashes = {dir / "Lashes" / "lashes_top_1.png", dir / "Lashes" / "lashes_top_2.png",
+                 dir / "Lashes" / "lashes_bottom_1.png", dir / "Lashes" / "lashes_bottom_2.png"};
+  pack.skin_scatter_lut = dir / "Skin_Shading" / "DiffuseScatteringOnRing.png";
+  pack.skin_detail_height = dir / "Skin_Shading" / "bukkit_skindetail.jpg";
+  pack.margin_mask = dir / "Skin_Shading" / "margin_mask_color_2.png";
+  for (const auto& p : {pack.eyeball_gloss, pack.eyeball_height, pack.skin_scatter_lut,
+                        pack.skin_detail_height, pack.margin_mask})
+    GB_RETURN_IF_ERROR(RequireFile(p));
+  for (const auto& p : pack.lashes) GB_RETURN_IF_ERROR(RequireFile(p));
+  return pack;
+}
+
+}  // namespace gazebank::synth

@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: MIT
+// An eye model pack: everything the synthesizer needs to build and texture one eye region —
+// topology (meshes, named vertex lists and edge loops), a PCA shape model, Loop-subdivision
+// weights, and texture sets. The renderer and the geometry code see only this struct, so a
+// second pack (the project's own built-in model) slots in without touching them.
+//
+// All geometry is converted at load time into the UnityEyes working frame U of
+// ../shared/unityeyes/SPEC.md section 0: left-handed, x = the subject's right, y up, z out of the
+// face towards a camera at yaw 0, metres, eyeball centre at the origin. (x_U, y_U, z_U) =
+// (-X, Z, -Y) from the files' frame F. The eyelid and shrink-wrap rules of SPEC.md section 5
+// are written for U numerics; the renderer mirrors once, at the view transform.
+#pragma once
+
+#include <glm/vec3.hpp>
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/status.h"
+#include "synth/mesh.h"
+
+namespace gazebank::synth {
+
+// One level of Loop subdivision with precomputed weights: new vertex r = sum_k w[r][k] *
+// control[idx[r][k]]. Applied to positions, normals and UVs alike.
+struct Subdivision {
+  int max_terms = 0;                   // weights per row (9 for the eye region)
+  std::vector<uint32_t> indices;       // rows x max_terms
+  std::vector<double> weights;         // rows x max_terms
+  std::vector<std::array<uint32_t, 3>> triangles;  // into the new vertices
+  size_t control_count = 0;            // highest index + 1 it expects
+
+  size_t rows() const { return max_terms ? indices.size() / max_terms : 0; }
+  template <typename T>
+  std::vector<T> Apply(const std::vector<T>& control) const {
+    std::vector<T> out(rows(), T(0.0));
+    for (size_t r = 0; r < rows(); ++r)
+      for (int k = 0; k < max_terms; ++k) {
+        const double w = weights[r * max_terms + k];
+        if (w != 0.0) out[r] += w * control[indices[r * max_terms + k]];
+      }
+    return out;
+  }
+};
+
+// s(a) = mean + U diag(sigma) a  (paper eq. 3-5); here coefficients are the raw c = sigma * a.
+struct ShapeModel {
+  std::vector<glm::dvec3> mean;                    // V vertices, frame U, metres (offset folded in)
+  std::vector<std::vector<glm::dvec3>> components;  // K components x V, frame U
+  std::vector<double> coeff_mean;                   // K
+  std::vector<double> coeff_std;                    // K, metres
+
+  size_t num_components() const { return components.size(); }
+  // Vertex positions for raw coefficients c (metres); missing trailing coefficients count as 0.
+  std::vector<glm::dvec3> Shape(const std::vector<double>& coeffs) const;
+};
+
+// Named vertex lists of the eye-region topology (SPEC.md section 3).
+struct EyeTopology {
+  std::array<int, 16> interior_margin{};  // [0] medial corner, [8] lateral corner
+  std::array<int, 16> anterior_margin{};
+  std::array<int, 7> caruncle{};
+  std::array<std::array<int, 20>, 6> loops{};  // rings 0 (margin) .. 5 (outer)
+  std::array<double, 6> ring_weights{};
+  std::array<double, 20> middleness{};
+  int pivot_vertex = 34;         // the medial vertex the lid rotation axis runs through
+  int upper_lid_apex_vertex = 16;
+  int lateral_loop_column = 10;  // loop column of the lateral corner
+  int last_upper_column = 9;     // columns <= this are the upper lid
+  std::array<int, 32> iris{};    // into the eyeball mesh; the limbus ring
+  // Wetness strip lists, element-wise against interior_margin (indices into the wetness mesh).
+  std::array<int, 16> wetness_eyeball_ring{}, wetness_middle_ring{}, wetness_anterior_ring{};
+  std::array<double, 16> wetness_weights{};
+};
+
+struct SkinTextureSet {
+  std::string id;  // "f01" ... "m15"
+  std::filesystem::path color, color_look_down, height;
+  double bumpiness = 0.15;  // height -> normal strength
+};
+
+struct IrisTexture {
+  std::string name;  // "eyeball_brown", ...
+  std::filesystem::path path;
+};
+
+struct EyeModelPack {
+  std::string name;  // "unityeyes"
+  std::filesystem::path root;
+
+  Mesh eye_region;  // faces + UVs; positions come from `shape`
+  ShapeModel shape;
+  Subdivision eye_region_subdivision;
+  Mesh eyeball;     // frame U, metres, gaze along +z
+  double sclera_radius_m = 0.012031155;  // collider spheres (SPEC.md section 5)
+  double cornea_radius_m = 0.007991283;
+  double cornea_offset_m = 0.005;        // cornea sphere centre along the eye's front axis
+  double iris_plane_m = 0.0109;          // z of the iris plane in eyeball coordinates
+  double skin_offset_z_m = -0.0005;      // applied to the PCA shape (folded into shape.mean)
+  Mesh wetness;     // control strip (positions regenerated every sample)
+  Subdivision wetness_subdivision;
+  Mesh lash_template;
+  EyeTopology topology;
+
+  std::vector<SkinTextureSet> skins;
+  std::vector<IrisTexture> irises;
+  std::filesystem::path eyeball_gloss, eyeball_height;
+  double eyeball_bumpiness = 0.01;
+  std::array<std::filesystem::path, 4> lashes;  // top_1, top_2, bottom_1, bottom_2
+  std::filesystem::path skin_scatter_lut, skin_detail_height, margin_mask;
+  double skin_detail_bumpiness = 0.08;
+};
+
+// Where the UnityEyes pack is looked for: `explicit_dir` if given, else $GAZEBANK_ASSETS, else
+// $GAZEBANK_SHARED/unityeyes, else ../shared/unityeyes beside the source tree. Returns the first
+// that exists, or an error listing what was tried and how to point at the pack.
+StatusOr<std::filesystem::path> FindUnityEyesPack(const std::string& explicit_dir = {});
+
+// Loads and validates the original UnityEyes asset pack (../shared/unityeyes, MIT). A missing or
+// malformed file gives an error naming it. Textures are only located here, loaded on demand.
+StatusOr<EyeModelPack> LoadUnityEyesPack(const std::filesystem::path& dir);
+
+}  // namespace gazebank::synth
