@@ -6,9 +6,17 @@ add_library(gazebank_synth
   mesh.cpp
   model_pack.cpp
   scene.cpp
+  environment.cpp
+  gl_context.cpp
+  renderer.cpp
+  shaders.cpp
+  render_job.cpp
 )
 target_include_directories(gazebank_synth PUBLIC ${GAZEBANK_ROOT})
 target_compile_definitions(gazebank_synth PRIVATE GAZEBANK_SOURCE_DIR="${GAZEBANK_ROOT}")
 target_link_libraries(gazebank_synth
   PUBLIC gazebank_core OpenGL::OpenGL OpenGL::EGL
   PRIVATE gazebank_warnings)
+
+add_executable(gazebank-synth synth_main.cpp)
+target_link_libraries(gazebank-synth PRIVATE gazebank_synth CLI11::CLI11 gazebank_warnings)

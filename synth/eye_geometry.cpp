@@ -16,7 +16,9 @@ namespace {
 constexpr double kWorldPerMetre = 100.0;  // Unity world units (cm) per metre
 
 double Clamp01(double t) { return std::clamp(t, 0.0, 1.0); }
-glm::dvec3 Lerp(const glm::dvec3& a, const glm::dvec3& b, double t) { return a + (b - a) * Clamp01(t); }
+glm::dvec3 Lerp(const glm::dvec3& a, const glm::dvec3& b, double t) {
+  return a + (b - a) * Clamp01(t);
+}
 
 // R(k, alpha) of SPEC.md: Rodrigues on U numerics, alpha in degrees.
 glm::dvec3 Rotate(const glm::dvec3& axis, double alpha_deg, const glm::dvec3& v) {
@@ -65,13 +67,14 @@ struct LashSpec {
   int first_column;
   double margin_offset;  // mu
   double start_angle_deg;
-  double bend_deg;       // beta per segment
-  double length_world;   // total hair length, world units
+  double bend_deg;      // beta per segment
+  double length_world;  // total hair length, world units
   int texture;
 };
-constexpr LashSpec kLashSpecs[4] = {
-    {3, 0.4, 35, -20, 0.8, 0}, {3, 0.8, 35, -18, 0.8, 1},
-    {11, 0.1, 45, -20, 0.5, 2}, {11, 0.2, 45, -18, 0.5, 3}};
+constexpr LashSpec kLashSpecs[4] = {{3, 0.4, 35, -20, 0.8, 0},
+                                    {3, 0.8, 35, -18, 0.8, 1},
+                                    {11, 0.1, 45, -20, 0.5, 2},
+                                    {11, 0.2, 45, -18, 0.5, 3}};
 
 }  // namespace
 
@@ -87,10 +90,12 @@ glm::dvec3 EyeGazeInUnity(double euler_x_deg, double euler_y_deg) {
 double CastEyeball(const EyeModelPack& pack, const glm::dmat3& eye_rotation,
                    const glm::dvec3& origin_world, const glm::dvec3& dir_world) {
   const glm::dvec3 d = glm::normalize(dir_world);
-  const glm::dvec3 cornea_c = eye_rotation * glm::dvec3(0, 0, pack.cornea_offset_m * kWorldPerMetre);
+  const glm::dvec3 cornea_c =
+      eye_rotation * glm::dvec3(0, 0, pack.cornea_offset_m * kWorldPerMetre);
   double best = -1;
-  for (auto hit : {RaySphere(origin_world, d, glm::dvec3(0.0), pack.sclera_radius_m * kWorldPerMetre),
-                   RaySphere(origin_world, d, cornea_c, pack.cornea_radius_m * kWorldPerMetre)}) {
+  for (auto hit :
+       {RaySphere(origin_world, d, glm::dvec3(0.0), pack.sclera_radius_m * kWorldPerMetre),
+        RaySphere(origin_world, d, cornea_c, pack.cornea_radius_m * kWorldPerMetre)}) {
     if (hit && (best < 0 || *hit < best)) best = *hit;
   }
   return best;
@@ -165,13 +170,13 @@ EyeGeometry BuildEyeGeometry(const EyeModelPack& pack, const EyeGeometryParams& 
       P[v12] = gm;
     }
   }
-  {  // S3: caruncle follows the margin, decaying
+  {                                 // S3: caruncle follows the margin, decaying
     const auto& c = topo.caruncle;  // 28, 27, 25, 32, 31, 30, 33
     const auto& m = topo.interior_margin;
     const glm::dvec3 d12 = delta[m[0]], d13 = delta[m[1]], d0 = delta[m[15]];
-    delta[c[1]] = 0.9 * d12;                 // 27
-    delta[c[2]] = 0.9 * 0.5 * (d13 + d12);   // 25
-    delta[c[0]] = 0.9 * 0.5 * (d0 + d12);    // 28
+    delta[c[1]] = 0.9 * d12;                // 27
+    delta[c[2]] = 0.9 * 0.5 * (d13 + d12);  // 25
+    delta[c[0]] = 0.9 * 0.5 * (d0 + d12);   // 28
     const glm::dvec3 mid = 0.9 * (delta[c[2]] + delta[c[1]] + delta[c[0]]) / 3.0;
     delta[c[5]] = delta[c[4]] = delta[c[3]] = mid;          // 30, 31, 32
     delta[c[6]] = 0.9 * 0.5 * (delta[c[3]] + delta[c[5]]);  // 33
@@ -272,7 +277,8 @@ EyeGeometry BuildEyeGeometry(const EyeModelPack& pack, const EyeGeometryParams& 
     for (int row = 0; row < LashStrip::kRows; ++row) {
       std::array<glm::dvec3, LashStrip::kColumns> col;
       for (int x = 0; x < LashStrip::kColumns; ++x)
-        col[x] = (x % 2 == 0) ? hairs[x / 2][row] : 0.5 * (hairs[x / 2][row] + hairs[x / 2 + 1][row]);
+        col[x] =
+            (x % 2 == 0) ? hairs[x / 2][row] : 0.5 * (hairs[x / 2][row] + hairs[x / 2 + 1][row]);
       for (int x = 1; x < LashStrip::kColumns - 1; ++x)
         col[x] = 0.5 * col[x] + 0.25 * col[x - 1] + 0.25 * col[x + 1];
       for (int x = 0; x < LashStrip::kColumns; ++x)

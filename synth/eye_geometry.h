@@ -40,12 +40,12 @@ struct LashStrip {
 };
 
 struct EyeGeometry {
-  std::vector<glm::dvec3> region;          // control-mesh positions after lids and shrink-wrap
-  glm::dmat3 eye_rotation{1.0};            // eyeball local -> U
-  std::vector<glm::dvec3> eyeball;         // eyeball positions after iris scaling and rotation
-  std::vector<glm::dvec3> wetness;         // wetness control strip
-  std::vector<LashStrip> lashes;           // empty when not requested
-  double downness = 0.0;                   // d of SPEC.md section 5, for the skin texture blend
+  std::vector<glm::dvec3> region;   // control-mesh positions after lids and shrink-wrap
+  glm::dmat3 eye_rotation{1.0};     // eyeball local -> U
+  std::vector<glm::dvec3> eyeball;  // eyeball positions after iris scaling and rotation
+  std::vector<glm::dvec3> wetness;  // wetness control strip
+  std::vector<LashStrip> lashes;    // empty when not requested
+  double downness = 0.0;            // d of SPEC.md section 5, for the skin texture blend
 };
 
 EyeGeometry BuildEyeGeometry(const EyeModelPack& pack, const EyeGeometryParams& params);

@@ -47,8 +47,8 @@ class Reader {
           const uint16_t n = U16(body);
           if (body + 2 + size_t{n} * 12 > stop) return Truncated(id);
           for (uint16_t i = 0; i < n; ++i)
-            mesh->positions.push_back({F32(body + 2 + i * 12), F32(body + 6 + i * 12),
-                                       F32(body + 10 + i * 12)});
+            mesh->positions.push_back(
+                {F32(body + 2 + i * 12), F32(body + 6 + i * 12), F32(body + 10 + i * 12)});
           break;
         }
         case 0x4120: {
@@ -79,7 +79,8 @@ class Reader {
 
  private:
   Status Truncated(uint16_t id) const {
-    return Status::Error(fmt::format("{}: chunk 0x{:04X} is shorter than its element count", path_, id));
+    return Status::Error(
+        fmt::format("{}: chunk 0x{:04X} is shorter than its element count", path_, id));
   }
   uint16_t U16(size_t p) const {
     uint16_t v;
@@ -115,8 +116,9 @@ StatusOr<std::vector<Mesh>> Read3ds(const std::filesystem::path& path) {
     for (const auto& t : m.triangles)
       for (uint32_t v : t)
         if (v >= m.positions.size())
-          return Status::Error(fmt::format("{}: object '{}' has a face index {} past its {} vertices",
-                                           path.string(), m.name, v, m.positions.size()));
+          return Status::Error(
+              fmt::format("{}: object '{}' has a face index {} past its {} vertices", path.string(),
+                          m.name, v, m.positions.size()));
     if (!m.uvs.empty() && m.uvs.size() != m.positions.size())
       return Status::Error(fmt::format("{}: object '{}' has {} UVs for {} vertices", path.string(),
                                        m.name, m.uvs.size(), m.positions.size()));

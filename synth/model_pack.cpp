@@ -38,7 +38,8 @@ StatusOr<std::vector<double>> ReadNumbers(const fs::path& path, size_t* rows = n
     double v;
     auto [next, ec] = std::from_chars(p, end, v);
     if (ec != std::errc())
-      return Status::Error(fmt::format("{}: not a number at byte {}", path.string(), p - text->data()));
+      return Status::Error(
+          fmt::format("{}: not a number at byte {}", path.string(), p - text->data()));
     out.push_back(v);
     p = next;
   }
@@ -57,8 +58,8 @@ StatusOr<Subdivision> ReadSubdivision(const fs::path& dir, const std::string& na
   auto tris = ReadNumbers(dir / ("new_tris_" + name + ".txt"));
   if (!tris.ok()) return tris.status();
   if (rows == 0 || idx->size() % rows != 0 || w->size() != idx->size())
-    return Status::Error(fmt::format("{}: subdivision tables for '{}' have inconsistent sizes",
-                                     dir.string(), name));
+    return Status::Error(
+        fmt::format("{}: subdivision tables for '{}' have inconsistent sizes", dir.string(), name));
   s.max_terms = static_cast<int>(idx->size() / rows);
   s.control_count = control_count;
   for (double v : *idx) {
@@ -69,14 +70,15 @@ StatusOr<Subdivision> ReadSubdivision(const fs::path& dir, const std::string& na
   }
   s.weights = std::move(*w);
   if (tris->size() % 3 != 0)
-    return Status::Error(fmt::format("{}: new_tris_{} is not a list of triangles", dir.string(), name));
+    return Status::Error(
+        fmt::format("{}: new_tris_{} is not a list of triangles", dir.string(), name));
   for (size_t i = 0; i < tris->size(); i += 3) {
     std::array<uint32_t, 3> t;
     for (int k = 0; k < 3; ++k) {
       const double v = (*tris)[i + k];
       if (v < 0 || v >= rows)
-        return Status::Error(fmt::format("{}: new_tris_{} index {} past {} vertices", dir.string(),
-                                         name, v, rows));
+        return Status::Error(
+            fmt::format("{}: new_tris_{} index {} past {} vertices", dir.string(), name, v, rows));
       t[k] = static_cast<uint32_t>(v);
     }
     s.triangles.push_back(t);
@@ -107,7 +109,7 @@ EyeTopology UnityEyesTopology() {
   }};
   t.ring_weights = {1.0, 1.0, 1.0, 0.8, 0.4, 0.2};
   t.middleness = {0, .2, .4, .6, .8, 1, 1, .75, .5, .25, 0, .25, .5, .75, 1, 1, .8, .6, .4, .2};
-  t.iris = {3,  7,  11, 14, 18, 21, 25, 29, 33,  37,  41,  45,  49,  52,  56,  60,
+  t.iris = {3,  7,  11, 14, 18, 21, 25, 29, 33, 37,  41,  45,  49,  52,  56,  60,
             64, 68, 72, 76, 80, 84, 88, 92, 96, 100, 104, 108, 112, 116, 120, 124};
   t.wetness_eyeball_ring = {13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0, 15, 14};
   t.wetness_middle_ring = {46, 44, 42, 40, 38, 34, 35, 47, 45, 43, 41, 39, 36, 37, 32, 33};
@@ -119,7 +121,8 @@ EyeTopology UnityEyesTopology() {
 Status RequireFile(const fs::path& p) {
   std::error_code ec;
   if (!fs::is_regular_file(p, ec))
-    return Status::Error(fmt::format("the eye model pack is incomplete: {} is missing", p.string()));
+    return Status::Error(
+        fmt::format("the eye model pack is incomplete: {} is missing", p.string()));
   return Status::Ok();
 }
 
@@ -185,8 +188,10 @@ StatusOr<EyeModelPack> LoadUnityEyesPack(const fs::path& dir) {
   if (!cstd.ok()) return cstd.status();
   const size_t v = mean->size() / 3, k = cstd->size();
   if (mean->size() % 3 || v == 0 || k == 0 || comps->size() != v * 3 * k || cmean->size() != k)
-    return Status::Error(fmt::format("{}: PCA files disagree in size ({} mean values, {} component "
-                                     "values, {} stds)", pca.string(), mean->size(), comps->size(), k));
+    return Status::Error(
+        fmt::format("{}: PCA files disagree in size ({} mean values, {} component "
+                    "values, {} stds)",
+                    pca.string(), mean->size(), comps->size(), k));
   pack.shape.coeff_mean = *cmean;
   pack.shape.coeff_std = *cstd;
   const glm::dvec3 offset(0.0, 0.0, pack.skin_offset_z_m);
@@ -196,8 +201,9 @@ StatusOr<EyeModelPack> LoadUnityEyesPack(const fs::path& dir) {
   pack.shape.components.assign(k, std::vector<glm::dvec3>(v));
   for (size_t i = 0; i < v; ++i)
     for (size_t j = 0; j < k; ++j)
-      pack.shape.components[j][i] = FileToUnity(
-          {(*comps)[(3 * i) * k + j], (*comps)[(3 * i + 1) * k + j], (*comps)[(3 * i + 2) * k + j]});
+      pack.shape.components[j][i] =
+          FileToUnity({(*comps)[(3 * i) * k + j], (*comps)[(3 * i + 1) * k + j],
+                       (*comps)[(3 * i + 2) * k + j]});
 
   // Meshes.
   auto region = ReadSingleMesh(dir / "eye_region.3ds");
@@ -245,8 +251,8 @@ StatusOr<EyeModelPack> LoadUnityEyesPack(const fs::path& dir) {
     s.height = skin_dir / fmt::format("{}_disp.png", id);
     const std::string sid = id;
     s.bumpiness = (sid == "f04" || sid == "m02" || sid == "m05") ? 0.10
-                  : (sid == "f05" || sid == "m03")                ? 0.12
-                                                                  : 0.15;
+                  : (sid == "f05" || sid == "m03")               ? 0.12
+                                                                 : 0.15;
     for (const auto& p : {s.color, s.color_look_down, s.height}) GB_RETURN_IF_ERROR(RequireFile(p));
     pack.skins.push_back(std::move(s));
   }

@@ -26,11 +26,11 @@ namespace gazebank::synth {
 // One level of Loop subdivision with precomputed weights: new vertex r = sum_k w[r][k] *
 // control[idx[r][k]]. Applied to positions, normals and UVs alike.
 struct Subdivision {
-  int max_terms = 0;                   // weights per row (9 for the eye region)
-  std::vector<uint32_t> indices;       // rows x max_terms
-  std::vector<double> weights;         // rows x max_terms
+  int max_terms = 0;                               // weights per row (9 for the eye region)
+  std::vector<uint32_t> indices;                   // rows x max_terms
+  std::vector<double> weights;                     // rows x max_terms
   std::vector<std::array<uint32_t, 3>> triangles;  // into the new vertices
-  size_t control_count = 0;            // highest index + 1 it expects
+  size_t control_count = 0;                        // highest index + 1 it expects
 
   size_t rows() const { return max_terms ? indices.size() / max_terms : 0; }
   template <typename T>
@@ -47,7 +47,7 @@ struct Subdivision {
 
 // s(a) = mean + U diag(sigma) a  (paper eq. 3-5); here coefficients are the raw c = sigma * a.
 struct ShapeModel {
-  std::vector<glm::dvec3> mean;                    // V vertices, frame U, metres (offset folded in)
+  std::vector<glm::dvec3> mean;  // V vertices, frame U, metres (offset folded in)
   std::vector<std::vector<glm::dvec3>> components;  // K components x V, frame U
   std::vector<double> coeff_mean;                   // K
   std::vector<double> coeff_std;                    // K, metres
@@ -65,7 +65,7 @@ struct EyeTopology {
   std::array<std::array<int, 20>, 6> loops{};  // rings 0 (margin) .. 5 (outer)
   std::array<double, 6> ring_weights{};
   std::array<double, 20> middleness{};
-  int pivot_vertex = 34;         // the medial vertex the lid rotation axis runs through
+  int pivot_vertex = 34;  // the medial vertex the lid rotation axis runs through
   int upper_lid_apex_vertex = 16;
   int lateral_loop_column = 10;  // loop column of the lateral corner
   int last_upper_column = 9;     // columns <= this are the upper lid
@@ -93,13 +93,13 @@ struct EyeModelPack {
   Mesh eye_region;  // faces + UVs; positions come from `shape`
   ShapeModel shape;
   Subdivision eye_region_subdivision;
-  Mesh eyeball;     // frame U, metres, gaze along +z
+  Mesh eyeball;                          // frame U, metres, gaze along +z
   double sclera_radius_m = 0.012031155;  // collider spheres (SPEC.md section 5)
   double cornea_radius_m = 0.007991283;
-  double cornea_offset_m = 0.005;        // cornea sphere centre along the eye's front axis
-  double iris_plane_m = 0.0109;          // z of the iris plane in eyeball coordinates
-  double skin_offset_z_m = -0.0005;      // applied to the PCA shape (folded into shape.mean)
-  Mesh wetness;     // control strip (positions regenerated every sample)
+  double cornea_offset_m = 0.005;    // cornea sphere centre along the eye's front axis
+  double iris_plane_m = 0.0109;      // z of the iris plane in eyeball coordinates
+  double skin_offset_z_m = -0.0005;  // applied to the PCA shape (folded into shape.mean)
+  Mesh wetness;                      // control strip (positions regenerated every sample)
   Subdivision wetness_subdivision;
   Mesh lash_template;
   EyeTopology topology;

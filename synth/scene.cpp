@@ -20,12 +20,18 @@ glm::dvec3 HsvToRgb(double h, double s, double v) {
   const int i = static_cast<int>(hh);
   const double f = hh - i, p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
   switch (i) {
-    case 0: return {v, t, p};
-    case 1: return {q, v, p};
-    case 2: return {p, v, t};
-    case 3: return {p, q, v};
-    case 4: return {t, p, v};
-    default: return {v, p, q};
+    case 0:
+      return {v, t, p};
+    case 1:
+      return {q, v, p};
+    case 2:
+      return {p, v, t};
+    case 3:
+      return {p, q, v};
+    case 4:
+      return {t, p, v};
+    default:
+      return {v, p, q};
   }
 }
 
@@ -45,11 +51,10 @@ std::string SceneOptions::Check() const {
       return fmt::format("{}: {} +- {} reaches past +-{} degrees", flag, c, spread, limit);
     return {};
   };
-  for (const std::string& e :
-       {range("--gaze pitch", gaze_pitch_deg, gaze_dpitch_deg, 60),
-        range("--gaze yaw", gaze_yaw_deg, gaze_dyaw_deg, 60),
-        range("--camera pitch", camera_pitch_deg, camera_dpitch_deg, 90),
-        range("--camera yaw", camera_yaw_deg, camera_dyaw_deg, 90)})
+  for (const std::string& e : {range("--gaze pitch", gaze_pitch_deg, gaze_dpitch_deg, 60),
+                               range("--gaze yaw", gaze_yaw_deg, gaze_dyaw_deg, 60),
+                               range("--camera pitch", camera_pitch_deg, camera_dpitch_deg, 90),
+                               range("--camera yaw", camera_yaw_deg, camera_dyaw_deg, 90)})
     if (!e.empty()) return e;
   if (!std::isfinite(pca_scale) || pca_scale < 0 || pca_scale > 5)
     return fmt::format("--pca-scale {} must be in [0, 5]", pca_scale);
@@ -65,11 +70,15 @@ SceneParams SampleScene(const SceneOptions& o, const EyeModelPack& pack, uint64_
   s.right_eye = o.eye == EyeSide::kRight || (o.eye == EyeSide::kBoth && side.Uniform() < 0.5);
 
   RandomStream gaze(seed, index, "gaze");
-  const double pitch = gaze.Uniform(o.gaze_pitch_deg - o.gaze_dpitch_deg, o.gaze_pitch_deg + o.gaze_dpitch_deg);
-  const double yaw = gaze.Uniform(o.gaze_yaw_deg - o.gaze_dyaw_deg, o.gaze_yaw_deg + o.gaze_dyaw_deg);
+  const double pitch =
+      gaze.Uniform(o.gaze_pitch_deg - o.gaze_dpitch_deg, o.gaze_pitch_deg + o.gaze_dpitch_deg);
+  const double yaw =
+      gaze.Uniform(o.gaze_yaw_deg - o.gaze_dyaw_deg, o.gaze_yaw_deg + o.gaze_dyaw_deg);
   RandomStream cam(seed, index, "camera");
-  const double cp = cam.Uniform(o.camera_pitch_deg - o.camera_dpitch_deg, o.camera_pitch_deg + o.camera_dpitch_deg);
-  const double cy = cam.Uniform(o.camera_yaw_deg - o.camera_dyaw_deg, o.camera_yaw_deg + o.camera_dyaw_deg);
+  const double cp = cam.Uniform(o.camera_pitch_deg - o.camera_dpitch_deg,
+                                o.camera_pitch_deg + o.camera_dpitch_deg);
+  const double cy =
+      cam.Uniform(o.camera_yaw_deg - o.camera_dyaw_deg, o.camera_yaw_deg + o.camera_dyaw_deg);
   // A right eye is rendered as the mirror image of a left eye: yaws change sign in the model.
   const double mirror = s.right_eye ? -1.0 : 1.0;
   s.eye_euler_x_deg = -pitch;
@@ -136,7 +145,8 @@ EyeCamera MakeCamera(double camera_pitch_deg, double camera_yaw_deg, cv::Size im
                      double ortho_half_height_cm) {
   EyeCamera c;
   const double t = DegToRad(camera_pitch_deg), p = DegToRad(camera_yaw_deg);
-  c.position_world = 10.0 * glm::dvec3(std::sin(p) * std::cos(t), std::sin(t), std::cos(p) * std::cos(t));
+  c.position_world =
+      10.0 * glm::dvec3(std::sin(p) * std::cos(t), std::sin(t), std::cos(p) * std::cos(t));
   c.rotation = EulerXYToMatrix(camera_pitch_deg, 180.0 + camera_yaw_deg);
   c.image_size = image_size;
   c.ortho_half_height_cm = ortho_half_height_cm;
@@ -151,7 +161,8 @@ EyeSample DescribeScene(const EyeModelPack& pack, const SceneParams& scene, cons
   for (int v : topo.interior_margin) s.interior_margin.push_back(camera.Project(geo.region[v]));
   for (int v : topo.caruncle) s.caruncle.push_back(camera.Project(geo.region[v]));
   for (int v : topo.iris) s.iris.push_back(camera.Project(geo.eyeball[v]));
-  s.gaze_in_camera = glm::normalize(camera.DirectionToOpenCv(geo.eye_rotation * glm::dvec3(0, 0, 1)));
+  s.gaze_in_camera =
+      glm::normalize(camera.DirectionToOpenCv(geo.eye_rotation * glm::dvec3(0, 0, 1)));
   s.pupil_size = scene.pupil;
   s.iris_size = scene.iris_scale;
   s.iris_texture = pack.irises[scene.iris].name;
@@ -177,7 +188,8 @@ EyeSample DescribeScene(const EyeModelPack& pack, const SceneParams& scene, cons
     const glm::dvec3 pc = camera.ToCameraUnity(p);
     return glm::dvec3(10 * pc.x, -10 * pc.y, 10 * pc.z);
   };
-  const int medial = topo.interior_margin[0], lateral = topo.interior_margin[kLateralCornerMarginIndex];
+  const int medial = topo.interior_margin[0],
+            lateral = topo.interior_margin[kLateralCornerMarginIndex];
   e.medial_corner_px = camera.Project(geo.region[medial]).px;
   e.lateral_corner_px = camera.Project(geo.region[lateral]).px;
   e.medial_corner_in_camera_mm = to_cv_mm(geo.region[medial]);
@@ -223,7 +235,8 @@ void MirrorSample(EyeSample* s) {
                     &e.eyeball_center_in_camera_mm})
       p->x = -p->x;
     if (e.details.contains("light_direction_in_camera"))
-      e.details["light_direction_in_camera"][0] = -e.details["light_direction_in_camera"][0].get<double>();
+      e.details["light_direction_in_camera"][0] =
+          -e.details["light_direction_in_camera"][0].get<double>();
   }
 }
 
@@ -248,10 +261,12 @@ StatusOr<SceneParams> SceneFromSample(const EyeSample& sample, const EyeModelPac
   s.shape_coeffs = sample.pca_shape_coeffs;
   if (s.shape_coeffs.size() > pack.shape.num_components())
     return Status::Error(fmt::format("the file has {} shape coefficients, the '{}' pack {}",
-                                     s.shape_coeffs.size(), pack.name, pack.shape.num_components()));
+                                     s.shape_coeffs.size(), pack.name,
+                                     pack.shape.num_components()));
   for (size_t j = 0; j < s.shape_coeffs.size(); ++j)
     s.shape_coeffs_sigma.push_back(pack.shape.coeff_std[j] > 1e-12
-                                       ? (s.shape_coeffs[j] - pack.shape.coeff_mean[j]) / pack.shape.coeff_std[j]
+                                       ? (s.shape_coeffs[j] - pack.shape.coeff_mean[j]) /
+                                             pack.shape.coeff_std[j]
                                        : 0.0);
   s.iris_scale = sample.iris_size;
   s.pupil = sample.pupil_size;
@@ -280,7 +295,8 @@ StatusOr<SceneParams> SceneFromSample(const EyeSample& sample, const EyeModelPac
   l.light_color = glm::dvec3(1.0);
   if (sample.extras && sample.extras->details.contains("light_color")) {
     const auto& c = sample.extras->details["light_color"];
-    if (c.is_array() && c.size() == 3) l.light_color = {c[0].get<double>(), c[1].get<double>(), c[2].get<double>()};
+    if (c.is_array() && c.size() == 3)
+      l.light_color = {c[0].get<double>(), c[1].get<double>(), c[2].get<double>()};
   }
   return s;
 }

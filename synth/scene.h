@@ -39,15 +39,15 @@ struct SceneOptions {
 };
 
 struct LightingParams {
-  int environment = 0;            // index into the renderer's HDR list
-  std::string environment_name;   // its file stem
-  double exposure = 1.0;          // U(1.0, 1.2)
-  double rotation_deg = 0.0;      // integer 0..359
-  double ambient_intensity = 1.0; // U(0.8, 1.2)
+  int environment = 0;              // index into the renderer's HDR list
+  std::string environment_name;     // its file stem
+  double exposure = 1.0;            // U(1.0, 1.2)
+  double rotation_deg = 0.0;        // integer 0..359
+  double ambient_intensity = 1.0;   // U(0.8, 1.2)
   glm::dvec3 light_dir_u{0, 0, 1};  // towards the light (the light travels along -this), frame U
   double light_elevation_deg = 0, light_azimuth_deg = 0;
-  glm::dvec3 light_color{1.0};    // HSV(U(0,1), 0.0745, 1)
-  double light_intensity = 1.0;   // U(0.6, 1.2)
+  glm::dvec3 light_color{1.0};   // HSV(U(0,1), 0.0745, 1)
+  double light_intensity = 1.0;  // U(0.6, 1.2)
 };
 
 struct SceneParams {
@@ -59,10 +59,10 @@ struct SceneParams {
   double camera_pitch_deg = 0, camera_yaw_deg = 0;  // theta_c, phi_c
   std::vector<double> shape_coeffs;                 // raw (metres)
   std::vector<double> shape_coeffs_sigma;           // in units of sigma
-  int skin = 0;                 // index into pack.skins
-  int iris = 0;                 // index into pack.irises
-  double iris_scale = 1.0;      // U(0.9, 1.0)
-  double pupil = 0.0;           // rho ~ N(0,1)/5: > 0 dilates
+  int skin = 0;                                     // index into pack.skins
+  int iris = 0;                                     // index into pack.irises
+  double iris_scale = 1.0;                          // U(0.9, 1.0)
+  double pupil = 0.0;                               // rho ~ N(0,1)/5: > 0 dilates
   LightingParams lighting;
 };
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Geometry of the eye model against the original UnityEyes tool and at the extremes.
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
 
 #include <cmath>
 
@@ -26,7 +26,8 @@ class GeometryTest : public ::testing::Test {
   }
   static void TearDownTestSuite() { delete pack_; }
   void SetUp() override {
-    if (!pack_) GTEST_SKIP() << "needs the UnityEyes asset pack (../shared/unityeyes, GAZEBANK_SHARED)";
+    if (!pack_)
+      GTEST_SKIP() << "needs the UnityEyes asset pack (../shared/unityeyes, GAZEBANK_SHARED)";
   }
   static EyeModelPack* pack_;
 };
@@ -102,7 +103,8 @@ TEST_F(GeometryTest, NoLidVertexInsideTheEyeballAtTheExtremes) {
             const glm::dvec3 p = g.region[v];
             ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
             // 1e-6 m slack: margin vertices are placed exactly on the surface.
-            const bool inside_any = glm::length(p) < sclera - 1e-6 || glm::length(p - cc) < cornea - 1e-6;
+            const bool inside_any =
+                glm::length(p) < sclera - 1e-6 || glm::length(p - cc) < cornea - 1e-6;
             if (inside_any && glm::length(p) > 1e-9) {
               ADD_FAILURE() << "vertex " << v << " inside the eyeball at pitch " << pitch << " yaw "
                             << yaw << " comp " << comp << " sigma " << sigma;

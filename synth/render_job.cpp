@@ -1,0 +1,157 @@
+// SPDX-License-Identifier: MIT
+#include "synth/render_job.h"
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "core/eye_sample.h"
+#include "core/file_io.h"
+#include "core/log.h"
+#include "core/progress.h"
+
+namespace gazebank::synth {
+namespace fs = std::filesystem;
+
+std::string RenderJobOptions::Check() const {
+  if (out_dir.empty()) return "--out is required";
+  if (count == 0) return "--count must be at least 1";
+  if (size.width <= 0 || size.height <= 0 || size.width > 8192 || size.height > 8192)
+    return fmt::format("--size {}x{}: width and height must be in 1..8192", size.width,
+                       size.height);
+  if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count)
+    return fmt::format("--shard {}/{}: expected K/N with 0 <= K < N", shard_index, shard_count);
+  if (format != "jpg" && format != "png")
+    return fmt::format("--format {}: expected jpg or png", format);
+  if (jpeg_quality < 1 || jpeg_quality > 100) return "--quality must be in 1..100";
+  return scene.Check();
+}
+
+StatusOr<cv::Size> ParseImageSize(const std::string& text, const std::string& flag) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
+    return Status::Error(fmt::format("{} '{}': expected WIDTHxHEIGHT, e.g. 400x300", flag, text));
+  if (w <= 0 || h <= 0 || w > 8192 || h > 8192)
+    return Status::Error(fmt::format("{} '{}': width and height must be in 1..8192", flag, text));
+  return cv::Size(w, h);
+}
+
+Status ParseShard(const std::string& text, int* index, int* count) {
+  char slash = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", index, &slash, count, &extra) != 3 || slash != '/' ||
+      *count < 1 || *index < 0 || *index >= *count)
+    return Status::Error(fmt::format("--shard '{}': expected K/N with 0 <= K < N, e.g. 0/4", text));
+  return Status::Ok();
+}
+
+Status ParseRange4(const std::string& text, const std::string& flag, double* a, double* b,
+                   double* c, double* d) {
+  std::stringstream ss(text);
+  std::string item;
+  std::vector<double> v;
+  while (std::getline(ss, item, ',')) {
+    auto n = ParseNumber(item);
+    if (!n.ok()) return Status::Error(fmt::format("{} '{}': {}", flag, text, n.message()));
+    v.push_back(*n);
+  }
+  if (v.size() != 4)
+    return Status::Error(
+        fmt::format("{} '{}': expected four numbers P,Y,DP,DY in degrees", flag, text));
+  *a = v[0], *b = v[1], *c = v[2], *d = v[3];
+  return Status::Ok();
+}
+
+Status WriteImageAtomic(const fs::path& path, const cv::Mat& image, int jpeg_quality) {
+  std::vector<uchar> buf;
+  std::vector<int> params;
+  const std::string ext = path.extension().string();
+  if (ext == ".jpg" || ext == ".jpeg") params = {cv::IMWRITE_JPEG_QUALITY, jpeg_quality};
+  if (ext == ".png") params = {cv::IMWRITE_PNG_COMPRESSION, 1};
+  if (!cv::imencode(ext, image, buf, params))
+    return Status::Error(fmt::format("cannot encode {}", path.string()));
+  return WriteFileAtomic(path, std::as_bytes(std::span(buf.data(), buf.size())));
+}
+
+StatusOr<RenderJobResult> RunRenderJob(const RenderJobOptions& o) {
+  if (const std::string e = o.Check(); !e.empty()) return Status::Error(e);
+  GB_RETURN_IF_ERROR(EnsureDirectory(o.out_dir));
+  auto pack_dir = FindUnityEyesPack(o.assets_dir);
+  if (!pack_dir.ok()) return pack_dir.status();
+  auto pack = LoadUnityEyesPack(*pack_dir);
+  if (!pack.ok()) return pack.status();
+  const fs::path hdr_dir = o.hdr_dir.empty() ? DefaultHdrDir() : o.hdr_dir;
+  auto envs = LoadEnvironments(hdr_dir);
+  if (!envs.ok()) return envs.status();
+  auto renderer = Renderer::Create(*pack, std::move(*envs), RenderOptions::FromPreset(o.preset));
+  if (!renderer.ok()) return renderer.status();
+  Renderer& r = **renderer;
+  GB_LOG_INFO("eye model pack: {} ({})", pack->name, pack_dir->string());
+  GB_LOG_INFO("renderer: {}; preset {}", r.gl_description(), PresetName(o.preset));
+  const std::vector<std::string> env_names = r.environment_names();
+
+  nlohmann::ordered_json ds;
+  ds["generator"] = "gazebank-synth";
+  ds["version"] = 1;
+  ds["model_pack"] = pack->name;
+  ds["seed"] = o.seed;
+  ds["start"] = o.start;
+  ds["count"] = o.count;
+  ds["image_size"] = {o.size.width, o.size.height};
+  ds["format"] = o.format;
+  ds["preset"] = PresetName(o.preset);
+  ds["gaze_deg"] = {o.scene.gaze_pitch_deg, o.scene.gaze_yaw_deg, o.scene.gaze_dpitch_deg,
+                    o.scene.gaze_dyaw_deg};
+  ds["camera_deg"] = {o.scene.camera_pitch_deg, o.scene.camera_yaw_deg, o.scene.camera_dpitch_deg,
+                      o.scene.camera_dyaw_deg};
+  ds["pca_scale"] = o.scene.pca_scale;
+  ds["eye"] = o.scene.eye == EyeSide::kLeft    ? "left"
+              : o.scene.eye == EyeSide::kRight ? "right"
+                                               : "both";
+  ds["environments"] = env_names;
+  ds["renderer"] = r.gl_description();
+  GB_RETURN_IF_ERROR(WriteFileAtomic(o.out_dir / "dataset.json", ds.dump(2) + "\n"));
+
+  RenderJobResult result;
+  result.gl_description = r.gl_description();
+  const uint64_t mine =
+      (o.count + o.shard_count - 1 -
+       ((o.start % o.shard_count + o.shard_count - o.shard_index) % o.shard_count)) /
+      o.shard_count;
+  ProgressReporter progress(mine, {.label = "render", .enabled = o.progress});
+  const auto t0 = std::chrono::steady_clock::now();
+  for (uint64_t i = o.start; i < o.start + o.count; ++i) {
+    if (static_cast<int>(i % o.shard_count) != o.shard_index) continue;
+    const fs::path json_path = o.out_dir / fmt::format("{}.json", i);
+    const fs::path img_path = o.out_dir / fmt::format("{}.{}", i, o.format);
+    std::error_code ec;
+    if (fs::exists(json_path, ec) && fs::exists(img_path, ec)) {
+      ++result.skipped;
+      progress.Add();
+      continue;
+    }
+    const SceneParams scene = SampleScene(o.scene, *pack, o.seed, i, env_names);
+    const EyeGeometry geo = BuildEyeGeometry(
+        *pack,
+        {scene.shape_coeffs, scene.eye_euler_x_deg, scene.eye_euler_y_deg, scene.iris_scale, true});
+    const EyeCamera cam = MakeCamera(scene.camera_pitch_deg, scene.camera_yaw_deg, o.size);
+    auto image = r.Render(scene, geo, cam);
+    if (!image.ok()) return image.status().WithContext(fmt::format("sample {}", i));
+    GB_RETURN_IF_ERROR(WriteImageAtomic(img_path, *image, o.jpeg_quality));
+    EyeSample sample = DescribeScene(*pack, scene, geo, cam);
+    sample.extras->details["preset"] = PresetName(o.preset);
+    GB_RETURN_IF_ERROR(WriteEyeSampleFile(json_path, sample));
+    ++result.rendered;
+    progress.Add();
+  }
+  progress.Done();
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace gazebank::synth

@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: MIT
+// `gazebank-synth render`: renders samples [start, start + count) into DIR/<index>.<ext> +
+// DIR/<index>.json (UnityEyes schema + our extras) and DIR/dataset.json describing the run.
+// Each sample is a pure function of (seed, index); a shard K/N renders the indices i with
+// i mod N == K, so shards and resumed runs produce the same files as one run. Files are written
+// atomically (temp + rename), the JSON last: a sample whose JSON exists is finished and skipped
+// on resume; anything else is redone.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "core/status.h"
+#include "synth/renderer.h"
+#include "synth/scene.h"
+
+namespace gazebank::synth {
+
+struct RenderJobOptions {
+  std::filesystem::path out_dir;
+  uint64_t count = 1;
+  uint64_t start = 1;  // UnityEyes numbers its files from 1
+  int shard_index = 0, shard_count = 1;
+  cv::Size size{400, 300};
+  uint64_t seed = 1;
+  SceneOptions scene;
+  std::string assets_dir;         // empty: search (see FindUnityEyesPack)
+  std::filesystem::path hdr_dir;  // empty: Debian's blender-data panoramas
+  std::string format = "jpg";     // jpg or png
+  int jpeg_quality = 95;
+  Preset preset = Preset::kBalanced;
+  bool progress = true;
+  std::string Check() const;
+};
+
+struct RenderJobResult {
+  uint64_t rendered = 0, skipped = 0;
+  double seconds = 0;
+  std::string gl_description;
+};
+
+StatusOr<RenderJobResult> RunRenderJob(const RenderJobOptions& options);
+
+// Parses "400x300", "0/4" and "P,Y,DP,DY" flag values; errors name the flag.
+StatusOr<cv::Size> ParseImageSize(const std::string& text, const std::string& flag);
+Status ParseShard(const std::string& text, int* index, int* count);
+Status ParseRange4(const std::string& text, const std::string& flag, double* a, double* b,
+                   double* c, double* d);
+
+// Encodes an image (by extension) and writes it atomically.
+Status WriteImageAtomic(const std::filesystem::path& path, const cv::Mat& image, int jpeg_quality);
+
+}  // namespace gazebank::synth

@@ -1,0 +1,654 @@
+// SPDX-License-Identifier: MIT
+#include "synth/renderer.h"
+
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/glcorearb.h>
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <glm/mat4x4.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/angles.h"
+#include "core/log.h"
+#include "synth/shaders.h"
+
+namespace gazebank::synth {
+namespace {
+
+struct Vertex {
+  float pos[3];
+  float normal[3];
+  float uv[2];
+};
+
+// ---- textures --------------------------------------------------------------------------------
+
+StatusOr<cv::Mat> LoadImage(const std::filesystem::path& path, int flags, int max_size) {
+  cv::Mat img = cv::imread(path.string(), flags);
+  if (img.empty()) return Status::Error(fmt::format("{}: unreadable image", path.string()));
+  if (max_size > 0 && (img.cols > max_size || img.rows > max_size)) {
+    const double s = static_cast<double>(max_size) / std::max(img.cols, img.rows);
+    cv::resize(img, img, cv::Size(), s, s, cv::INTER_AREA);
+  }
+  // Unity puts texture v = 0 at the bottom row of the file: flip so GL's row 0 is v = 0.
+  cv::flip(img, img, 0);
+  return img;
+}
+
+// Tangent-space normal map (RGB8, z up) from a grey height map (already flipped to v-up rows),
+// by central differences scaled by the bumpiness (SPEC.md 2.4: the exact kernel of Unity's
+// import is unknown).
+cv::Mat NormalMapFromHeight(const cv::Mat& height_gray8, double bumpiness) {
+  cv::Mat h;
+  height_gray8.convertTo(h, CV_32F, 1.0 / 255.0);
+  cv::Mat dx, dy;
+  cv::Sobel(h, dx, CV_32F, 1, 0, 1, 0.5, 0, cv::BORDER_REFLECT);
+  cv::Sobel(h, dy, CV_32F, 0, 1, 1, 0.5, 0, cv::BORDER_REFLECT);
+  const double k = bumpiness * h.cols / 32.0;  // slope per texel scaled to the texture size
+  cv::Mat out(h.size(), CV_8UC3);
+  for (int y = 0; y < h.rows; ++y) {
+    const float* px = dx.ptr<float>(y);
+    const float* py = dy.ptr<float>(y);
+    cv::Vec3b* o = out.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < h.cols; ++x) {
+      glm::dvec3 n = glm::normalize(glm::dvec3(-k * px[x], -k * py[x], 1.0));
+      // Stored as RGB for GL (uploaded as GL_RGB from this RGB-ordered buffer).
+      o[x] = cv::Vec3b(cv::saturate_cast<uchar>((n.x * 0.5 + 0.5) * 255),
+                       cv::saturate_cast<uchar>((n.y * 0.5 + 0.5) * 255),
+                       cv::saturate_cast<uchar>((n.z * 0.5 + 0.5) * 255));
+    }
+  }
+  return out;
+}
+
+GLuint UploadTexture(const cv::Mat& img, bool rgb_order, bool clamp, bool mipmaps = true) {
+  GLuint tex;
+  glGenTextures(1, &tex);
+  glBindTexture(GL_TEXTURE_2D, tex);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  GLenum format = GL_RED, internal = GL_R8, type = GL_UNSIGNED_BYTE;
+  cv::Mat data = img;
+  if (img.depth() == CV_32F) {
+    type = GL_FLOAT;
+    internal = GL_RGB16F;
+    format = GL_RGB;
+  } else if (img.channels() == 3) {
+    internal = GL_RGB8;
+    format = rgb_order ? GL_RGB : GL_BGR;
+  } else if (img.channels() == 4) {
+    internal = GL_RGBA8;
+    format = rgb_order ? GL_RGBA : GL_BGRA;
+  }
+  if (!data.isContinuous()) data = data.clone();
+  glTexImage2D(GL_TEXTURE_2D, 0, internal, data.cols, data.rows, 0, format, type, data.data);
+  if (mipmaps) glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
+                  mipmaps ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  const GLint wrap = clamp ? GL_CLAMP_TO_EDGE : GL_REPEAT;
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, clamp ? GL_CLAMP_TO_EDGE : GL_REPEAT);
+  return tex;
+}
+
+// ---- shaders ----------------------------------------------------------------------------------
+
+StatusOr<GLuint> Compile(GLenum kind, const char* src, const char* name) {
+  GLuint s = glCreateShader(kind);
+  glShaderSource(s, 1, &src, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[4096];
+    glGetShaderInfoLog(s, sizeof(log), nullptr, log);
+    return Status::Error(fmt::format("shader '{}' does not compile: {}", name, log));
+  }
+  return s;
+}
+
+StatusOr<GLuint> Program(const char* vs, const char* fs, const char* name) {
+  auto v = Compile(GL_VERTEX_SHADER, vs, name);
+  if (!v.ok()) return v.status();
+  auto f = Compile(GL_FRAGMENT_SHADER, fs, name);
+  if (!f.ok()) return f.status();
+  GLuint p = glCreateProgram();
+  glAttachShader(p, *v);
+  glAttachShader(p, *f);
+  glLinkProgram(p);
+  glDeleteShader(*v);
+  glDeleteShader(*f);
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[4096];
+    glGetProgramInfoLog(p, sizeof(log), nullptr, log);
+    return Status::Error(fmt::format("program '{}' does not link: {}", name, log));
+  }
+  return p;
+}
+
+struct GpuMesh {
+  GLuint vao = 0, vbo = 0, ebo = 0;
+  GLsizei index_count = 0;
+  void Create(const std::vector<std::array<uint32_t, 3>>& tris) {
+    glGenVertexArrays(1, &vao);
+    glGenBuffers(1, &vbo);
+    glGenBuffers(1, &ebo);
+    glBindVertexArray(vao);
+    glBindBuffer(GL_ARRAY_BUFFER, vbo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ebo);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, tris.size() * sizeof(tris[0]), tris.data(),
+                 GL_STATIC_DRAW);
+    index_count = static_cast<GLsizei>(tris.size() * 3);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex),
+                          reinterpret_cast<void*>(offsetof(Vertex, pos)));
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex),
+                          reinterpret_cast<void*>(offsetof(Vertex, normal)));
+    glEnableVertexAttribArray(2);
+    glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, sizeof(Vertex),
+                          reinterpret_cast<void*>(offsetof(Vertex, uv)));
+    glBindVertexArray(0);
+  }
+  void Upload(const std::vector<Vertex>& v) const {
+    glBindBuffer(GL_ARRAY_BUFFER, vbo);
+    glBufferData(GL_ARRAY_BUFFER, v.size() * sizeof(Vertex), v.data(), GL_STREAM_DRAW);
+  }
+  void Draw() const {
+    glBindVertexArray(vao);
+    glDrawElements(GL_TRIANGLES, index_count, GL_UNSIGNED_INT, nullptr);
+  }
+  void Destroy() {
+    if (vao) glDeleteVertexArrays(1, &vao);
+    if (vbo) glDeleteBuffers(1, &vbo);
+    if (ebo) glDeleteBuffers(1, &ebo);
+  }
+};
+
+std::vector<Vertex> MakeVertices(const std::vector<glm::dvec3>& pos_m,
+                                 const std::vector<glm::dvec3>& normals,
+                                 const std::vector<glm::dvec2>* uvs) {
+  std::vector<Vertex> out(pos_m.size());
+  for (size_t i = 0; i < pos_m.size(); ++i) {
+    const glm::dvec3 p = 100.0 * pos_m[i];
+    out[i] = {{float(p.x), float(p.y), float(p.z)},
+              {float(normals[i].x), float(normals[i].y), float(normals[i].z)},
+              {uvs ? float((*uvs)[i].x) : 0.f, uvs ? float((*uvs)[i].y) : 0.f}};
+  }
+  return out;
+}
+
+glm::mat4 ToMat4(const glm::dmat4& m) { return glm::mat4(m); }
+
+}  // namespace
+
+StatusOr<Preset> ParsePreset(const std::string& name) {
+  if (name == "fast") return Preset::kFast;
+  if (name == "balanced") return Preset::kBalanced;
+  if (name == "full") return Preset::kFull;
+  return Status::Error(fmt::format("--preset '{}': expected fast, balanced or full", name));
+}
+
+const char* PresetName(Preset p) {
+  switch (p) {
+    case Preset::kFast:
+      return "fast";
+    case Preset::kBalanced:
+      return "balanced";
+    case Preset::kFull:
+      return "full";
+  }
+  return "?";
+}
+
+RenderOptions RenderOptions::FromPreset(Preset preset) {
+  RenderOptions o;
+  switch (preset) {
+    case Preset::kFast:
+      o.msaa_samples = 1;
+      o.shadow_map_size = 0;
+      o.shadow_taps = 1;
+      o.lashes = false;
+      o.wetness = false;
+      o.indirect_specular = false;
+      o.max_texture_size = 512;
+      break;
+    case Preset::kBalanced:
+      o.msaa_samples = 4;
+      o.shadow_map_size = 1024;
+      o.shadow_taps = 1;
+      o.max_texture_size = 1024;
+      break;
+    case Preset::kFull:
+      o.msaa_samples = 4;
+      o.shadow_map_size = 2048;
+      o.shadow_taps = 4;
+      o.max_texture_size = 2048;
+      break;
+  }
+  return o;
+}
+
+std::string RenderOptions::Check() const {
+  if (msaa_samples < 1 || msaa_samples > 16) return "msaa samples must be in 1..16";
+  if (shadow_map_size < 0 || shadow_map_size > 8192) return "shadow map size must be in 0..8192";
+  if (shadow_taps != 1 && shadow_taps != 4) return "shadow taps must be 1 or 4";
+  if (max_texture_size < 16) return "max texture size must be at least 16";
+  if (!(background >= 0 && background <= 1)) return "background must be in [0, 1]";
+  return {};
+}
+
+struct Renderer::Impl {
+  const EyeModelPack* pack = nullptr;
+  std::vector<Environment> envs;
+  std::vector<GLuint> env_textures;
+  GLuint skin_prog = 0, eye_prog = 0, wet_prog = 0, lash_prog = 0, depth_prog = 0;
+  GpuMesh region, eyeball, wetness, lash;
+  std::vector<GLuint> iris_tex;
+  std::array<GLuint, 4> lash_tex{};
+  GLuint gloss_tex = 0, eye_bump_tex = 0, lut_tex = 0, detail_tex = 0, margin_tex = 0;
+  struct Skin {
+    GLuint color = 0, down = 0, bump = 0;
+    glm::vec3 caruncle{0};
+  };
+  std::map<int, Skin> skins;
+  GLuint neutral_env = 0;
+  // Framebuffers.
+  GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0, resolve_fbo = 0, resolve_color = 0;
+  cv::Size fb_size{0, 0};
+  GLuint shadow_fbo = 0, shadow_tex = 0;
+  std::vector<glm::dvec2> eyeball_uvs;
+  std::vector<std::array<uint32_t, 3>> lash_tris;
+  std::vector<glm::dvec2> lash_uvs;
+
+  StatusOr<Skin*> GetSkin(int index, int max_size) {
+    auto it = skins.find(index);
+    if (it != skins.end()) return &it->second;
+    const SkinTextureSet& set = pack->skins[index];
+    auto color = LoadImage(set.color, cv::IMREAD_COLOR, max_size);
+    if (!color.ok()) return color.status();
+    auto down = LoadImage(set.color_look_down, cv::IMREAD_COLOR, max_size);
+    if (!down.ok()) return down.status();
+    auto height = LoadImage(set.height, cv::IMREAD_GRAYSCALE, max_size);
+    if (!height.ok()) return height.status();
+    Skin s;
+    s.color = UploadTexture(*color, false, false);
+    s.down = UploadTexture(*down, false, false);
+    s.bump = UploadTexture(NormalMapFromHeight(*height, set.bumpiness), true, false);
+    // The corner texel holds the average skin colour (SPEC.md 2.4); caruncle = lerp(it, pink, 0.4).
+    const cv::Vec3b c = color->at<cv::Vec3b>(0, 0);
+    const glm::vec3 avg(c[2] / 255.f, c[1] / 255.f, c[0] / 255.f);
+    s.caruncle = glm::mix(avg, glm::vec3(172, 89, 89) / 255.f, 0.4f);
+    return &skins.emplace(index, s).first->second;
+  }
+
+  void EnsureFramebuffer(cv::Size size, int samples) {
+    if (size == fb_size) return;
+    if (msaa_fbo) {
+      glDeleteFramebuffers(1, &msaa_fbo);
+      glDeleteRenderbuffers(1, &msaa_color);
+      glDeleteRenderbuffers(1, &msaa_depth);
+      glDeleteFramebuffers(1, &resolve_fbo);
+      glDeleteRenderbuffers(1, &resolve_color);
+    }
+    fb_size = size;
+    glGenFramebuffers(1, &msaa_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
+    glGenRenderbuffers(1, &msaa_color);
+    glBindRenderbuffer(GL_RENDERBUFFER, msaa_color);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples > 1 ? samples : 0, GL_RGBA8,
+                                     size.width, size.height);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msaa_color);
+    glGenRenderbuffers(1, &msaa_depth);
+    glBindRenderbuffer(GL_RENDERBUFFER, msaa_depth);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples > 1 ? samples : 0,
+                                     GL_DEPTH_COMPONENT24, size.width, size.height);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msaa_depth);
+    glGenFramebuffers(1, &resolve_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, resolve_fbo);
+    glGenRenderbuffers(1, &resolve_color);
+    glBindRenderbuffer(GL_RENDERBUFFER, resolve_color);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, size.width, size.height);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_color);
+  }
+
+  void SetCommonUniforms(GLuint prog, const glm::mat4& view_proj, const glm::mat4& light_vp,
+                         const SceneParams& scene, const EyeCamera& cam, int shadow_taps,
+                         int shadow_size) {
+    glUseProgram(prog);
+    glUniformMatrix4fv(glGetUniformLocation(prog, "uViewProj"), 1, GL_FALSE,
+                       glm::value_ptr(view_proj));
+    glUniformMatrix4fv(glGetUniformLocation(prog, "uLightViewProj"), 1, GL_FALSE,
+                       glm::value_ptr(light_vp));
+    glUniform1f(glGetUniformLocation(prog, "uNormalBias"), 0.02f);
+    const glm::vec3 cam_pos(cam.position_world);
+    glUniform3fv(glGetUniformLocation(prog, "uCamPos"), 1, glm::value_ptr(cam_pos));
+    const LightingParams& l = scene.lighting;
+    const glm::vec3 ld(l.light_dir_u);
+    const glm::vec3 lc(l.light_color * l.light_intensity);
+    glUniform3fv(glGetUniformLocation(prog, "uLightDir"), 1, glm::value_ptr(ld));
+    glUniform3fv(glGetUniformLocation(prog, "uLightColor"), 1, glm::value_ptr(lc));
+    glUniform1i(glGetUniformLocation(prog, "uShadowTaps"), shadow_taps);
+    glUniform1f(glGetUniformLocation(prog, "uShadowTexel"),
+                shadow_size > 0 ? 1.0f / shadow_size : 0.f);
+    glUniform1i(glGetUniformLocation(prog, "uShadowMap"), 7);
+    glUniform1i(glGetUniformLocation(prog, "uEnv"), 6);
+    glUniform1f(glGetUniformLocation(prog, "uEnvRotation"), float(DegToRad(l.rotation_deg)));
+    const float env_scale = float(0.6627 * 2.0 * l.exposure);
+    glUniform1f(glGetUniformLocation(prog, "uEnvScale"), env_scale);
+    glUniform1f(glGetUniformLocation(prog, "uEnvMaxLod"), 6.0f);
+    std::array<glm::vec3, 9> sh{};
+    if (l.environment >= 0 && l.environment < static_cast<int>(envs.size())) {
+      // Ambient diffuse = irradiance / pi; the basis constants are folded in here.
+      const auto& c = envs[l.environment].irradiance_sh;
+      const double k[9] = {0.282095, 0.488603, 0.488603, 0.488603, 1.092548,
+                           1.092548, 0.315392, 1.092548, 0.546274};
+      for (int i = 0; i < 9; ++i)
+        sh[i] = glm::vec3(c[i] * (k[i] / kPi * env_scale * l.ambient_intensity));
+    } else {
+      sh[0] = glm::vec3(float(0.5 * l.ambient_intensity));
+    }
+    glUniform3fv(glGetUniformLocation(prog, "uSH"), 9, glm::value_ptr(sh[0]));
+  }
+};
+
+Renderer::~Renderer() {
+  if (!impl_ || !context_) return;
+  context_->MakeCurrent();
+  impl_->region.Destroy();
+  impl_->eyeball.Destroy();
+  impl_->wetness.Destroy();
+  impl_->lash.Destroy();
+}
+
+std::vector<std::string> Renderer::environment_names() const {
+  std::vector<std::string> names;
+  for (const auto& e : impl_->envs) names.push_back(e.name);
+  return names;
+}
+
+StatusOr<std::unique_ptr<Renderer>> Renderer::Create(const EyeModelPack& pack,
+                                                     std::vector<Environment> environments,
+                                                     const RenderOptions& options) {
+  if (const std::string e = options.Check(); !e.empty()) return Status::Error(e);
+  auto ctx = GlContext::Create();
+  if (!ctx.ok()) return ctx.status();
+  std::unique_ptr<Renderer> r(new Renderer());
+  r->context_ = std::move(*ctx);
+  r->options_ = options;
+  r->impl_ = std::make_unique<Impl>();
+  Impl& m = *r->impl_;
+  m.pack = &pack;
+  m.envs = std::move(environments);
+
+  struct P {
+    GLuint* out;
+    const char* fs;
+    const char* name;
+  };
+  for (const P& p : {P{&m.skin_prog, shaders::kSkinFragment, "skin"},
+                     P{&m.eye_prog, shaders::kEyeballFragment, "eyeball"},
+                     P{&m.wet_prog, shaders::kWetnessFragment, "wetness"},
+                     P{&m.lash_prog, shaders::kLashFragment, "lashes"}}) {
+    auto prog = Program(shaders::kMeshVertex, p.fs, p.name);
+    if (!prog.ok()) return prog.status();
+    *p.out = *prog;
+  }
+  auto depth = Program(shaders::kDepthVertex, shaders::kDepthFragment, "depth");
+  if (!depth.ok()) return depth.status();
+  m.depth_prog = *depth;
+
+  m.region.Create(pack.eye_region_subdivision.triangles);
+  m.eyeball.Create(pack.eyeball.triangles);
+  m.wetness.Create(pack.wetness_subdivision.triangles);
+  // Lash strips: our own 13 x 6 grid (the template's node layout of SPEC.md section 8, drawn
+  // two-sided with culling off instead of duplicated vertices).
+  for (int row = 0; row + 1 < LashStrip::kRows; ++row)
+    for (int x = 0; x + 1 < LashStrip::kColumns; ++x) {
+      const uint32_t a = row * LashStrip::kColumns + x, b = a + 1, c = a + LashStrip::kColumns,
+                     d = c + 1;
+      m.lash_tris.push_back({a, b, d});
+      m.lash_tris.push_back({a, d, c});
+    }
+  for (int row = 0; row < LashStrip::kRows; ++row)
+    for (int x = 0; x < LashStrip::kColumns; ++x)
+      m.lash_uvs.push_back({1.0 - x / 12.0, 0.5 - 0.1 * row});
+  m.lash.Create(m.lash_tris);
+  m.eyeball_uvs = pack.eyeball.uvs;
+
+  const int tmax = options.max_texture_size;
+  for (const IrisTexture& t : pack.irises) {
+    auto img = LoadImage(t.path, cv::IMREAD_COLOR, tmax);
+    if (!img.ok()) return img.status();
+    m.iris_tex.push_back(UploadTexture(*img, false, false));
+  }
+  auto gloss = LoadImage(pack.eyeball_gloss, cv::IMREAD_GRAYSCALE, tmax);
+  if (!gloss.ok()) return gloss.status();
+  m.gloss_tex = UploadTexture(*gloss, false, false);
+  auto eh = LoadImage(pack.eyeball_height, cv::IMREAD_GRAYSCALE, tmax);
+  if (!eh.ok()) return eh.status();
+  m.eye_bump_tex = UploadTexture(NormalMapFromHeight(*eh, pack.eyeball_bumpiness), true, false);
+  auto lut = LoadImage(pack.skin_scatter_lut, cv::IMREAD_COLOR, 256);
+  if (!lut.ok()) return lut.status();
+  m.lut_tex = UploadTexture(*lut, false, true, false);
+  auto detail = LoadImage(pack.skin_detail_height, cv::IMREAD_GRAYSCALE, 512);
+  if (!detail.ok()) return detail.status();
+  m.detail_tex =
+      UploadTexture(NormalMapFromHeight(*detail, pack.skin_detail_bumpiness), true, false);
+  auto margin = LoadImage(pack.margin_mask, cv::IMREAD_GRAYSCALE, std::min(tmax, 512));
+  if (!margin.ok()) return margin.status();
+  m.margin_tex = UploadTexture(*margin, false, false);
+  for (int i = 0; i < 4; ++i) {
+    auto lash = LoadImage(pack.lashes[i], cv::IMREAD_UNCHANGED, 0);
+    if (!lash.ok()) return lash.status();
+    cv::Mat l = *lash;
+    if (l.channels() == 2) {  // grey + alpha PNG
+      std::vector<cv::Mat> ga;
+      cv::split(l, ga);
+      cv::merge(std::vector<cv::Mat>{ga[0], ga[0], ga[0], ga[1]}, l);
+    } else if (l.channels() == 1) {
+      cv::cvtColor(l, l, cv::COLOR_GRAY2BGRA);
+    } else if (l.channels() == 3) {
+      cv::cvtColor(l, l, cv::COLOR_BGR2BGRA);
+    }
+    cv::resize(l, l, cv::Size(std::min(tmax, 1024), std::min(tmax, 1024)), 0, 0, cv::INTER_AREA);
+    m.lash_tex[i] = UploadTexture(l, false, true);
+  }
+  for (const Environment& e : m.envs)
+    m.env_textures.push_back(UploadTexture(e.panorama, true, false));
+  {
+    cv::Mat grey(8, 16, CV_32FC3, cv::Scalar(0.5, 0.5, 0.5));
+    m.neutral_env = UploadTexture(grey, true, false);
+  }
+  if (options.shadow_map_size > 0) {
+    glGenTextures(1, &m.shadow_tex);
+    glBindTexture(GL_TEXTURE_2D, m.shadow_tex);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, options.shadow_map_size,
+                 options.shadow_map_size, 0, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+    glGenFramebuffers(1, &m.shadow_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, m.shadow_fbo);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, m.shadow_tex, 0);
+    glDrawBuffer(GL_NONE);
+    glReadBuffer(GL_NONE);
+  }
+  if (GLenum err = glGetError(); err != GL_NO_ERROR)
+    return Status::Error(fmt::format("OpenGL error 0x{:04X} while setting up the renderer", err));
+  return r;
+}
+
+StatusOr<cv::Mat> Renderer::Render(const SceneParams& scene, const EyeGeometry& geo,
+                                   const EyeCamera& cam) {
+  Impl& m = *impl_;
+  const EyeModelPack& pack = *m.pack;
+  const cv::Size size = cam.image_size;
+  if (size.width <= 0 || size.height <= 0 || size.width > 8192 || size.height > 8192)
+    return Status::Error(
+        fmt::format("image size {}x{} is not in 1..8192", size.width, size.height));
+  if (scene.skin < 0 || scene.skin >= static_cast<int>(pack.skins.size()) || scene.iris < 0 ||
+      scene.iris >= static_cast<int>(pack.irises.size()))
+    return Status::Error("scene names a skin or iris texture the pack does not have");
+  context_->MakeCurrent();
+  auto skin = m.GetSkin(scene.skin, options_.max_texture_size);
+  if (!skin.ok()) return skin.status();
+
+  // Geometry into vertex buffers (world units, cm).
+  const Subdivision& sub = pack.eye_region_subdivision;
+  const auto ctrl_normals = VertexNormals(geo.region, pack.eye_region.triangles, {0, 0, 1});
+  const auto pos = sub.Apply(geo.region);
+  const auto nrm = sub.Apply(ctrl_normals);
+  const auto uvs = sub.Apply(pack.eye_region.uvs);
+  m.region.Upload(MakeVertices(pos, nrm, &uvs));
+  const auto eye_normals = VertexNormals(geo.eyeball, pack.eyeball.triangles, {}, true);
+  m.eyeball.Upload(MakeVertices(geo.eyeball, eye_normals, &m.eyeball_uvs));
+  const bool draw_wetness = options_.wetness;
+  if (draw_wetness) {
+    const auto wn = VertexNormals(geo.wetness, pack.wetness.triangles, {0, 0, 1});
+    m.wetness.Upload(MakeVertices(pack.wetness_subdivision.Apply(geo.wetness),
+                                  pack.wetness_subdivision.Apply(wn), nullptr));
+  }
+
+  // Camera: Unity camera space (x right, y up, z forward) -> GL eye space (z backward).
+  glm::dmat4 view(1.0);
+  const glm::dmat3 rt = glm::transpose(cam.rotation);
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) view[c][r] = rt[c][r] * (r == 2 ? -1.0 : 1.0);
+  const glm::dvec3 t = -(rt * cam.position_world);
+  view[3] = glm::dvec4(t.x, t.y, -t.z, 1.0);
+  const double hh = cam.ortho_half_height_cm, hw = hh * size.width / size.height;
+  const glm::mat4 view_proj = ToMat4(glm::ortho(-hw, hw, -hh, hh, 1.0, 30.0) * view);
+
+  // Shadow pass: skipped when the light cannot be seen.
+  const bool light_on = scene.lighting.light_intensity > 0.0;
+  const bool shadows = options_.shadow_map_size > 0 && light_on;
+  glm::mat4 light_vp(1.0f);
+  glEnable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);
+  if (shadows) {
+    const glm::dvec3 ld = glm::normalize(scene.lighting.light_dir_u);
+    const glm::dvec3 up = std::abs(ld.y) > 0.99 ? glm::dvec3(0, 0, 1) : glm::dvec3(0, 1, 0);
+    light_vp = ToMat4(glm::ortho(-5.0, 5.0, -5.0, 5.0, 1.0, 40.0) *
+                      glm::lookAt(ld * 20.0, glm::dvec3(0.0), up));
+    glBindFramebuffer(GL_FRAMEBUFFER, m.shadow_fbo);
+    glViewport(0, 0, options_.shadow_map_size, options_.shadow_map_size);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    glUseProgram(m.depth_prog);
+    glUniformMatrix4fv(glGetUniformLocation(m.depth_prog, "uLightViewProj"), 1, GL_FALSE,
+                       glm::value_ptr(light_vp));
+    m.region.Draw();
+    m.eyeball.Draw();
+    ++stats_.shadow_passes;
+  } else {
+    ++stats_.shadow_skipped;
+  }
+
+  m.EnsureFramebuffer(size, options_.msaa_samples);
+  glBindFramebuffer(GL_FRAMEBUFFER, m.msaa_fbo);
+  glViewport(0, 0, size.width, size.height);
+  const float bg = static_cast<float>(options_.background);
+  glClearColor(bg, bg, bg, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glActiveTexture(GL_TEXTURE7);
+  glBindTexture(GL_TEXTURE_2D, shadows ? m.shadow_tex : 0);
+  glActiveTexture(GL_TEXTURE6);
+  const bool has_env = scene.lighting.environment >= 0 &&
+                       scene.lighting.environment < static_cast<int>(m.env_textures.size());
+  glBindTexture(GL_TEXTURE_2D,
+                has_env ? m.env_textures[scene.lighting.environment] : m.neutral_env);
+  const int taps = shadows ? options_.shadow_taps : 0;
+
+  auto bind = [](GLuint prog, const char* name, int unit, GLuint tex) {
+    glActiveTexture(GL_TEXTURE0 + unit);
+    glBindTexture(GL_TEXTURE_2D, tex);
+    glUniform1i(glGetUniformLocation(prog, name), unit);
+  };
+
+  // Eyeball.
+  m.SetCommonUniforms(m.eye_prog, view_proj, light_vp, scene, cam, taps, options_.shadow_map_size);
+  bind(m.eye_prog, "uIris", 0, m.iris_tex[scene.iris]);
+  bind(m.eye_prog, "uGloss", 1, m.gloss_tex);
+  bind(m.eye_prog, "uEyeBump", 2, m.eye_bump_tex);
+  const glm::mat3 eye_rot(geo.eye_rotation);
+  glUniformMatrix3fv(glGetUniformLocation(m.eye_prog, "uEyeRotation"), 1, GL_FALSE,
+                     glm::value_ptr(eye_rot));
+  glUniform1f(glGetUniformLocation(m.eye_prog, "uRefractiveIndex"), 1.2f);
+  glUniform1f(glGetUniformLocation(m.eye_prog, "uPupil"), float(scene.pupil));
+  glUniform1f(glGetUniformLocation(m.eye_prog, "uIrisPlane"), float(pack.iris_plane_m * 100.0));
+  m.eyeball.Draw();
+
+  // Skin.
+  m.SetCommonUniforms(m.skin_prog, view_proj, light_vp, scene, cam, taps, options_.shadow_map_size);
+  bind(m.skin_prog, "uColor", 0, (*skin)->color);
+  bind(m.skin_prog, "uColorDown", 1, (*skin)->down);
+  bind(m.skin_prog, "uBump", 2, (*skin)->bump);
+  bind(m.skin_prog, "uDetail", 3, m.detail_tex);
+  bind(m.skin_prog, "uMargin", 4, m.margin_tex);
+  bind(m.skin_prog, "uLut", 5, m.lut_tex);
+  const double theta = WrapAngleDeg(scene.eye_euler_x_deg);
+  const double w = std::pow(std::clamp(theta / 30.0, 0.0, 1.0), 2.0);
+  glUniform1f(glGetUniformLocation(m.skin_prog, "uLookDown"), float(w));
+  glUniform3fv(glGetUniformLocation(m.skin_prog, "uCaruncleColor"), 1,
+               glm::value_ptr((*skin)->caruncle));
+  glUniform1i(glGetUniformLocation(m.skin_prog, "uIndirectSpecular"),
+              options_.indirect_specular ? 1 : 0);
+  m.region.Draw();
+
+  // Transparent layers: no depth writes.
+  glEnable(GL_BLEND);
+  glDepthMask(GL_FALSE);
+  if (draw_wetness) {
+    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    m.SetCommonUniforms(m.wet_prog, view_proj, light_vp, scene, cam, taps,
+                        options_.shadow_map_size);
+    m.wetness.Draw();
+    ++stats_.wetness_draws;
+  }
+  if (options_.lashes && !geo.lashes.empty()) {
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    m.SetCommonUniforms(m.lash_prog, view_proj, light_vp, scene, cam, 0, options_.shadow_map_size);
+    for (const LashStrip& strip : geo.lashes) {
+      std::vector<glm::dvec3> pts(strip.points.begin(), strip.points.end());
+      const auto n = VertexNormals(pts, m.lash_tris, {0, 0, 1});
+      m.lash.Upload(MakeVertices(pts, n, &m.lash_uvs));
+      bind(m.lash_prog, "uLash", 0, m.lash_tex[strip.texture]);
+      m.lash.Draw();
+    }
+    ++stats_.lash_draws;
+  } else {
+    ++stats_.lash_skipped;
+  }
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+
+  // Resolve and read back.
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, m.msaa_fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.resolve_fbo);
+  glBlitFramebuffer(0, 0, size.width, size.height, 0, 0, size.width, size.height,
+                    GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, m.resolve_fbo);
+  cv::Mat rgba(size, CV_8UC4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, size.width, size.height, GL_BGRA, GL_UNSIGNED_BYTE, rgba.data);
+  if (GLenum err = glGetError(); err != GL_NO_ERROR)
+    return Status::Error(fmt::format("OpenGL error 0x{:04X} while rendering", err));
+  cv::Mat bgr;
+  cv::cvtColor(rgba, bgr, cv::COLOR_BGRA2BGR);
+  cv::flip(bgr, bgr, scene.right_eye ? -1 : 0);  // GL rows are bottom-up; right eyes mirrored
+  return bgr;
+}
+
+}  // namespace gazebank::synth
