@@ -3,6 +3,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -119,6 +120,46 @@ StatusOr<RenderJobResult> RunRenderJob(const RenderJobOptions& o) {
 
   RenderJobResult result;
   result.gl_description = r.gl_description();
+  if (!o.from_json.empty()) {
+    std::vector<fs::path> files;
+    std::error_code ec;
+    if (fs::is_directory(o.from_json, ec)) {
+      for (const auto& e : fs::directory_iterator(o.from_json, ec))
+        if (e.path().extension() == ".json" && e.path().filename() != "dataset.json")
+          files.push_back(e.path());
+      std::sort(files.begin(), files.end());
+    } else if (fs::is_regular_file(o.from_json, ec)) {
+      files.push_back(o.from_json);
+    } else {
+      return Status::Error(
+          fmt::format("--from-json {}: no such file or folder", o.from_json.string()));
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    ProgressReporter progress(files.size(), {.label = "re-render", .enabled = o.progress});
+    for (const fs::path& f : files) {
+      auto sample = ReadEyeSampleFile(f, o.from_json_size);
+      if (!sample.ok()) return sample.status();
+      auto scene = SceneFromSample(*sample, *pack, env_names);
+      if (!scene.ok()) return scene.status().WithContext(f.string());
+      const EyeGeometry geo =
+          BuildEyeGeometry(*pack, {scene->shape_coeffs, scene->eye_euler_x_deg,
+                                   scene->eye_euler_y_deg, scene->iris_scale, r.options().lashes});
+      const EyeCamera cam = MakeCamera(scene->camera_pitch_deg, scene->camera_yaw_deg, o.size);
+      auto image = r.Render(*scene, geo, cam);
+      if (!image.ok()) return image.status().WithContext(f.string());
+      const std::string stem = f.stem().string();
+      GB_RETURN_IF_ERROR(
+          WriteImageAtomic(o.out_dir / (stem + "." + o.format), *image, o.jpeg_quality));
+      EyeSample out = DescribeScene(*pack, *scene, geo, cam);
+      out.extras->details["re_rendered_from"] = f.string();
+      GB_RETURN_IF_ERROR(WriteEyeSampleFile(o.out_dir / (stem + ".json"), out));
+      ++result.rendered;
+      progress.Add();
+    }
+    progress.Done();
+    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return result;
+  }
   const uint64_t mine =
       (o.count + o.shard_count - 1 -
        ((o.start % o.shard_count + o.shard_count - o.shard_index) % o.shard_count)) /
@@ -136,9 +177,9 @@ StatusOr<RenderJobResult> RunRenderJob(const RenderJobOptions& o) {
       continue;
     }
     const SceneParams scene = SampleScene(o.scene, *pack, o.seed, i, env_names);
-    const EyeGeometry geo = BuildEyeGeometry(
-        *pack,
-        {scene.shape_coeffs, scene.eye_euler_x_deg, scene.eye_euler_y_deg, scene.iris_scale, true});
+    const EyeGeometry geo =
+        BuildEyeGeometry(*pack, {scene.shape_coeffs, scene.eye_euler_x_deg, scene.eye_euler_y_deg,
+                                 scene.iris_scale, r.options().lashes});
     const EyeCamera cam = MakeCamera(scene.camera_pitch_deg, scene.camera_yaw_deg, o.size);
     auto image = r.Render(scene, geo, cam);
     if (!image.ok()) return image.status().WithContext(fmt::format("sample {}", i));

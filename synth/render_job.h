@@ -30,6 +30,11 @@ struct RenderJobOptions {
   int jpeg_quality = 95;
   Preset preset = Preset::kBalanced;
   bool progress = true;
+  // Re-render the scenes that existing UnityEyes JSON files describe (a file or a folder of
+  // them) instead of sampling new ones; outputs keep the inputs' file stems. Original files do
+  // not record their image size: `from_json_size` gives it (UnityEyes' default is 800x600).
+  std::filesystem::path from_json;
+  cv::Size from_json_size{800, 600};
   std::string Check() const;
 };
 

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/log.h"
+#include "synth/bench.h"
 #include "synth/render_job.h"
 
 namespace {
@@ -50,6 +51,21 @@ int main(int argc, char** argv) {
   render->add_option("--quality", job.jpeg_quality, "JPEG quality")->capture_default_str();
   render->add_option("--eye", eye, "left, right or both")->capture_default_str();
   render->add_option("--preset", preset, "fast, balanced or full")->capture_default_str();
+  std::string from_json, from_json_size = "800x600";
+  render->add_option("--from-json", from_json,
+                     "re-render the scenes of existing UnityEyes JSON (a file or folder)");
+  render
+      ->add_option("--from-json-size", from_json_size,
+                   "image size the original files were rendered at")
+      ->capture_default_str();
+
+  BenchOptions bench;
+  std::string bench_assets;
+  auto* bench_cmd =
+      app.add_subcommand("bench", "median ms/image per preset at 400x300 and crop size");
+  bench_cmd->add_option("--samples", bench.samples, "timed images per setting")
+      ->capture_default_str();
+  bench_cmd->add_option("--assets", bench.assets_dir, "UnityEyes asset pack (default: search)");
 
   CLI11_PARSE(app, argc, argv);
   InitLogging(verbose ? LogLevel::kVerbose : LogLevel::kNormal);
@@ -82,11 +98,28 @@ int main(int argc, char** argv) {
     auto p = ParsePreset(preset);
     if (!p.ok()) return Fail(p.message());
     job.preset = *p;
+    if (!from_json.empty()) {
+      job.from_json = from_json;
+      auto fs = ParseImageSize(from_json_size, "--from-json-size");
+      if (!fs.ok()) return Fail(fs.message());
+      job.from_json_size = *fs;
+    }
     auto result = RunRenderJob(job);
     if (!result.ok()) return Fail(result.message());
     GB_LOG_INFO("rendered {}, skipped {} already finished, in {:.1f} s ({:.1f} ms/image)",
                 result->rendered, result->skipped, result->seconds,
                 result->rendered ? 1000.0 * result->seconds / result->rendered : 0.0);
+    return 0;
+  }
+  if (bench_cmd->parsed()) {
+    auto result = RunBench(bench);
+    if (!result.ok()) return Fail(result.message());
+    fmt::print("renderer: {}\n", result->gl_description);
+    fmt::print("| preset | size | render ms (median) | render + save ms (median) | n |\n");
+    fmt::print("| --- | --- | --- | --- | --- |\n");
+    for (const BenchRow& row : result->rows)
+      fmt::print("| {} | {}x{} | {:.1f} | {:.1f} | {} |\n", row.preset, row.size.width,
+                 row.size.height, row.render_ms_median, row.render_save_ms_median, row.samples);
     return 0;
   }
   return 2;

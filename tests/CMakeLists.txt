@@ -25,3 +25,7 @@ gazebank_test(core_test
 gazebank_test(synth_geometry_test
   SOURCES synth/geometry_test.cpp
   LIBS gazebank_synth)
+
+gazebank_test(synth_render_test
+  SOURCES synth/render_test.cpp
+  LIBS gazebank_synth)

@@ -1,0 +1,311 @@
+// SPDX-License-Identifier: MIT
+// Analytic and behavioural tests of the renderer on whatever EGL gives (llvmpipe in CI).
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "core/angles.h"
+#include "core/file_io.h"
+#include "synth/render_job.h"
+#include "synth/renderer.h"
+#include "tests/test_paths.h"
+
+namespace gazebank::synth {
+namespace {
+namespace fs = std::filesystem;
+
+class RenderTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    auto dir = FindUnityEyesPack((testing::SharedDir() / "unityeyes").string());
+    if (!dir.ok()) return;
+    auto p = LoadUnityEyesPack(*dir);
+    ASSERT_TRUE(p.ok()) << p.message();
+    pack_ = new EyeModelPack(std::move(*p));
+    auto envs = LoadEnvironments(DefaultHdrDir(), 64);
+    ASSERT_TRUE(envs.ok()) << envs.message();
+    RenderOptions ro = RenderOptions::FromPreset(Preset::kFast);
+    ro.max_texture_size = 256;
+    auto r = Renderer::Create(*pack_, std::move(*envs), ro);
+    ASSERT_TRUE(r.ok()) << r.message();
+    renderer_ = r->release();
+  }
+  static void TearDownTestSuite() {
+    delete renderer_;
+    delete pack_;
+  }
+  void SetUp() override {
+    if (!pack_)
+      GTEST_SKIP() << "needs the UnityEyes asset pack (../shared/unityeyes, GAZEBANK_SHARED)";
+  }
+
+  struct Shot {
+    cv::Mat image;
+    EyeSample sample;
+  };
+  static Shot Render(SceneParams s, cv::Size size = {400, 300}) {
+    const EyeGeometry g = BuildEyeGeometry(
+        *pack_, {s.shape_coeffs, s.eye_euler_x_deg, s.eye_euler_y_deg, s.iris_scale, false});
+    const EyeCamera cam = MakeCamera(s.camera_pitch_deg, s.camera_yaw_deg, size);
+    auto img = renderer_->Render(s, g, cam);
+    EXPECT_TRUE(img.ok()) << img.message();
+    return {img.ok() ? *img : cv::Mat(), DescribeScene(*pack_, s, g, cam)};
+  }
+  static SceneParams Scene(uint64_t index, double pitch_deg, double yaw_deg) {
+    SceneOptions o;
+    o.camera_dpitch_deg = o.camera_dyaw_deg = 0;
+    SceneParams s = SampleScene(o, *pack_, 5, index, renderer_->environment_names());
+    s.eye_euler_x_deg = -pitch_deg;
+    s.eye_euler_y_deg = yaw_deg;
+    s.lighting.light_intensity = 0.8;
+    return s;
+  }
+  static cv::Mat Mask(const std::vector<ImageLandmark>& lms, cv::Size size) {
+    std::vector<cv::Point> pts;
+    for (const auto& l : lms) pts.emplace_back(cvRound(l.px.x), cvRound(l.px.y));
+    cv::Mat m = cv::Mat::zeros(size, CV_8U);
+    cv::fillPoly(m, std::vector<std::vector<cv::Point>>{pts}, 255);
+    return m;
+  }
+
+  static EyeModelPack* pack_;
+  static Renderer* renderer_;
+};
+EyeModelPack* RenderTest::pack_ = nullptr;
+Renderer* RenderTest::renderer_ = nullptr;
+
+// The iris polygon written to the JSON covers the rendered iris: inside the eye opening, the
+// pixels within the iris ring are darker than the sclera beside them, across the gaze range.
+TEST_F(RenderTest, IrisLandmarksLieOnTheRenderedIris) {
+  int index = 0;
+  for (double pitch : {-25.0, 0.0, 25.0})
+    for (double yaw : {-45.0, -20.0, 0.0, 20.0, 45.0}) {
+      const Shot shot = Render(Scene(index++, pitch, yaw));
+      cv::Mat gray;
+      cv::cvtColor(shot.image, gray, cv::COLOR_BGR2GRAY);
+      const cv::Mat opening = Mask(shot.sample.interior_margin, gray.size());
+      const cv::Mat iris = Mask(shot.sample.iris, gray.size());
+      cv::Mat iris_in, iris_grown, sclera;
+      cv::erode(iris, iris_in, cv::Mat(), {-1, -1}, 2);
+      cv::bitwise_and(iris_in, opening, iris_in);
+      cv::dilate(iris, iris_grown, cv::Mat(), {-1, -1}, 3);
+      cv::bitwise_and(opening, ~iris_grown, sclera);
+      cv::Mat opening_in;
+      cv::erode(opening, opening_in, cv::Mat(), {-1, -1}, 2);
+      cv::bitwise_and(sclera, opening_in, sclera);
+      if (cv::countNonZero(iris_in) < 30 || cv::countNonZero(sclera) < 30) continue;
+      const double iris_mean = cv::mean(gray, iris_in)[0];
+      const double sclera_mean = cv::mean(gray, sclera)[0];
+      EXPECT_LT(iris_mean + 15, sclera_mean) << "pitch " << pitch << " yaw " << yaw;
+    }
+}
+
+// The gaze written is the rendered eyeball's direction: when only the gaze changes, the dark iris
+// blob moves as the projected iris landmarks say. Displacements between two gazes are compared, so
+// the blob's fixed bias (dark lid shadows inside the opening) cancels.
+TEST_F(RenderTest, RenderedIrisMovesWithTheWrittenGaze) {
+  auto centres = [&](double pitch, double yaw) {
+    const Shot shot = Render(Scene(3, pitch, yaw));
+    cv::Mat gray;
+    cv::cvtColor(shot.image, gray, cv::COLOR_BGR2GRAY);
+    const cv::Mat opening = Mask(shot.sample.interior_margin, gray.size());
+    const double thr = cv::mean(gray, opening)[0] * 0.8;
+    const cv::Moments m = cv::moments((gray < thr) & opening, true);
+    EXPECT_GT(m.m00, 30);
+    const cv::Moments mi = cv::moments(Mask(shot.sample.iris, gray.size()) & opening, true);
+    return std::pair{glm::dvec2(m.m10 / m.m00, m.m01 / m.m00),
+                     glm::dvec2(mi.m10 / mi.m00, mi.m01 / mi.m00)};
+  };
+  for (auto [a, b] : {std::pair{std::pair{0.0, -20.0}, std::pair{0.0, 20.0}},
+                      std::pair{std::pair{-10.0, 0.0}, std::pair{10.0, 0.0}},
+                      std::pair{std::pair{-10.0, -15.0}, std::pair{5.0, 15.0}}}) {
+    const auto [blob_a, ring_a] = centres(a.first, a.second);
+    const auto [blob_b, ring_b] = centres(b.first, b.second);
+    const glm::dvec2 ring_move = ring_b - ring_a, blob_move = blob_b - blob_a;
+    ASSERT_GT(glm::length(ring_move), 5.0);
+    EXPECT_LT(glm::length(blob_move - ring_move), 0.3 * glm::length(ring_move) + 2.0)
+        << "from (" << a.first << ", " << a.second << ") to (" << b.first << ", " << b.second
+        << "): blob moved (" << blob_move.x << ", " << blob_move.y << "), landmarks ("
+        << ring_move.x << ", " << ring_move.y << ")";
+  }
+}
+
+TEST_F(RenderTest, SameSceneSamePixels) {
+  const SceneParams s = Scene(9, 5, -5);
+  const Shot a = Render(s), b = Render(s);
+  EXPECT_EQ(cv::norm(a.image, b.image, cv::NORM_INF), 0.0);
+  EXPECT_EQ(EyeSampleToJson(a.sample), EyeSampleToJson(b.sample));
+}
+
+// Extremes give finite, non-empty images: the eye region is drawn over the background.
+TEST_F(RenderTest, ExtremesRenderSomething) {
+  std::vector<SceneParams> scenes;
+  for (double cp : {-90.0, 90.0}) {
+    SceneParams s = Scene(1, 0, 0);
+    s.camera_pitch_deg = cp;  // the poles of the camera sphere
+    scenes.push_back(s);
+  }
+  for (double sigma : {-4.0, 4.0}) {
+    SceneParams s = Scene(2, 45, -45);
+    for (size_t j = 0; j < s.shape_coeffs.size(); ++j)
+      s.shape_coeffs[j] = sigma * pack_->shape.coeff_std[j];
+    scenes.push_back(s);
+  }
+  for (double pupil : {-1.0, 1.0}) {
+    SceneParams s = Scene(3, -45, 45);
+    s.pupil = pupil;
+    s.iris_scale = pupil > 0 ? 1.0 : 0.9;
+    scenes.push_back(s);
+  }
+  for (double exposure : {0.0, 20.0}) {
+    SceneParams s = Scene(4, 0, 0);
+    s.lighting.exposure = exposure;
+    s.lighting.light_intensity = exposure > 1 ? 5.0 : 0.0;
+    scenes.push_back(s);
+  }
+  for (const SceneParams& s : scenes) {
+    const Shot shot = Render(s);
+    ASSERT_FALSE(shot.image.empty());
+    cv::Mat gray;
+    cv::cvtColor(shot.image, gray, cv::COLOR_BGR2GRAY);
+    const int bg = cvRound(renderer_->options().background * 255);
+    const int changed = cv::countNonZero(cv::abs(gray - bg) > 3);
+    EXPECT_GT(changed, 400) << "camera " << s.camera_pitch_deg << " pupil " << s.pupil;
+    for (const auto& l : shot.sample.iris)
+      ASSERT_TRUE(std::isfinite(l.px.x) && std::isfinite(l.px.y));
+  }
+}
+
+TEST_F(RenderTest, RightEyeIsTheMirrorOfTheLeft) {
+  SceneParams left = Scene(6, 5, 15);
+  SceneParams right = left;
+  right.right_eye = true;
+  const Shot l = Render(left), r = Render(right);
+  cv::Mat flipped;
+  cv::flip(l.image, flipped, 1);
+  EXPECT_EQ(cv::norm(flipped, r.image, cv::NORM_INF), 0.0);
+  EXPECT_NEAR(r.sample.gaze_in_camera.x, -l.sample.gaze_in_camera.x, 1e-12);
+  EXPECT_EQ(r.sample.extras->eye_side, "right");
+  EXPECT_NEAR(r.sample.iris[0].px.x, 399 - l.sample.iris[0].px.x, 1e-9);
+}
+
+TEST_F(RenderTest, PassesThatCannotShowAreSkipped) {
+  SceneParams s = Scene(7, 0, 0);
+  s.lighting.light_intensity = 0.0;
+  const int before = renderer_->stats().lash_skipped;
+  Render(s);
+  EXPECT_EQ(renderer_->stats().lash_skipped, before + 1);  // fast preset: no lashes
+  // A dark light and no shadow map: the shadow pass is never drawn.
+  EXPECT_EQ(renderer_->stats().shadow_passes, 0);
+}
+
+// ---- the render job: shards, resume, bad input ------------------------------------------------
+
+class RenderJobTest : public RenderTest {
+ protected:
+  void SetUp() override {
+    RenderTest::SetUp();
+    dir_ = fs::temp_directory_path() /
+           ("gazebank_job_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  RenderJobOptions Job(const fs::path& out) {
+    RenderJobOptions o;
+    o.out_dir = out;
+    o.count = 4;
+    o.size = {160, 120};
+    o.preset = Preset::kFast;
+    o.assets_dir = pack_->root.string();
+    o.progress = false;
+    o.format = "png";
+    return o;
+  }
+  fs::path dir_;
+};
+
+TEST_F(RenderJobTest, TwoShardsEqualOneRunAndResumeRedoesOnlyWhatIsMissing) {
+  RenderJobOptions one = Job(dir_ / "one");
+  ASSERT_TRUE(RunRenderJob(one).ok());
+  for (int k = 0; k < 2; ++k) {
+    RenderJobOptions sh = Job(dir_ / "sharded");
+    sh.shard_index = k;
+    sh.shard_count = 2;
+    auto r = RunRenderJob(sh);
+    ASSERT_TRUE(r.ok()) << r.message();
+    EXPECT_EQ(r->rendered, 2u);
+  }
+  for (int i = 1; i <= 4; ++i) {
+    EXPECT_EQ(ReadFile(dir_ / "one" / fmt::format("{}.json", i)).value(),
+              ReadFile(dir_ / "sharded" / fmt::format("{}.json", i)).value());
+    EXPECT_EQ(ReadFile(dir_ / "one" / fmt::format("{}.png", i)).value(),
+              ReadFile(dir_ / "sharded" / fmt::format("{}.png", i)).value());
+  }
+  // A sample whose JSON is missing (a crash between image and JSON) is redone; the rest skipped.
+  fs::remove(dir_ / "one" / "3.json");
+  auto again = RunRenderJob(one);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again->rendered, 1u);
+  EXPECT_EQ(again->skipped, 3u);
+  EXPECT_EQ(ReadFile(dir_ / "one" / "3.json").value(),
+            ReadFile(dir_ / "sharded" / "3.json").value());
+  auto ds = ReadFile(dir_ / "one" / "dataset.json");
+  ASSERT_TRUE(ds.ok());
+  EXPECT_NE(ds->find("\"renderer\""), std::string::npos);
+}
+
+TEST_F(RenderJobTest, BadInputIsRefusedWithAMessage) {
+  fs::create_directories(dir_);
+  ASSERT_TRUE(WriteFileAtomic(dir_ / "file", "x").ok());
+  RenderJobOptions o = Job(dir_ / "file");
+  auto r = RunRenderJob(o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("not a directory"), std::string::npos) << r.message();
+
+  o = Job(dir_ / "out");
+  o.scene.gaze_dpitch_deg = 200;
+  r = RunRenderJob(o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("--gaze"), std::string::npos) << r.message();
+
+  o = Job(dir_ / "out");
+  o.size = {0, 300};
+  EXPECT_FALSE(RunRenderJob(o).ok());
+  o = Job(dir_ / "out");
+  o.hdr_dir = dir_ / "no-hdrs-here";
+  r = RunRenderJob(o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("no-hdrs-here"), std::string::npos) << r.message();
+  o = Job(dir_ / "out");
+  o.assets_dir = (dir_ / "no-assets").string();
+  r = RunRenderJob(o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("--assets"), std::string::npos) << r.message();
+
+  EXPECT_FALSE(ParseImageSize("0x3", "--size").ok());
+  EXPECT_FALSE(ParseImageSize("400", "--size").ok());
+  int k, n;
+  EXPECT_FALSE(ParseShard("2/2", &k, &n).ok());
+  double a, b, c, d;
+  EXPECT_FALSE(ParseRange4("0,0,30", "--gaze", &a, &b, &c, &d).ok());
+}
+
+TEST_F(RenderJobTest, UnreadableHdrIsNamed) {
+  fs::create_directories(dir_ / "hdr");
+  ASSERT_TRUE(WriteFileAtomic(dir_ / "hdr" / "broken.exr", "not an exr").ok());
+  RenderJobOptions o = Job(dir_ / "out");
+  o.hdr_dir = dir_ / "hdr";
+  auto r = RunRenderJob(o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("broken.exr"), std::string::npos) << r.message();
+}
+
+}  // namespace
+}  // namespace gazebank::synth
