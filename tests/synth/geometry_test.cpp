@@ -10,6 +10,7 @@
 #include "synth/eye_geometry.h"
 #include "synth/model_pack.h"
 #include "synth/scene.h"
+#include "tests/synth/shared_pack.h"
 #include "tests/test_paths.h"
 
 namespace gazebank::synth {
@@ -17,21 +18,12 @@ namespace {
 
 class GeometryTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    auto dir = FindUnityEyesPack((testing::SharedDir() / "unityeyes").string());
-    if (!dir.ok()) return;
-    auto p = LoadUnityEyesPack(*dir);
-    ASSERT_TRUE(p.ok()) << p.message();
-    pack_ = new EyeModelPack(std::move(*p));
-  }
-  static void TearDownTestSuite() { delete pack_; }
   void SetUp() override {
-    if (!pack_)
-      GTEST_SKIP() << "needs the UnityEyes asset pack (../shared/unityeyes, GAZEBANK_SHARED)";
+    GB_REQUIRE_SHARED_PACK();
+    pack_ = testing_support::SharedPack();
   }
-  static EyeModelPack* pack_;
+  const EyeModelPack* pack_ = nullptr;
 };
-EyeModelPack* GeometryTest::pack_ = nullptr;
 
 TEST_F(GeometryTest, PackHasTheDocumentedShape) {
   EXPECT_EQ(pack_->eye_region.positions.size(), 229u);

@@ -14,6 +14,7 @@
 #include "core/file_io.h"
 #include "synth/render_job.h"
 #include "synth/renderer.h"
+#include "tests/synth/shared_pack.h"
 #include "tests/test_paths.h"
 
 namespace gazebank::synth {
@@ -23,11 +24,8 @@ namespace fs = std::filesystem;
 class RenderTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    auto dir = FindUnityEyesPack((testing::SharedDir() / "unityeyes").string());
-    if (!dir.ok()) return;
-    auto p = LoadUnityEyesPack(*dir);
-    ASSERT_TRUE(p.ok()) << p.message();
-    pack_ = new EyeModelPack(std::move(*p));
+    pack_ = testing_support::SharedPack();
+    if (!pack_) return;
     auto envs = LoadEnvironments(DefaultHdrDir(), 64);
     ASSERT_TRUE(envs.ok()) << envs.message();
     RenderOptions ro = RenderOptions::FromPreset(Preset::kFast);
@@ -36,10 +34,7 @@ class RenderTest : public ::testing::Test {
     ASSERT_TRUE(r.ok()) << r.message();
     renderer_ = r->release();
   }
-  static void TearDownTestSuite() {
-    delete renderer_;
-    delete pack_;
-  }
+  static void TearDownTestSuite() { delete renderer_; }
   void SetUp() override {
     if (!pack_)
       GTEST_SKIP() << "needs the UnityEyes asset pack (../shared/unityeyes, GAZEBANK_SHARED)";
@@ -74,10 +69,10 @@ class RenderTest : public ::testing::Test {
     return m;
   }
 
-  static EyeModelPack* pack_;
+  static const EyeModelPack* pack_;
   static Renderer* renderer_;
 };
-EyeModelPack* RenderTest::pack_ = nullptr;
+const EyeModelPack* RenderTest::pack_ = nullptr;
 Renderer* RenderTest::renderer_ = nullptr;
 
 // The iris polygon written to the JSON covers the rendered iris: inside the eye opening, the
