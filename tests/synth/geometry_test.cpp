@@ -39,7 +39,8 @@ TEST_F(GeometryTest, PackHasTheDocumentedShape) {
   EXPECT_NEAR(pack_->shape.coeff_std[0], 0.03285, 1e-4);
 }
 
-TEST_F(GeometryTest, MissingPackFileIsNamed) {
+// Needs no pack: it is about what a user without one is told.
+TEST(PackLoaderTest, MissingPackFileIsNamed) {
   auto r = LoadUnityEyesPack("/nonexistent/pack");
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.message().find("mesh_mean.txt"), std::string::npos) << r.message();
