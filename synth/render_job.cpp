@@ -160,10 +160,10 @@ StatusOr<RenderJobResult> RunRenderJob(const RenderJobOptions& o) {
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return result;
   }
-  const uint64_t mine =
-      (o.count + o.shard_count - 1 -
-       ((o.start % o.shard_count + o.shard_count - o.shard_index) % o.shard_count)) /
-      o.shard_count;
+  // How many indices of [start, start + count) fall in this shard (for the progress total).
+  uint64_t mine = 0;
+  for (uint64_t i = o.start; i < o.start + o.count; ++i)
+    mine += static_cast<int>(i % o.shard_count) == o.shard_index;
   ProgressReporter progress(mine, {.label = "render", .enabled = o.progress});
   const auto t0 = std::chrono::steady_clock::now();
   for (uint64_t i = o.start; i < o.start + o.count; ++i) {
