@@ -1,6 +1,8 @@
 # SPDX-License-Identifier: MIT
 add_library(gazebank_core
   angles.cpp
+  bank.cpp
+  eye_crop.cpp
   eye_sample.cpp
   file_io.cpp
   geometry.cpp
@@ -12,4 +14,4 @@ target_include_directories(gazebank_core PUBLIC ${GAZEBANK_ROOT})
 target_link_libraries(gazebank_core
   PUBLIC opencv_core opencv_imgproc opencv_imgcodecs glm::glm nlohmann_json::nlohmann_json
          spdlog::spdlog fmt::fmt
-  PRIVATE gazebank_warnings)
+  PRIVATE xxhash gazebank_warnings)

@@ -20,6 +20,7 @@ endfunction()
 gazebank_test(core_test
   SOURCES core/angles_test.cpp core/geometry_test.cpp core/eye_sample_test.cpp
           core/random_test.cpp core/progress_test.cpp core/file_io_test.cpp core/status_test.cpp
+          core/eye_crop_test.cpp core/bank_test.cpp
   LIBS gazebank_core)
 
 gazebank_test(synth_geometry_test
@@ -29,3 +30,7 @@ gazebank_test(synth_geometry_test
 gazebank_test(synth_render_test
   SOURCES synth/render_test.cpp
   LIBS gazebank_synth)
+
+gazebank_test(tracker_knn_test
+  SOURCES tracker/knn_test.cpp
+  LIBS gazebank_tracker)

@@ -1,0 +1,355 @@
+// SPDX-License-Identifier: MIT
+#include "core/bank.h"
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <xxhash.h>
+
+#include <bit>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <queue>
+
+#include <fmt/format.h>
+
+#include "core/file_io.h"
+
+namespace gazebank {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+static_assert(std::endian::native == std::endian::little, "the bank format is little-endian");
+
+namespace {
+
+constexpr char kMagic[8] = {'G', 'A', 'Z', 'E', 'B', 'A', 'N', 'K'};
+
+struct HeaderV1 {
+  char magic[8];
+  uint32_t version;
+  uint32_t header_bytes;
+  uint64_t count;
+  uint32_t crop_width, crop_height;
+  uint32_t stride, record_bytes;
+  float quant_scale, quant_offset;
+  double medial_x, medial_y, lateral_x, lateral_y;
+  uint64_t descriptors_offset, records_offset, metadata_offset, metadata_bytes, file_bytes;
+  uint64_t payload_hash;
+  uint8_t reserved[kBankHeaderBytes - 136];
+  uint64_t header_hash;  // XXH3-64 of every byte before it
+};
+static_assert(sizeof(HeaderV1) == kBankHeaderBytes);
+static_assert(offsetof(HeaderV1, header_hash) == kBankHeaderBytes - 8);
+
+uint64_t HeaderHash(const HeaderV1& h) { return XXH3_64bits(&h, offsetof(HeaderV1, header_hash)); }
+
+Status IoError(const fs::path& path, const char* what) {
+  return Status::Error(fmt::format("{} {}: {}", what, path.string(), std::strerror(errno)));
+}
+
+bool WriteAll(FILE* f, const void* data, size_t n) { return std::fwrite(data, 1, n, f) == n; }
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Writer
+
+struct BankWriter::Impl {
+  fs::path path, tmp, records_tmp;
+  CropGeometry crop;
+  int stride = 0;
+  FILE* main = nullptr;
+  FILE* records = nullptr;
+  XXH3_state_t* desc_hash = nullptr;
+  std::vector<uint8_t> scratch;
+  bool finished = false;
+  ~Impl() {
+    if (main) std::fclose(main);
+    if (records) std::fclose(records);
+    if (desc_hash) XXH3_freeState(desc_hash);
+    std::error_code ec;
+    fs::remove(records_tmp, ec);
+    if (!finished) fs::remove(tmp, ec);
+  }
+};
+
+BankWriter::BankWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+BankWriter::~BankWriter() = default;
+
+StatusOr<std::unique_ptr<BankWriter>> BankWriter::Create(const fs::path& path,
+                                                         const CropGeometry& crop) {
+  if (std::string err = crop.Check(); !err.empty()) return Status::Error("crop geometry: " + err);
+  std::error_code ec;
+  if (fs::is_directory(path, ec))
+    return Status::Error(fmt::format("{} is a directory; give a bank file name", path.string()));
+  const fs::path parent = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  if (!fs::is_directory(parent, ec))
+    return Status::Error(fmt::format("the folder of {} does not exist", path.string()));
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  impl->tmp = TempPathFor(path);
+  impl->records_tmp = TempPathFor(path.string() + ".records");
+  impl->crop = crop;
+  impl->stride = DescriptorStride(crop);
+  impl->scratch.resize(impl->stride);
+  impl->main = std::fopen(impl->tmp.c_str(), "wb+");
+  if (!impl->main) return IoError(impl->tmp, "cannot create");
+  impl->records = std::fopen(impl->records_tmp.c_str(), "wb+");
+  if (!impl->records) return IoError(impl->records_tmp, "cannot create");
+  static char zeros[kBankHeaderBytes] = {};
+  if (!WriteAll(impl->main, zeros, sizeof zeros)) return IoError(impl->tmp, "cannot write");
+  impl->desc_hash = XXH3_createState();
+  XXH3_64bits_reset(impl->desc_hash);
+  return std::unique_ptr<BankWriter>(new BankWriter(std::move(impl)));
+}
+
+Status BankWriter::Add(std::span<const uint8_t> descriptor, const BankRecord& record) {
+  Impl& m = *impl_;
+  GB_CHECK_MSG(!m.finished, "BankWriter::Add after Finish");
+  GB_CHECK_EQ(static_cast<int>(descriptor.size()), m.stride);
+  if (!WriteAll(m.main, descriptor.data(), descriptor.size()))
+    return IoError(m.tmp, "cannot write");
+  if (!WriteAll(m.records, &record, sizeof record)) return IoError(m.records_tmp, "cannot write");
+  XXH3_64bits_update(m.desc_hash, descriptor.data(), descriptor.size());
+  ++count_;
+  return Status::Ok();
+}
+
+Status BankWriter::Add(const cv::Mat1f& normalised_crop, const BankRecord& record) {
+  GB_CHECK(normalised_crop.size() == impl_->crop.size);
+  QuantiseDescriptor(normalised_crop, impl_->scratch.data(), impl_->stride);
+  return Add(impl_->scratch, record);
+}
+
+Status BankWriter::Finish(const json& metadata) {
+  Impl& m = *impl_;
+  GB_CHECK_MSG(!m.finished, "BankWriter::Finish twice");
+  HeaderV1 h{};
+  std::memcpy(h.magic, kMagic, sizeof kMagic);
+  h.version = kBankVersion;
+  h.header_bytes = kBankHeaderBytes;
+  h.count = count_;
+  h.crop_width = m.crop.size.width;
+  h.crop_height = m.crop.size.height;
+  h.stride = m.stride;
+  h.record_bytes = sizeof(BankRecord);
+  h.quant_scale = kDescriptorQuantScale;
+  h.quant_offset = kDescriptorQuantOffset;
+  h.medial_x = m.crop.medial.x, h.medial_y = m.crop.medial.y;
+  h.lateral_x = m.crop.lateral.x, h.lateral_y = m.crop.lateral.y;
+  h.descriptors_offset = kBankHeaderBytes;
+  h.records_offset = h.descriptors_offset + count_ * m.stride;
+
+  // Records after the descriptors, hashed in the same stream.
+  if (std::fflush(m.records) != 0 || std::fseek(m.records, 0, SEEK_SET) != 0)
+    return IoError(m.records_tmp, "cannot read back");
+  std::vector<char> buf(1 << 20);
+  uint64_t copied = 0;
+  while (size_t n = std::fread(buf.data(), 1, buf.size(), m.records)) {
+    if (!WriteAll(m.main, buf.data(), n)) return IoError(m.tmp, "cannot write");
+    XXH3_64bits_update(m.desc_hash, buf.data(), n);
+    copied += n;
+  }
+  if (copied != count_ * sizeof(BankRecord)) return IoError(m.records_tmp, "short read from");
+  const std::string meta = metadata.dump();
+  h.metadata_offset = h.records_offset + copied;
+  h.metadata_bytes = meta.size();
+  if (!WriteAll(m.main, meta.data(), meta.size())) return IoError(m.tmp, "cannot write");
+  XXH3_64bits_update(m.desc_hash, meta.data(), meta.size());
+  h.file_bytes = h.metadata_offset + h.metadata_bytes;
+  h.payload_hash = XXH3_64bits_digest(m.desc_hash);
+  h.header_hash = HeaderHash(h);
+  if (std::fseek(m.main, 0, SEEK_SET) != 0 || !WriteAll(m.main, &h, sizeof h) ||
+      std::fflush(m.main) != 0 || ::fsync(fileno(m.main)) != 0)
+    return IoError(m.tmp, "cannot write");
+  std::fclose(m.main);
+  m.main = nullptr;
+  if (std::rename(m.tmp.c_str(), m.path.c_str()) != 0)
+    return IoError(m.path, "cannot rename the finished bank into");
+  m.finished = true;
+  return Status::Ok();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reader
+
+Bank::~Bank() {
+  if (map_) ::munmap(map_, map_bytes_);
+}
+
+StatusOr<std::unique_ptr<Bank>> Bank::Open(const fs::path& path, bool verify_payload) {
+  auto fail = [&](const std::string& what) {
+    return Status::Error(fmt::format("bank {}: {}", path.string(), what));
+  };
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return fail(std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    return fail("not a regular file");
+  }
+  const size_t bytes = static_cast<size_t>(st.st_size);
+  if (bytes < kBankHeaderBytes) {
+    ::close(fd);
+    return fail(
+        fmt::format("{} bytes is too short for a bank header: not a bank, or truncated", bytes));
+  }
+  void* map = ::mmap(nullptr, bytes, PROT_READ, MAP_SHARED, fd, 0);
+  ::close(fd);
+  if (map == MAP_FAILED) return fail(fmt::format("cannot map: {}", std::strerror(errno)));
+  std::unique_ptr<Bank> bank(new Bank());
+  bank->path_ = path;
+  bank->map_ = map;
+  bank->map_bytes_ = bytes;
+  const auto* base = static_cast<const uint8_t*>(map);
+  HeaderV1 h;
+  std::memcpy(&h, base, sizeof h);
+  if (std::memcmp(h.magic, kMagic, sizeof kMagic) != 0)
+    return fail("not a gazebank bank file (wrong magic bytes)");
+  if (h.version != kBankVersion)
+    return fail(fmt::format("format version {} is not supported (this build reads version {})",
+                            h.version, kBankVersion));
+  if (h.header_hash != HeaderHash(h)) return fail("the header is corrupt (hash mismatch)");
+  if (h.header_bytes != kBankHeaderBytes || h.record_bytes != sizeof(BankRecord))
+    return fail("header sizes do not match version 1");
+  CropGeometry crop;
+  crop.size = {static_cast<int>(h.crop_width), static_cast<int>(h.crop_height)};
+  crop.medial = {h.medial_x, h.medial_y};
+  crop.lateral = {h.lateral_x, h.lateral_y};
+  if (std::string err = crop.Check(); !err.empty()) return fail("crop geometry: " + err);
+  if (h.stride != static_cast<uint32_t>(DescriptorStride(crop)))
+    return fail("descriptor stride does not match the crop size");
+  const uint64_t desc_bytes = h.count * h.stride;
+  if (h.descriptors_offset != kBankHeaderBytes ||
+      h.records_offset != h.descriptors_offset + desc_bytes ||
+      h.metadata_offset != h.records_offset + h.count * sizeof(BankRecord) ||
+      h.file_bytes != h.metadata_offset + h.metadata_bytes)
+    return fail("section offsets are inconsistent");
+  if (bytes != h.file_bytes)
+    return fail(fmt::format("the file is {} bytes but its header says {}: {}", bytes, h.file_bytes,
+                            bytes < h.file_bytes ? "truncated" : "trailing data"));
+  if (verify_payload) {
+    const uint64_t got = XXH3_64bits(base + kBankHeaderBytes, h.file_bytes - kBankHeaderBytes);
+    if (got != h.payload_hash) return fail("the contents are corrupt (payload hash mismatch)");
+  }
+  const std::string meta(reinterpret_cast<const char*>(base + h.metadata_offset), h.metadata_bytes);
+  json metadata = json::parse(meta, nullptr, false);
+  if (metadata.is_discarded()) return fail("the metadata is not valid JSON");
+  bank->info_.crop = crop;
+  bank->info_.count = h.count;
+  bank->info_.stride = h.stride;
+  bank->info_.quant_scale = h.quant_scale;
+  bank->info_.quant_offset = h.quant_offset;
+  bank->info_.metadata = std::move(metadata);
+  bank->descriptors_ = base + h.descriptors_offset;
+  bank->records_ = reinterpret_cast<const BankRecord*>(base + h.records_offset);
+  return bank;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Index sets and merging
+
+uint64_t IndexSet::size() const {
+  uint64_t n = 0;
+  for (uint64_t i = start; i < start + count; ++i)
+    if (i % static_cast<uint64_t>(shard_count) == static_cast<uint64_t>(shard_index)) ++n;
+  return n;
+}
+
+json IndexSet::ToJson() const {
+  return {{"start", start},
+          {"count", count},
+          {"shard_index", shard_index},
+          {"shard_count", shard_count}};
+}
+
+StatusOr<IndexSet> IndexSet::FromJson(const json& j) {
+  IndexSet s;
+  if (!j.is_object() || !j.contains("start") || !j.contains("count") ||
+      !j.contains("shard_index") || !j.contains("shard_count"))
+    return Status::Error("metadata 'indices' is missing start, count, shard_index or shard_count");
+  try {
+    s.start = j.at("start").get<uint64_t>();
+    s.count = j.at("count").get<uint64_t>();
+    s.shard_index = j.at("shard_index").get<int>();
+    s.shard_count = j.at("shard_count").get<int>();
+  } catch (const json::exception&) {
+    return Status::Error("metadata 'indices' has a value of the wrong type");
+  }
+  if (s.shard_count < 1 || s.shard_index < 0 || s.shard_index >= s.shard_count)
+    return Status::Error("metadata 'indices' has an invalid shard");
+  return s;
+}
+
+StatusOr<MergeResult> MergeBanks(const std::vector<fs::path>& inputs, const fs::path& output,
+                                 const IndexSet& expected) {
+  if (inputs.empty()) return Status::Error("no banks to merge");
+  std::vector<std::unique_ptr<Bank>> banks;
+  json distribution;
+  for (const fs::path& p : inputs) {
+    std::error_code ec;
+    if (fs::equivalent(p, output, ec))
+      return Status::Error(fmt::format("{} is both an input and the output", p.string()));
+    auto bank = Bank::Open(p);
+    if (!bank.ok()) return bank.status();
+    json d = (*bank)->info().metadata;
+    d.erase("indices");
+    if (banks.empty()) {
+      distribution = d;
+    } else {
+      if (!((*bank)->crop() == banks[0]->crop()))
+        return Status::Error(fmt::format("{} has crop geometry {}, {} has {}", p.string(),
+                                         (*bank)->crop().ToString(), inputs[0].string(),
+                                         banks[0]->crop().ToString()));
+      if (d != distribution)
+        return Status::Error(fmt::format(
+            "{} was made with other settings than {} (metadata differs beyond 'indices')",
+            p.string(), inputs[0].string()));
+    }
+    banks.push_back(std::move(bank).value());
+  }
+  auto writer = BankWriter::Create(output, banks[0]->crop());
+  if (!writer.ok()) return writer.status();
+
+  // k-way merge by sample index; every input is sorted by index (writers add in index order).
+  using Head = std::pair<uint64_t, size_t>;  // (index, bank)
+  std::priority_queue<Head, std::vector<Head>, std::greater<>> heads;
+  std::vector<uint64_t> pos(banks.size(), 0);
+  for (size_t b = 0; b < banks.size(); ++b)
+    if (banks[b]->size() > 0) heads.push({banks[b]->record(0).index, b});
+  const uint64_t stride = banks[0]->stride();
+  const auto mod = static_cast<uint64_t>(expected.shard_count);
+  uint64_t next = expected.start;
+  auto advance_expected = [&](uint64_t i) {
+    while (i < expected.start + expected.count &&
+           i % mod != static_cast<uint64_t>(expected.shard_index))
+      ++i;
+    return i;
+  };
+  next = advance_expected(next);
+  while (!heads.empty()) {
+    const auto [index, b] = heads.top();
+    heads.pop();
+    if (index != next) {
+      if (index < next)
+        return Status::Error(fmt::format("sample index {} appears twice ({}) or out of order",
+                                         index, inputs[b].string()));
+      return Status::Error(fmt::format("sample index {} is missing from every input", next));
+    }
+    const uint64_t i = pos[b]++;
+    GB_RETURN_IF_ERROR((*writer)->Add({banks[b]->descriptor(i), stride}, banks[b]->record(i)));
+    next = advance_expected(next + 1);
+    if (pos[b] < banks[b]->size()) heads.push({banks[b]->record(pos[b]).index, b});
+  }
+  if (next < expected.start + expected.count)
+    return Status::Error(fmt::format("sample index {} is missing from every input", next));
+  json meta = banks[0]->info().metadata;
+  meta["indices"] = expected.ToJson();
+  GB_RETURN_IF_ERROR((*writer)->Finish(meta));
+  return MergeResult{(*writer)->count()};
+}
+
+}  // namespace gazebank

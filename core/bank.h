@@ -1,0 +1,134 @@
+// SPDX-License-Identifier: MIT
+// The bank file: rendered eye crops as quantised descriptors plus each sample's labels, the
+// contract between synth (which writes banks) and the tracker (which searches them).
+//
+// Layout (little-endian, version 1):
+//   [0, 512)            header (BankHeaderV1 below), with an XXH3-64 hash of its own bytes
+//   descriptors_offset  count x stride bytes, row i = sample i's u8 descriptor (see eye_crop.h),
+//                       64-byte aligned, so the block can be memory-mapped and scanned with SIMD
+//   records_offset      count x 64-byte BankRecord
+//   metadata_offset     UTF-8 JSON: how the bank was made (pack, preset, distributions, seed, the
+//                       index set it covers), free-form beyond the keys bank-merge checks
+// The payload hash (XXH3-64 over descriptors, records and metadata, in that order) detects
+// corruption; the file size in the header detects truncation.
+//
+// BankWriter streams: descriptors go straight to a temporary file, records to a second one, so
+// memory stays bounded whatever the count; Finish() joins them, writes the header and renames
+// the result into place. Nothing is visible at the target path until it is complete.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/eye_crop.h"
+#include "core/status.h"
+
+namespace gazebank {
+
+// Per-sample labels. Angles in radians; gaze vectors are unit, OpenCV camera frame.
+struct BankRecord {
+  float gaze_in_crop[3];    // the gaze carried into the crop frame (what matching returns)
+  float gaze_in_camera[3];  // the sample's gaze in its camera frame
+  float gaze_pitch_rad, gaze_yaw_rad;  // of gaze_in_camera, MPIIGaze convention
+  float head_pitch_rad, head_yaw_rad;  // camera position on its sphere (synth's head pose)
+  float roll_rad;                      // the crop transform's roll
+  uint8_t eye;                         // Eye: 0 left, 1 right (stored mirrored, as a left eye)
+  uint8_t reserved[3];
+  uint64_t seed;
+  uint64_t index;
+};
+static_assert(sizeof(BankRecord) == 64);
+
+inline constexpr uint32_t kBankVersion = 1;
+inline constexpr size_t kBankHeaderBytes = 512;
+
+struct BankInfo {
+  CropGeometry crop;
+  uint64_t count = 0;
+  uint32_t stride = 0;  // bytes per descriptor row
+  float quant_scale = kDescriptorQuantScale, quant_offset = kDescriptorQuantOffset;
+  nlohmann::json metadata;
+};
+
+class BankWriter {
+ public:
+  ~BankWriter();  // removes the temporary files when Finish() was not reached
+  BankWriter(const BankWriter&) = delete;
+  BankWriter& operator=(const BankWriter&) = delete;
+
+  static StatusOr<std::unique_ptr<BankWriter>> Create(const std::filesystem::path& path,
+                                                      const CropGeometry& crop);
+  // `descriptor` holds DescriptorStride(crop) bytes.
+  Status Add(std::span<const uint8_t> descriptor, const BankRecord& record);
+  // Adds a normalised crop (quantising it).
+  Status Add(const cv::Mat1f& normalised_crop, const BankRecord& record);
+  // Writes the metadata and header, and renames the file into place.
+  Status Finish(const nlohmann::json& metadata);
+  uint64_t count() const { return count_; }
+
+ private:
+  struct Impl;
+  explicit BankWriter(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+  uint64_t count_ = 0;
+};
+
+// A bank opened read-only and memory-mapped.
+class Bank {
+ public:
+  ~Bank();
+  Bank(const Bank&) = delete;
+  Bank& operator=(const Bank&) = delete;
+
+  // Validates the header (magic, version, sizes, its hash) and the file size; with
+  // `verify_payload` also the payload hash (reads the whole file once).
+  static StatusOr<std::unique_ptr<Bank>> Open(const std::filesystem::path& path,
+                                              bool verify_payload = true);
+
+  const BankInfo& info() const { return info_; }
+  uint64_t size() const { return info_.count; }
+  uint32_t stride() const { return info_.stride; }
+  const CropGeometry& crop() const { return info_.crop; }
+  const uint8_t* descriptors() const { return descriptors_; }
+  const uint8_t* descriptor(uint64_t i) const { return descriptors_ + i * info_.stride; }
+  const BankRecord& record(uint64_t i) const { return records_[i]; }
+  const std::filesystem::path& path() const { return path_; }
+  size_t file_bytes() const { return map_bytes_; }
+
+ private:
+  Bank() = default;
+  std::filesystem::path path_;
+  BankInfo info_;
+  void* map_ = nullptr;
+  size_t map_bytes_ = 0;
+  const uint8_t* descriptors_ = nullptr;
+  const BankRecord* records_ = nullptr;
+};
+
+// The index set a bank (or bank job) covers: {i in [start, start+count) : i mod shards == shard}.
+struct IndexSet {
+  uint64_t start = 0, count = 0;
+  int shard_index = 0, shard_count = 1;
+  uint64_t size() const;
+  nlohmann::json ToJson() const;
+  static StatusOr<IndexSet> FromJson(const nlohmann::json& j);
+};
+
+// Joins banks into one sorted by sample index, checking that they share crop geometry and the
+// metadata that defines the distribution (every key except "indices"), that no index appears
+// twice, and that together they cover every index of `expected` (the merged bank's "indices").
+// Streams (bounded memory); the output is written atomically.
+struct MergeResult {
+  uint64_t count = 0;
+};
+StatusOr<MergeResult> MergeBanks(const std::vector<std::filesystem::path>& inputs,
+                                 const std::filesystem::path& output, const IndexSet& expected);
+
+}  // namespace gazebank

@@ -1,0 +1,128 @@
+// SPDX-License-Identifier: MIT
+// The canonical eye crop of the paper's matcher (section 7): an eye is warped by a similarity
+// transform that puts its two corners at fixed crop positions, converted to grey, and normalised
+// to zero mean and unit variance. This lives in core because both sides of the bank contract use
+// it: synth renders bank crops framed by it, the tracker cuts real eyes with it.
+//
+// Right eyes are mirrored into the left-eye space: their transform includes a reflection, so
+// every crop in a bank looks like a left eye and one half-bank serves both eyes. A gaze vector
+// crosses between camera and crop frames with the same 2-D linear map (rotation, and the
+// reflection for a right eye), about the camera's z axis.
+#pragma once
+
+#include <glm/vec3.hpp>
+#include <opencv2/core/mat.hpp>
+#include <opencv2/core/matx.hpp>
+#include <opencv2/core/types.hpp>
+
+#include <cstdint>
+#include <string>
+
+#include "core/status.h"
+
+namespace gazebank {
+
+struct EyeSample;
+
+enum class Eye : uint8_t { kLeft = 0, kRight = 1 };  // the subject's left or right eye
+const char* EyeName(Eye eye);
+
+// Where the corners of a left eye go in the crop (OpenCV pixels, pixel centres at integers). In a
+// left eye seen from the front, the medial (nasal) corner is on the image's left.
+struct CropGeometry {
+  cv::Size size{60, 38};
+  cv::Point2d medial{6.0, 19.0}, lateral{53.0, 19.0};
+
+  // The paper's 60x38 crop with the corner placement derived for MPIIGaze's eyes (README).
+  static CropGeometry Paper();
+  // MPIIGaze's normalised 60x36 eye images, corners where they fall on average there.
+  static CropGeometry MpiiGaze();
+  // "paper", "mpiigaze" or "WxH:mx,my,lx,ly".
+  static StatusOr<CropGeometry> Parse(const std::string& text);
+  std::string ToString() const;  // in Parse's explicit form
+  std::string Check() const;     // empty when valid
+  int descriptor_length() const { return size.area(); }
+  bool operator==(const CropGeometry&) const = default;
+};
+
+struct CropOptions {
+  // Corners closer than this (image pixels) give no crop: the eye is too small to match.
+  double min_corner_distance_px = 4.0;
+  // The eye's roll (angle of the medial-to-lateral line) must be within this of upright; more
+  // means the corners are swapped or the face is upside down.
+  double max_roll_deg = 60.0;
+  std::string Check() const;
+};
+
+// crop_px = crop_from_image * [image_px; 1]. For a right eye the linear part has det < 0.
+class CropTransform {
+ public:
+  CropTransform() = default;
+  CropTransform(const cv::Matx23d& crop_from_image, Eye eye);
+
+  const cv::Matx23d& crop_from_image() const { return crop_from_image_; }
+  cv::Matx23d image_from_crop() const;
+  Eye eye() const { return eye_; }
+  double scale() const { return scale_; }  // crop pixels per image pixel
+  // Rotation of the eye in the image (radians, positive = lateral corner lower in the image).
+  double roll_rad() const { return roll_rad_; }
+
+  cv::Point2d ToCrop(const cv::Point2d& image_px) const;
+  cv::Point2d ToImage(const cv::Point2d& crop_px) const;
+  // Gaze (or any direction) between the camera's frame and the crop's frame.
+  glm::dvec3 GazeToCrop(const glm::dvec3& gaze_in_camera) const;
+  glm::dvec3 GazeToCamera(const glm::dvec3& gaze_in_crop) const;
+  // The transform with the crop pixels scaled by `factor` (for supersampled rendering: pixel
+  // centres stay aligned, so a factor-times-larger canvas area-downsamples onto the crop).
+  CropTransform Supersampled(int factor) const;
+
+ private:
+  cv::Matx23d crop_from_image_ = cv::Matx23d::eye();
+  cv::Matx22d linear_unit_ = cv::Matx22d::eye();  // linear part divided by the scale
+  Eye eye_ = Eye::kLeft;
+  double scale_ = 1.0;
+  double roll_rad_ = 0.0;
+};
+
+// The transform that puts the corners where `geometry` says; an error says why there is none:
+// a non-finite corner, corners too close together, swapped (rolled past max_roll_deg), or
+// outside the image (when image_size is not empty).
+StatusOr<CropTransform> CropTransformFromCorners(const cv::Point2d& medial_px,
+                                                 const cv::Point2d& lateral_px, Eye eye,
+                                                 const CropGeometry& geometry,
+                                                 cv::Size image_size = {},
+                                                 const CropOptions& options = {});
+
+// Cuts the crop (8-bit grey, geometry.size) out of a grey or BGR 8-bit image. Downscaling is
+// area-averaged (no aliasing when the eye is much larger than the crop); pixels outside the image
+// repeat the border.
+StatusOr<cv::Mat> CutEyeCrop(const cv::Mat& image, const CropTransform& transform,
+                             const CropGeometry& geometry);
+
+// Zero mean, unit variance (population) float crop. A crop carrying no pattern is refused with the
+// reason: a non-finite pixel, a flat one (standard deviation under `min_stddev` grey levels,
+// e.g. a closed eye in the dark), or a saturated one (more than half its pixels clipped).
+struct NormaliseOptions {
+  double min_stddev = 2.0;  // grey levels of 255
+  double max_clipped_fraction = 0.5;
+};
+StatusOr<cv::Mat1f> NormaliseCrop(const cv::Mat& crop, const NormaliseOptions& options = {});
+
+// Descriptors are stored as u8: q = clamp(round(offset + scale * v)), covering v in [-4, 4]
+// sigma; the bytes past the crop's pixels up to the row stride are zero.
+inline constexpr float kDescriptorQuantScale = 32.0f;
+inline constexpr float kDescriptorQuantOffset = 128.0f;
+// Bytes per stored descriptor: the crop's pixel count rounded up to 64 (SIMD rows).
+int DescriptorStride(const CropGeometry& geometry);
+void QuantiseDescriptor(const cv::Mat1f& normalised, uint8_t* out, int stride);
+cv::Mat1f DequantiseDescriptor(const uint8_t* q, cv::Size size);
+
+// The corners a rendered sample is aligned by: interior_margin[0] (medial) and [8] (lateral),
+// for our files and the original tool's alike, and the eye it shows (original files: left).
+struct SampleCorners {
+  cv::Point2d medial, lateral;
+  Eye eye = Eye::kLeft;
+};
+StatusOr<SampleCorners> AlignmentCorners(const EyeSample& sample);
+
+}  // namespace gazebank

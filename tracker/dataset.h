@@ -1,0 +1,23 @@
+// SPDX-License-Identifier: MIT
+// A folder of rendered samples in the UnityEyes layout (ours or the original tool's):
+// <stem>.json beside <stem>.jpg or <stem>.png, dataset.json ignored. Listed in numeric stem order
+// (1, 2, ..., 10), then other stems alphabetically.
+#pragma once
+
+#include <filesystem>
+#include <vector>
+
+#include "core/status.h"
+
+namespace gazebank::tracker {
+
+struct SampleFiles {
+  std::filesystem::path json, image;  // image empty when none sits beside the JSON
+};
+
+StatusOr<std::vector<SampleFiles>> ListSamples(const std::filesystem::path& dir);
+
+// Image files (.jpg, .jpeg, .png) of a folder, sorted by name.
+StatusOr<std::vector<std::filesystem::path>> ListImages(const std::filesystem::path& dir);
+
+}  // namespace gazebank::tracker

@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: MIT
+#include "tracker/gaze.h"
+
+#include <glm/geometric.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+
+#include "core/angles.h"
+
+namespace gazebank::tracker {
+
+namespace {
+PreparedEye Finish(cv::Mat crop, cv::Mat1f normalised, const CropTransform& t,
+                   const CropGeometry& geometry) {
+  PreparedEye p;
+  p.transform = t;
+  p.crop = std::move(crop);
+  p.normalised = std::move(normalised);
+  p.descriptor.resize(DescriptorStride(geometry));
+  QuantiseDescriptor(p.normalised, p.descriptor.data(), static_cast<int>(p.descriptor.size()));
+  return p;
+}
+}  // namespace
+
+StatusOr<PreparedEye> PrepareEye(const cv::Mat& image, const cv::Point2d& medial_px,
+                                 const cv::Point2d& lateral_px, Eye eye,
+                                 const CropGeometry& geometry, const CropOptions& crop_options,
+                                 const NormaliseOptions& normalise_options) {
+  auto t =
+      CropTransformFromCorners(medial_px, lateral_px, eye, geometry, image.size(), crop_options);
+  if (!t.ok()) return t.status();
+  auto crop = CutEyeCrop(image, *t, geometry);
+  if (!crop.ok()) return crop.status();
+  auto norm = NormaliseCrop(*crop, normalise_options);
+  if (!norm.ok()) return norm.status();
+  return Finish(std::move(crop).value(), std::move(norm).value(), *t, geometry);
+}
+
+StatusOr<PreparedEye> PrepareCrop(const cv::Mat& crop, const CropGeometry& geometry,
+                                  const NormaliseOptions& normalise_options) {
+  if (crop.size() != geometry.size)
+    return Status::Error("the image is " + std::to_string(crop.cols) + "x" +
+                         std::to_string(crop.rows) + ", the bank's crops are " +
+                         std::to_string(geometry.size.width) + "x" +
+                         std::to_string(geometry.size.height));
+  if (crop.depth() != CV_8U || (crop.channels() != 1 && crop.channels() != 3))
+    return Status::Error("expected an 8-bit grey or BGR image");
+  cv::Mat grey;
+  if (crop.channels() == 3)
+    cv::cvtColor(crop, grey, cv::COLOR_BGR2GRAY);
+  else
+    grey = crop.clone();
+  auto norm = NormaliseCrop(grey, normalise_options);
+  if (!norm.ok()) return norm.status();
+  return Finish(std::move(grey), std::move(norm).value(), CropTransform(), geometry);
+}
+
+PreparedEye MirrorPrepared(const PreparedEye& eye, const CropGeometry& geometry) {
+  cv::Mat crop;
+  cv::Mat1f norm;
+  cv::flip(eye.crop, crop, 1);
+  cv::flip(eye.normalised, norm, 1);
+  return Finish(std::move(crop), std::move(norm), eye.transform, geometry);
+}
+
+glm::dvec3 BlendNeighborGaze(const Bank& bank, const std::vector<Neighbor>& neighbors) {
+  glm::dvec3 sum(0.0);
+  for (const Neighbor& n : neighbors) {
+    const BankRecord& r = bank.record(n.row);
+    const glm::dvec3 g(r.gaze_in_crop[0], r.gaze_in_crop[1], r.gaze_in_crop[2]);
+    sum += g / (static_cast<double>(n.distance) + 0.01);
+  }
+  const double len = glm::length(sum);
+  return len > 0 ? sum / len : glm::dvec3(0, 0, -1);
+}
+
+GazeEstimate EstimateGaze(const Bank& bank, const CropTransform& transform,
+                          std::vector<Neighbor> neighbors) {
+  GazeEstimate e;
+  e.neighbors = std::move(neighbors);
+  if (e.neighbors.empty()) return e;
+  e.gaze_in_crop = BlendNeighborGaze(bank, e.neighbors);
+  e.gaze_in_camera = transform.GazeToCamera(e.gaze_in_crop);
+  const PitchYaw py = PitchYawFromVector(e.gaze_in_camera);
+  e.pitch_rad = py.pitch_rad;
+  e.yaw_rad = py.yaw_rad;
+  e.distance = e.neighbors.front().distance;
+  return e;
+}
+
+float ExactDistance(const cv::Mat1f& normalised, const Bank& bank, uint64_t row) {
+  const uint8_t* q = bank.descriptor(row);
+  const float* v = normalised.ptr<float>();
+  const int n = static_cast<int>(normalised.total());
+  double sum = 0;
+  for (int i = 0; i < n; ++i)
+    sum += std::abs(v[i] - (q[i] - kDescriptorQuantOffset) / kDescriptorQuantScale);
+  return static_cast<float>(sum / n);
+}
+
+}  // namespace gazebank::tracker

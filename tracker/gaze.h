@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: MIT
+// From an eye in an image to a gaze estimate: align and normalise the crop (core/eye_crop.h),
+// quantise it like the bank's descriptors, find neighbours, and blend their gaze.
+//
+// The estimate is the distance-weighted mean of the k nearest neighbours' unit gaze vectors in
+// the crop frame (weight 1 / (distance + 0.01), renormalised; k = 1 is the paper's estimator),
+// carried back to the camera frame by the query's crop transform.
+#pragma once
+
+#include <glm/vec3.hpp>
+#include <opencv2/core/mat.hpp>
+
+#include <vector>
+
+#include "core/bank.h"
+#include "core/eye_crop.h"
+#include "tracker/knn.h"
+
+namespace gazebank::tracker {
+
+struct PreparedEye {
+  CropTransform transform;          // identity for an image that already is a crop
+  cv::Mat crop;                     // 8-bit grey, crop size
+  cv::Mat1f normalised;             // zero mean, unit variance
+  std::vector<uint8_t> descriptor;  // DescriptorStride bytes, quantised
+};
+
+// Aligns the eye with its corners and prepares its descriptor; an error says why the eye gives no
+// usable crop (bad corners, flat or saturated crop, ...).
+StatusOr<PreparedEye> PrepareEye(const cv::Mat& image, const cv::Point2d& medial_px,
+                                 const cv::Point2d& lateral_px, Eye eye,
+                                 const CropGeometry& geometry, const CropOptions& crop_options = {},
+                                 const NormaliseOptions& normalise_options = {});
+
+// An image that already is an aligned crop of the bank's geometry (e.g. MPIIGaze's normalised
+// eyes), 8-bit grey or BGR.
+StatusOr<PreparedEye> PrepareCrop(const cv::Mat& crop, const CropGeometry& geometry,
+                                  const NormaliseOptions& normalise_options = {});
+
+// The same crop mirrored left-right (a right eye seen as a left one), descriptor recomputed.
+PreparedEye MirrorPrepared(const PreparedEye& eye, const CropGeometry& geometry);
+
+struct GazeEstimate {
+  glm::dvec3 gaze_in_crop{0, 0, -1};
+  glm::dvec3 gaze_in_camera{0, 0, -1};
+  double pitch_rad = 0, yaw_rad = 0;  // of gaze_in_camera
+  float distance = 0;                 // the nearest neighbour's distance (pixel error)
+  std::vector<Neighbor> neighbors;
+};
+
+glm::dvec3 BlendNeighborGaze(const Bank& bank, const std::vector<Neighbor>& neighbors);
+GazeEstimate EstimateGaze(const Bank& bank, const CropTransform& transform,
+                          std::vector<Neighbor> neighbors);
+
+// Mean absolute difference between an exact normalised crop and a stored (quantised) bank row:
+// the paper's pixel error, with only the bank side quantised.
+float ExactDistance(const cv::Mat1f& normalised, const Bank& bank, uint64_t row);
+
+}  // namespace gazebank::tracker
