@@ -1,3 +1,9 @@
 # SPDX-License-Identifier: MIT
-add_executable(gazebank gazebank_main.cpp inspect_command.cpp)
-target_link_libraries(gazebank PRIVATE gazebank_core CLI11::CLI11 gazebank_warnings)
+add_executable(gazebank
+  gazebank_main.cpp
+  bank_command.cpp
+  eval_command.cpp
+  index_flags.cpp
+  inspect_command.cpp
+)
+target_link_libraries(gazebank PRIVATE gazebank_tracker gazebank_core CLI11::CLI11 gazebank_warnings)

@@ -12,5 +12,8 @@ namespace gazebank::app {
 using Runner = std::function<int()>;
 
 Runner RegisterInspect(CLI::App& app);
+Runner RegisterBankBuild(CLI::App& app);
+Runner RegisterBankInfo(CLI::App& app);
+Runner RegisterEval(CLI::App& app);
 
 }  // namespace gazebank::app

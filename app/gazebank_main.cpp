@@ -19,6 +19,9 @@ int main(int argc, char** argv) {
     runners[app.get_subcommands({}).back()] = std::move(r);
   };
   add(gazebank::app::RegisterInspect(app));
+  add(gazebank::app::RegisterBankBuild(app));
+  add(gazebank::app::RegisterBankInfo(app));
+  add(gazebank::app::RegisterEval(app));
   CLI11_PARSE(app, argc, argv);
   gazebank::InitLogging(quiet     ? gazebank::LogLevel::kQuiet
                         : verbose ? gazebank::LogLevel::kVerbose

@@ -297,6 +297,7 @@ StatusOr<MergeResult> MergeBanks(const std::vector<fs::path>& inputs, const fs::
     if (!bank.ok()) return bank.status();
     json d = (*bank)->info().metadata;
     d.erase("indices");
+    d.erase("provenance");
     if (banks.empty()) {
       distribution = d;
     } else {

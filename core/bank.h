@@ -122,7 +122,8 @@ struct IndexSet {
 };
 
 // Joins banks into one sorted by sample index, checking that they share crop geometry and the
-// metadata that defines the distribution (every key except "indices"), that no index appears
+// metadata that defines the distribution (every key except "indices" and "provenance", which
+// says where and with what renderer it was made), that no index appears
 // twice, and that together they cover every index of `expected` (the merged bank's "indices").
 // Streams (bounded memory); the output is written atomically.
 struct MergeResult {

@@ -22,8 +22,8 @@ const char* EyeName(Eye eye) { return eye == Eye::kLeft ? "left" : "right"; }
 CropGeometry CropGeometry::MpiiGaze() {
   CropGeometry g;
   g.size = {60, 36};
-  g.medial = {4.0, 17.0};
-  g.lateral = {55.0, 17.0};
+  g.medial = {14.0, 20.0};
+  g.lateral = {45.0, 20.0};
   return g;
 }
 

@@ -11,6 +11,7 @@ add_library(gazebank_synth
   renderer.cpp
   shaders.cpp
   render_job.cpp
+  bank_job.cpp
   bench.cpp
 )
 target_include_directories(gazebank_synth PUBLIC ${GAZEBANK_ROOT})

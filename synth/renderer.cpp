@@ -491,11 +491,32 @@ StatusOr<std::unique_ptr<Renderer>> Renderer::Create(const EyeModelPack& pack,
   return r;
 }
 
+namespace {
+// Clip-space transform that maps the full image's normalised device coordinates onto a window's:
+// ndc -> image pixels -> (mirror for a right eye) -> window pixels -> window ndc.
+glm::dmat4 WindowTransform(const EyeCamera& cam, bool right_eye) {
+  const double w = cam.image_size.width, h = cam.image_size.height;
+  const double wo = cam.window_size.width, ho = cam.window_size.height;
+  const cv::Matx33d image_from_ndc(w / 2, 0, w / 2 - 0.5, 0, -h / 2, h / 2 - 0.5, 0, 0, 1);
+  const cv::Matx33d mirror =
+      right_eye ? cv::Matx33d(-1, 0, w - 1, 0, 1, 0, 0, 0, 1) : cv::Matx33d::eye();
+  const cv::Matx23d& m = *cam.window_from_image;
+  const cv::Matx33d window_from_image(m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), 0, 0,
+                                      1);
+  const cv::Matx33d ndc_from_window(2 / wo, 0, 1 / wo - 1, 0, -2 / ho, 1 - 1 / ho, 0, 0, 1);
+  const cv::Matx33d t = ndc_from_window * window_from_image * mirror * image_from_ndc;
+  glm::dmat4 a(1.0);  // column-major: a[column][row]
+  a[0][0] = t(0, 0), a[1][0] = t(0, 1), a[3][0] = t(0, 2);
+  a[0][1] = t(1, 0), a[1][1] = t(1, 1), a[3][1] = t(1, 2);
+  return a;
+}
+}  // namespace
+
 StatusOr<cv::Mat> Renderer::Render(const SceneParams& scene, const EyeGeometry& geo,
                                    const EyeCamera& cam) {
   Impl& m = *impl_;
   const EyeModelPack& pack = *m.pack;
-  const cv::Size size = cam.image_size;
+  const cv::Size size = cam.window_from_image ? cam.window_size : cam.image_size;
   if (size.width <= 0 || size.height <= 0 || size.width > 8192 || size.height > 8192)
     return Status::Error(
         fmt::format("image size {}x{} is not in 1..8192", size.width, size.height));
@@ -529,8 +550,11 @@ StatusOr<cv::Mat> Renderer::Render(const SceneParams& scene, const EyeGeometry& 
     for (int r = 0; r < 3; ++r) view[c][r] = rt[c][r] * (r == 2 ? -1.0 : 1.0);
   const glm::dvec3 t = -(rt * cam.position_world);
   view[3] = glm::dvec4(t.x, t.y, -t.z, 1.0);
-  const double hh = cam.ortho_half_height_cm, hw = hh * size.width / size.height;
-  const glm::mat4 view_proj = ToMat4(glm::ortho(-hw, hw, -hh, hh, 1.0, 30.0) * view);
+  const double hh = cam.ortho_half_height_cm;
+  const double hw_image = hh * cam.image_size.width / cam.image_size.height;
+  glm::dmat4 proj = glm::ortho(-hw_image, hw_image, -hh, hh, 1.0, 30.0);
+  if (cam.window_from_image) proj = WindowTransform(cam, scene.right_eye) * proj;
+  const glm::mat4 view_proj = ToMat4(proj * view);
 
   // Shadow pass: skipped when the light cannot be seen.
   const bool light_on = scene.lighting.light_intensity > 0.0;
@@ -647,7 +671,8 @@ StatusOr<cv::Mat> Renderer::Render(const SceneParams& scene, const EyeGeometry& 
     return Status::Error(fmt::format("OpenGL error 0x{:04X} while rendering", err));
   cv::Mat bgr;
   cv::cvtColor(rgba, bgr, cv::COLOR_BGRA2BGR);
-  cv::flip(bgr, bgr, scene.right_eye ? -1 : 0);  // GL rows are bottom-up; right eyes mirrored
+  // GL rows are bottom-up; right eyes are mirrored (a window's transform already includes it).
+  cv::flip(bgr, bgr, scene.right_eye && !cam.window_from_image ? -1 : 0);
   return bgr;
 }
 

@@ -8,9 +8,11 @@
 
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
+#include <opencv2/core/matx.hpp>
 #include <opencv2/core/types.hpp>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -78,6 +80,11 @@ struct EyeCamera {
   glm::dvec3 position_world{0, 0, 10};
   double ortho_half_height_cm = 4.0;
   cv::Size image_size{800, 600};
+  // Renders only a window of the image: output pixel = window_from_image * image pixel (OpenCV
+  // pixels of the final image, mirrored for a right eye), at window_size. The bank renders each
+  // eye's crop canvas this way; landmarks (Project) stay in image pixels.
+  std::optional<cv::Matx23d> window_from_image;
+  cv::Size window_size;
   double pixels_per_cm() const { return image_size.height / (2.0 * ortho_half_height_cm); }
   // A frame-U point (metres) into Unity camera space (world units: x right, y up, z forward).
   glm::dvec3 ToCameraUnity(const glm::dvec3& p_local_m) const;

@@ -5,7 +5,9 @@
 
 #include <string>
 
+#include "core/bank.h"
 #include "core/log.h"
+#include "synth/bank_job.h"
 #include "synth/bench.h"
 #include "synth/render_job.h"
 
@@ -19,6 +21,42 @@ int Fail(const std::string& message) {
   return 1;
 }
 
+// The flags `render` and `bank` share: which samples, and from which distribution.
+struct DistributionFlags {
+  uint64_t count = 1, start = 1, seed = 1;
+  std::string shard = "0/1", gaze = "0,0,30,30", camera = "0,0,20,40";
+  double pca_scale = 1.0;
+  std::string hdr, assets, preset = "balanced";
+
+  void Add(CLI::App* cmd) {
+    cmd->add_option("--count", count, "number of samples")->capture_default_str();
+    cmd->add_option("--start", start, "first sample index (file number)")->capture_default_str();
+    cmd->add_option("--shard", shard, "only shard K of N (indices i with i mod N == K)")
+        ->capture_default_str();
+    cmd->add_option("--seed", seed, "random seed")->capture_default_str();
+    cmd->add_option("--gaze", gaze, "eyeball pitch,yaw centre and spread, degrees")
+        ->capture_default_str();
+    cmd->add_option("--camera", camera, "camera pitch,yaw centre and spread, degrees")
+        ->capture_default_str();
+    cmd->add_option("--pca-scale", pca_scale, "shape coefficient scale")->capture_default_str();
+    cmd->add_option("--hdr", hdr, "folder of .exr/.hdr panoramas (default: Debian blender-data)");
+    cmd->add_option("--assets", assets, "UnityEyes asset pack (default: search)");
+    cmd->add_option("--preset", preset, "fast, balanced or full")->capture_default_str();
+  }
+  Status Parse(SceneOptions* so, int* shard_index, int* shard_count, Preset* p) const {
+    GB_RETURN_IF_ERROR(ParseShard(shard, shard_index, shard_count));
+    GB_RETURN_IF_ERROR(ParseRange4(gaze, "--gaze", &so->gaze_pitch_deg, &so->gaze_yaw_deg,
+                                   &so->gaze_dpitch_deg, &so->gaze_dyaw_deg));
+    GB_RETURN_IF_ERROR(ParseRange4(camera, "--camera", &so->camera_pitch_deg, &so->camera_yaw_deg,
+                                   &so->camera_dpitch_deg, &so->camera_dyaw_deg));
+    so->pca_scale = pca_scale;
+    auto parsed = ParsePreset(preset);
+    if (!parsed.ok()) return parsed.status();
+    *p = *parsed;
+    return Status::Ok();
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -28,29 +66,15 @@ int main(int argc, char** argv) {
   app.add_flag("-v,--verbose", verbose, "more log output");
 
   RenderJobOptions job;
-  std::string out, size = "400x300", shard = "0/1", gaze = "0,0,30,30", camera = "0,0,20,40";
-  std::string eye = "left", preset = "balanced", hdr;
+  DistributionFlags render_flags;
+  std::string out, size = "400x300", eye = "left";
   auto* render = app.add_subcommand("render", "render images + UnityEyes JSON into a folder");
   render->add_option("--out", out, "output folder (created if missing)")->required();
-  render->add_option("--count", job.count, "number of samples")->capture_default_str();
-  render->add_option("--start", job.start, "first sample index (file number)")
-      ->capture_default_str();
-  render->add_option("--shard", shard, "render only shard K of N (indices i with i mod N == K)")
-      ->capture_default_str();
+  render_flags.Add(render);
   render->add_option("--size", size, "image size WxH")->capture_default_str();
-  render->add_option("--seed", job.seed, "random seed")->capture_default_str();
-  render->add_option("--gaze", gaze, "eyeball pitch,yaw centre and spread, degrees")
-      ->capture_default_str();
-  render->add_option("--camera", camera, "camera pitch,yaw centre and spread, degrees")
-      ->capture_default_str();
-  render->add_option("--pca-scale", job.scene.pca_scale, "shape coefficient scale")
-      ->capture_default_str();
-  render->add_option("--hdr", hdr, "folder of .exr/.hdr panoramas (default: Debian blender-data)");
-  render->add_option("--assets", job.assets_dir, "UnityEyes asset pack (default: search)");
   render->add_option("--format", job.format, "jpg or png")->capture_default_str();
   render->add_option("--quality", job.jpeg_quality, "JPEG quality")->capture_default_str();
   render->add_option("--eye", eye, "left, right or both")->capture_default_str();
-  render->add_option("--preset", preset, "fast, balanced or full")->capture_default_str();
   std::string from_json, from_json_size = "800x600";
   render->add_option("--from-json", from_json,
                      "re-render the scenes of existing UnityEyes JSON (a file or folder)");
@@ -58,6 +82,31 @@ int main(int argc, char** argv) {
       ->add_option("--from-json-size", from_json_size,
                    "image size the original files were rendered at")
       ->capture_default_str();
+
+  BankJobOptions bank;
+  DistributionFlags bank_flags;
+  std::string bank_out, bank_crop = "paper";
+  auto* bank_cmd = app.add_subcommand(
+      "bank", "render aligned eye crops straight into a bank file (no full images)");
+  bank_cmd->add_option("--out", bank_out, "bank file to write")->required();
+  bank_flags.preset = "fast";
+  bank_flags.Add(bank_cmd);
+  bank_cmd->add_option("--crop", bank_crop, "crop geometry: paper, mpiigaze or WxH:mx,my,lx,ly")
+      ->capture_default_str();
+  bank_cmd->add_option("--supersample", bank.supersample, "canvas = crop size x this")
+      ->capture_default_str();
+  bank_cmd->add_option("--chunk", bank.chunk, "samples per resumable chunk")->capture_default_str();
+  bank_cmd
+      ->add_option("--max-chunks", bank.max_chunks,
+                   "stop after rendering this many chunks; rerun to continue (0 = no limit)")
+      ->capture_default_str();
+
+  std::vector<std::string> merge_inputs;
+  std::string merge_out;
+  auto* merge_cmd = app.add_subcommand(
+      "bank-merge", "join shard banks into one, checking that together they cover every index");
+  merge_cmd->add_option("inputs", merge_inputs, "shard bank files")->required();
+  merge_cmd->add_option("--out", merge_out, "merged bank file")->required();
 
   BenchOptions bench;
   std::string bench_assets;
@@ -72,19 +121,16 @@ int main(int argc, char** argv) {
 
   if (render->parsed()) {
     job.out_dir = out;
-    job.hdr_dir = hdr;
+    job.hdr_dir = render_flags.hdr;
+    job.assets_dir = render_flags.assets;
+    job.count = render_flags.count;
+    job.start = render_flags.start;
+    job.seed = render_flags.seed;
     auto s = ParseImageSize(size, "--size");
     if (!s.ok()) return Fail(s.message());
     job.size = *s;
-    if (Status st = ParseShard(shard, &job.shard_index, &job.shard_count); !st.ok())
-      return Fail(st.message());
     SceneOptions& so = job.scene;
-    if (Status st = ParseRange4(gaze, "--gaze", &so.gaze_pitch_deg, &so.gaze_yaw_deg,
-                                &so.gaze_dpitch_deg, &so.gaze_dyaw_deg);
-        !st.ok())
-      return Fail(st.message());
-    if (Status st = ParseRange4(camera, "--camera", &so.camera_pitch_deg, &so.camera_yaw_deg,
-                                &so.camera_dpitch_deg, &so.camera_dyaw_deg);
+    if (Status st = render_flags.Parse(&so, &job.shard_index, &job.shard_count, &job.preset);
         !st.ok())
       return Fail(st.message());
     if (eye == "left")
@@ -95,9 +141,6 @@ int main(int argc, char** argv) {
       so.eye = EyeSide::kBoth;
     else
       return Fail("--eye '" + eye + "': expected left, right or both");
-    auto p = ParsePreset(preset);
-    if (!p.ok()) return Fail(p.message());
-    job.preset = *p;
     if (!from_json.empty()) {
       job.from_json = from_json;
       auto fs = ParseImageSize(from_json_size, "--from-json-size");
@@ -109,6 +152,42 @@ int main(int argc, char** argv) {
     GB_LOG_INFO("rendered {}, skipped {} already finished, in {:.1f} s ({:.1f} ms/image)",
                 result->rendered, result->skipped, result->seconds,
                 result->rendered ? 1000.0 * result->seconds / result->rendered : 0.0);
+    return 0;
+  }
+  if (bank_cmd->parsed()) {
+    bank.out = bank_out;
+    bank.hdr_dir = bank_flags.hdr;
+    bank.assets_dir = bank_flags.assets;
+    bank.count = bank_flags.count;
+    bank.start = bank_flags.start;
+    bank.seed = bank_flags.seed;
+    if (Status st =
+            bank_flags.Parse(&bank.scene, &bank.shard_index, &bank.shard_count, &bank.preset);
+        !st.ok())
+      return Fail(st.message());
+    auto crop = CropGeometry::Parse(bank_crop);
+    if (!crop.ok()) return Fail("--crop: " + crop.message());
+    bank.crop = *crop;
+    auto result = RunBankJob(bank);
+    if (!result.ok()) return Fail(result.message());
+    GB_LOG_INFO("{}: rendered {}, kept {} from an earlier run, in {:.1f} s ({:.2f} ms/sample){}",
+                bank.out.string(), result->rendered, result->reused, result->seconds,
+                result->rendered ? 1000.0 * result->seconds / result->rendered : 0.0,
+                result->complete ? "" : "; not complete yet");
+    return result->complete ? 0 : 3;
+  }
+  if (merge_cmd->parsed()) {
+    // The merged bank covers the union the shards declare: same start and count, shard 0/1.
+    auto first = Bank::Open(merge_inputs.at(0));
+    if (!first.ok()) return Fail(first.message());
+    auto set = IndexSet::FromJson((*first)->info().metadata.value("indices", nlohmann::json()));
+    if (!set.ok()) return Fail(merge_inputs[0] + ": " + set.message());
+    const IndexSet expected{set->start, set->count, 0, 1};
+    first->reset();
+    auto merged = MergeBanks({merge_inputs.begin(), merge_inputs.end()}, merge_out, expected);
+    if (!merged.ok()) return Fail(merged.message());
+    GB_LOG_INFO("{}: {} samples (indices {}..{}) from {} shards", merge_out, merged->count,
+                expected.start, expected.start + expected.count - 1, merge_inputs.size());
     return 0;
   }
   if (bench_cmd->parsed()) {

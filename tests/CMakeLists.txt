@@ -31,6 +31,14 @@ gazebank_test(synth_render_test
   SOURCES synth/render_test.cpp
   LIBS gazebank_synth)
 
+gazebank_test(synth_bank_test
+  SOURCES synth/bank_job_test.cpp
+  LIBS gazebank_synth)
+
 gazebank_test(tracker_knn_test
   SOURCES tracker/knn_test.cpp
   LIBS gazebank_tracker)
+
+gazebank_test(tracker_eval_test
+  SOURCES tracker/eval_test.cpp
+  LIBS gazebank_tracker gazebank_synth)

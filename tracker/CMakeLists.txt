@@ -4,7 +4,9 @@ find_path(FLANN_INCLUDE_DIR flann/flann.hpp REQUIRED)
 find_library(LZ4_LIBRARY lz4 REQUIRED)  # FLANN's headers use LZ4 for index serialisation
 
 add_library(gazebank_tracker
+  bank_build.cpp
   dataset.cpp
+  eval.cpp
   gaze.cpp
   knn.cpp
 )

@@ -1,0 +1,122 @@
+// SPDX-License-Identifier: MIT
+// `gazebank bank-build --images DIR --out FILE`: a bank from rendered images + JSON.
+// `gazebank bank-info FILE [--sheet PNG]`: what a bank holds, optionally as a contact sheet.
+#include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <string>
+
+#include "app/commands.h"
+#include "app/index_flags.h"
+#include "core/angles.h"
+#include "core/log.h"
+#include "tracker/bank_build.h"
+#include "tracker/eval.h"
+
+namespace gazebank::app {
+namespace {
+
+struct BuildFlags {
+  std::string images, out, crop = "paper", size;
+};
+
+int RunBuild(const BuildFlags& f) {
+  tracker::BankBuildOptions o;
+  o.images_dir = f.images;
+  o.out = f.out;
+  auto crop = CropGeometry::Parse(f.crop);
+  if (!crop.ok()) {
+    GB_LOG_ERROR("--crop: {}", crop.message());
+    return 2;
+  }
+  o.crop = *crop;
+  if (!f.size.empty()) {
+    int w = 0, h = 0;
+    if (std::sscanf(f.size.c_str(), "%dx%d", &w, &h) != 2 || w <= 0 || h <= 0) {
+      GB_LOG_ERROR("--size '{}': expected WIDTHxHEIGHT", f.size);
+      return 2;
+    }
+    o.image_size = cv::Size(w, h);
+  }
+  auto r = tracker::BuildBankFromImages(o);
+  if (!r.ok()) {
+    GB_LOG_ERROR("{}", r.message());
+    return 1;
+  }
+  for (const auto& [file, why] : r->skipped) GB_LOG_WARN("skipped {}: {}", file.string(), why);
+  GB_LOG_INFO("{}: {} samples, {} skipped", f.out, r->added, r->skipped.size());
+  return 0;
+}
+
+struct InfoFlags {
+  std::string bank, sheet;
+  int count = 48;
+};
+
+int RunInfo(const InfoFlags& f) {
+  auto bank = OpenBank(f.bank);
+  if (!bank.ok()) {
+    GB_LOG_ERROR("{}", bank.message());
+    return 1;
+  }
+  const Bank& b = **bank;
+  double pmin = 1e9, pmax = -1e9, ymin = 1e9, ymax = -1e9;
+  for (uint64_t i = 0; i < b.size(); ++i) {
+    pmin = std::min<double>(pmin, b.record(i).gaze_pitch_rad);
+    pmax = std::max<double>(pmax, b.record(i).gaze_pitch_rad);
+    ymin = std::min<double>(ymin, b.record(i).gaze_yaw_rad);
+    ymax = std::max<double>(ymax, b.record(i).gaze_yaw_rad);
+  }
+  fmt::print("{}: {} samples, crop {}, {:.1f} MB\n", f.bank, b.size(), b.crop().ToString(),
+             b.file_bytes() / 1e6);
+  if (b.size() > 0)
+    fmt::print("gaze pitch {:.1f}..{:.1f} deg, yaw {:.1f}..{:.1f} deg\n", RadToDeg(pmin),
+               RadToDeg(pmax), RadToDeg(ymin), RadToDeg(ymax));
+  fmt::print("metadata: {}\n", b.info().metadata.dump());
+  if (!f.sheet.empty() && b.size() > 0) {
+    const int n = static_cast<int>(std::min<uint64_t>(f.count, b.size())), cols = 8;
+    const cv::Size c = b.crop().size;
+    cv::Mat sheet((n + cols - 1) / cols * (2 * c.height + 4) + 4, cols * (2 * c.width + 4) + 4,
+                  CV_8UC1, cv::Scalar(255));
+    for (int i = 0; i < n; ++i) {
+      cv::Mat big;
+      cv::resize(tracker::BankCropImage(b, static_cast<uint64_t>(i) * b.size() / n), big,
+                 {2 * c.width, 2 * c.height}, 0, 0, cv::INTER_NEAREST);
+      big.copyTo(sheet(cv::Rect(4 + (i % cols) * (2 * c.width + 4),
+                                4 + (i / cols) * (2 * c.height + 4), 2 * c.width, 2 * c.height)));
+    }
+    if (!cv::imwrite(f.sheet, sheet)) {
+      GB_LOG_ERROR("cannot write {}", f.sheet);
+      return 1;
+    }
+    GB_LOG_INFO("wrote {}", f.sheet);
+  }
+  return 0;
+}
+
+}  // namespace
+
+Runner RegisterBankBuild(CLI::App& app) {
+  auto f = std::make_shared<BuildFlags>();
+  auto* cmd = app.add_subcommand("bank-build",
+                                 "build a bank from a folder of rendered images + UnityEyes JSON");
+  cmd->add_option("--images", f->images, "folder of <n>.jpg|png + <n>.json")->required();
+  cmd->add_option("--out", f->out, "bank file to write")->required();
+  cmd->add_option("--crop", f->crop, "crop geometry: paper, mpiigaze or WxH:mx,my,lx,ly")
+      ->capture_default_str();
+  cmd->add_option("--size", f->size, "image size WxH of original UnityEyes files");
+  return [f] { return RunBuild(*f); };
+}
+
+Runner RegisterBankInfo(CLI::App& app) {
+  auto f = std::make_shared<InfoFlags>();
+  auto* cmd = app.add_subcommand("bank-info", "print what a bank holds; --sheet draws its crops");
+  cmd->add_option("bank", f->bank, "bank file")->required();
+  cmd->add_option("--sheet", f->sheet, "write a contact sheet of evenly spaced crops (PNG)");
+  cmd->add_option("--count", f->count, "crops on the sheet")->capture_default_str();
+  return [f] { return RunInfo(*f); };
+}
+
+}  // namespace gazebank::app

@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: MIT
+#include "app/index_flags.h"
+
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "core/log.h"
+
+namespace gazebank::app {
+
+void IndexFlags::Add(CLI::App* cmd) {
+  cmd->add_option("--index", kind, "nearest-neighbour search: exact or flann")
+      ->check(CLI::IsMember({"exact", "flann"}))
+      ->capture_default_str();
+  cmd->add_option("--threads", threads, "search threads (0 = all cores)")->capture_default_str();
+  cmd->add_option("--pca-dims", flann.pca_dims, "flann: PCA dimensions")->capture_default_str();
+  cmd->add_option("--trees", flann.trees, "flann: kd-trees")->capture_default_str();
+  cmd->add_option("--checks", flann.checks, "flann: leaves checked per query (-1 = unlimited)")
+      ->capture_default_str();
+  cmd->add_option("--rerank", flann.rerank, "flann: candidates re-ranked exactly")
+      ->capture_default_str();
+}
+
+StatusOr<std::unique_ptr<tracker::KnnIndex>> IndexFlags::Build(const Bank& bank) const {
+  if (kind == "exact")
+    return std::unique_ptr<tracker::KnnIndex>(new tracker::ExactIndex(bank, threads));
+  tracker::FlannOptions o = flann;
+  o.threads = threads;
+  auto index = tracker::FlannIndex::Build(bank, o);
+  if (!index.ok()) return index.status();
+  GB_LOG_INFO("built {} over {} samples in {:.1f} s", (*index)->Describe(), bank.size(),
+              (*index)->build_seconds());
+  return std::unique_ptr<tracker::KnnIndex>(std::move(index).value());
+}
+
+StatusOr<std::unique_ptr<Bank>> OpenBank(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
+    return Status::Error(fmt::format(
+        "bank {}: no such file. Render one with `gazebank-synth bank --out {} --count N` or build "
+        "one from images with `gazebank bank-build --images DIR --out {}`",
+        path, path, path));
+  return Bank::Open(path);
+}
+
+}  // namespace gazebank::app

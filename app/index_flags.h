@@ -1,0 +1,29 @@
+// SPDX-License-Identifier: MIT
+// The kNN settings every command that searches a bank takes: --index exact|flann and FLANN's
+// knobs. Parsed here, built in tracker/.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <memory>
+#include <string>
+
+#include "core/bank.h"
+#include "core/status.h"
+#include "tracker/knn.h"
+
+namespace gazebank::app {
+
+struct IndexFlags {
+  std::string kind = "exact";
+  int threads = 0;
+  tracker::FlannOptions flann;
+
+  void Add(CLI::App* cmd);
+  StatusOr<std::unique_ptr<tracker::KnnIndex>> Build(const Bank& bank) const;
+};
+
+// Opens a bank, with a message that says what to do when it is missing.
+StatusOr<std::unique_ptr<Bank>> OpenBank(const std::string& path);
+
+}  // namespace gazebank::app

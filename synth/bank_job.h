@@ -1,0 +1,71 @@
+// SPDX-License-Identifier: MIT
+// `gazebank-synth bank`: renders samples straight into a bank of aligned eye crops. Each sample's
+// camera is framed on its crop (synth/scene.h, EyeCamera::window_from_image) and rendered at
+// `supersample` times the crop size, then area-averaged down to it: no full image is drawn or
+// written. The crop transform comes from the sample's own corner landmarks, exactly as
+// `gazebank bank-build` cuts crops from full-size images.
+//
+// Banks always hold left-eye crops (the tracker mirrors right eyes into that space).
+// Resumable: the shard's indices are rendered in chunks, each written atomically as its own bank
+// under OUT.parts/; a rerun keeps finished chunks, and the last step merges them into OUT
+// (coverage checked) and removes the parts.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "core/bank.h"
+#include "core/eye_sample.h"
+#include "core/status.h"
+#include "synth/renderer.h"
+#include "synth/scene.h"
+
+namespace gazebank::synth {
+
+struct BankJobOptions {
+  std::filesystem::path out;  // the bank file
+  uint64_t count = 1;
+  uint64_t start = 1;
+  int shard_index = 0, shard_count = 1;
+  uint64_t seed = 1;
+  SceneOptions scene;  // scene.eye is ignored: banks hold left eyes
+  CropGeometry crop = CropGeometry::Paper();
+  int supersample = 3;                // canvas = crop size x this, area-averaged down
+  cv::Size reference_size{400, 300};  // the image the landmarks in the metadata refer to
+  std::string assets_dir;
+  std::filesystem::path hdr_dir;
+  Preset preset = Preset::kBalanced;
+  uint64_t chunk = 2000;  // samples per resumable chunk
+  // Stop after rendering this many chunks (0 = no limit), leaving the rest for a later run: for
+  // schedulers with time limits or preemptible machines.
+  int max_chunks = 0;
+  bool progress = true;
+  std::string Check() const;
+};
+
+struct BankJobResult {
+  uint64_t rendered = 0, reused = 0;  // reused: samples in chunks kept from an earlier run
+  bool complete = false;              // false when max_chunks stopped it early
+  double seconds = 0;
+  std::string gl_description;
+};
+
+StatusOr<BankJobResult> RunBankJob(const BankJobOptions& options);
+
+// One sample rendered as a bank crop: the 8-bit grey crop, its record and its metadata (the
+// landmarks in reference_size pixels).
+struct BankSample {
+  cv::Mat crop;
+  BankRecord record{};
+  EyeSample sample;
+  CropTransform transform;
+};
+StatusOr<BankSample> RenderBankSample(Renderer& renderer, const EyeModelPack& pack,
+                                      const BankJobOptions& options, uint64_t index,
+                                      const std::vector<std::string>& environment_names);
+
+// What a bank job records as its metadata (everything bank-merge compares, plus "indices").
+nlohmann::json BankJobMetadata(const BankJobOptions& options, const std::string& pack_name,
+                               const std::vector<std::string>& environment_names);
+
+}  // namespace gazebank::synth

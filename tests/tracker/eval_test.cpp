@@ -1,0 +1,156 @@
+// SPDX-License-Identifier: MIT
+// End to end on rendered data: a bank rendered by synth, a held-out set rendered with another
+// seed (both eyes), bank-build from images, and the two evaluations.
+#include "tracker/eval.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "synth/bank_job.h"
+#include "synth/render_job.h"
+#include "tests/synth/shared_pack.h"
+#include "tests/test_paths.h"
+#include "tracker/bank_build.h"
+#include "tracker/dataset.h"
+
+namespace gazebank::tracker {
+namespace {
+namespace fs = std::filesystem;
+
+class RenderedEval : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (!synth::testing_support::SharedPack()) return;
+    dir_ = fs::temp_directory_path() / ("gazebank_eval_test_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    const std::string assets = (gazebank::testing::SharedDir() / "unityeyes").string();
+    synth::BankJobOptions b;
+    b.out = dir_ / "train.bank";
+    b.count = 1500;
+    b.seed = 1;
+    b.assets_dir = assets;
+    b.preset = synth::Preset::kFast;
+    b.progress = false;
+    auto br = synth::RunBankJob(b);
+    ASSERT_TRUE(br.ok()) << br.message();
+    synth::RenderJobOptions r;
+    r.out_dir = dir_ / "heldout";
+    r.count = 40;
+    r.seed = 99;
+    r.scene.eye = synth::EyeSide::kBoth;
+    r.assets_dir = assets;
+    r.preset = synth::Preset::kFast;
+    r.progress = false;
+    auto rr = synth::RunRenderJob(r);
+    ASSERT_TRUE(rr.ok()) << rr.message();
+  }
+  static void TearDownTestSuite() {
+    if (!dir_.empty()) fs::remove_all(dir_);
+  }
+  void SetUp() override { GB_REQUIRE_SHARED_PACK(); }
+  static inline fs::path dir_;
+};
+
+TEST_F(RenderedEval, HeldOutSetOfBothEyesIsMatchedWithSmallGazeError) {
+  auto bank = Bank::Open(dir_ / "train.bank");
+  ASSERT_TRUE(bank.ok()) << bank.message();
+  ExactIndex index(**bank);
+  GazeEvalOptions o;
+  o.progress = false;
+  auto r = EvaluateGaze(**bank, index, dir_ / "heldout", o);
+  ASSERT_TRUE(r.ok()) << r.message();
+  EXPECT_EQ(r->summary.n, 40u);
+  EXPECT_TRUE(r->invalid.empty());
+  // Gaze spans +-30 deg in pitch and yaw; two random draws differ by ~28 deg (median). A 1500
+  // crop bank measured 12 deg median here (llvmpipe); a broken alignment, mirror or gaze rotation
+  // gives chance level.
+  EXPECT_LT(r->summary.median, 20.0);
+  // Right and left eyes alike (the left-only bank serves right eyes through the mirror).
+  std::vector<double> right, left;
+  for (const auto& s : r->samples) {
+    auto sample = ReadEyeSampleFile(s.json);
+    ASSERT_TRUE(sample.ok());
+    (sample->extras->eye_side == "right" ? right : left).push_back(s.error_deg);
+  }
+  ASSERT_GE(right.size(), 8u);
+  ASSERT_GE(left.size(), 8u);
+  EXPECT_LT(Summarise(right).median, 22.0);
+  EXPECT_LT(Summarise(left).median, 22.0);
+  std::printf("median gaze error: all %.2f deg, left %.2f, right %.2f\n", r->summary.median,
+              Summarise(left).median, Summarise(right).median);
+}
+
+TEST_F(RenderedEval, ABankBuiltFromTheImagesMatchesEachSampleToItselfWithZeroGazeError) {
+  BankBuildOptions b;
+  b.images_dir = dir_ / "heldout";
+  b.out = dir_ / "self.bank";
+  b.progress = false;
+  auto built = BuildBankFromImages(b);
+  ASSERT_TRUE(built.ok()) << built.message();
+  EXPECT_EQ(built->added, 40u);
+  auto bank = Bank::Open(b.out);
+  ASSERT_TRUE(bank.ok());
+  ExactIndex index(**bank);
+  GazeEvalOptions o;
+  o.progress = false;
+  auto r = EvaluateGaze(**bank, index, b.images_dir, o);
+  ASSERT_TRUE(r.ok()) << r.message();
+  for (const auto& s : r->samples) {
+    EXPECT_LT(s.pixel_error, 1e-6) << s.json;
+    // The stored crop-frame gaze carried back by the same transform: float precision only.
+    EXPECT_LT(s.error_deg, 0.01) << s.json;
+  }
+}
+
+TEST_F(RenderedEval, RealismFindsACropAndItsMirrorImage) {
+  auto bank = Bank::Open(dir_ / "train.bank");
+  ASSERT_TRUE(bank.ok());
+  const fs::path crops = dir_ / "crops";
+  fs::create_directories(crops);
+  std::vector<fs::path> images;
+  for (uint64_t row : {3u, 500u, 1200u}) {
+    // The stored bytes themselves as an image: an affine map of the normalised crop.
+    const cv::Size size = (*bank)->crop().size;
+    cv::Mat img = cv::Mat(size, CV_8UC1, const_cast<uint8_t*>((*bank)->descriptor(row))).clone();
+    const fs::path p = crops / ("r" + std::to_string(row) + ".png");
+    const fs::path m = crops / ("m" + std::to_string(row) + ".png");
+    ASSERT_TRUE(cv::imwrite(p.string(), img));
+    cv::flip(img, img, 1);
+    ASSERT_TRUE(cv::imwrite(m.string(), img));
+    images.push_back(p);
+    images.push_back(m);
+  }
+  ExactIndex index(**bank);
+  RealismOptions o;
+  o.progress = false;
+  auto r = EvaluateRealism(**bank, index, images, o);
+  ASSERT_TRUE(r.ok()) << r.message();
+  ASSERT_EQ(r->pairs.size(), 6u);
+  const uint64_t rows[] = {3, 3, 500, 500, 1200, 1200};
+  for (size_t i = 0; i < 6; ++i) {
+    EXPECT_EQ(r->pairs[i].row, rows[i]) << r->pairs[i].image;
+    EXPECT_EQ(r->pairs[i].mirrored, i % 2 == 1);
+    EXPECT_LT(r->pairs[i].pixel_error, 0.05);  // quantisation, and clipping at 4 sigma, only
+  }
+  // Without mirrored matching the mirror images find something else, further away.
+  o.match_mirrored = false;
+  auto plain = EvaluateRealism(**bank, index, images, o);
+  ASSERT_TRUE(plain.ok());
+  EXPECT_GT(plain->pairs[1].pixel_error, 0.2);
+  // A crop of the wrong size is reported, not matched.
+  cv::imwrite((crops / "small.png").string(), cv::Mat(20, 30, CV_8UC1, cv::Scalar(9)));
+  auto bad = EvaluateRealism(**bank, index, {crops / "small.png"}, o);
+  ASSERT_TRUE(bad.ok());
+  EXPECT_EQ(bad->summary.n, 0u);
+  ASSERT_EQ(bad->invalid.size(), 1u);
+  EXPECT_NE(bad->invalid[0].second.find("30x20"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace gazebank::tracker

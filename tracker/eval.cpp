@@ -1,0 +1,203 @@
+// SPDX-License-Identifier: MIT
+#include "tracker/eval.h"
+
+#include <glm/geometric.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/angles.h"
+#include "core/eye_sample.h"
+#include "core/progress.h"
+#include "tracker/dataset.h"
+#include "tracker/gaze.h"
+
+namespace gazebank::tracker {
+namespace fs = std::filesystem;
+
+ErrorSummary Summarise(std::vector<double> v) {
+  ErrorSummary s;
+  s.n = v.size();
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  double sum = 0;
+  for (double x : v) sum += x;
+  s.mean = sum / v.size();
+  const size_t m = v.size() / 2;
+  s.median = v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+  s.p90 = v[std::min(v.size() - 1, static_cast<size_t>(std::ceil(0.9 * v.size())) - 1)];
+  return s;
+}
+
+cv::Mat NormalisedToImage(const cv::Mat1f& normalised) {
+  cv::Mat out;
+  normalised.convertTo(out, CV_8U, 48.0, 128.0);
+  return out;
+}
+
+cv::Mat BankCropImage(const Bank& bank, uint64_t row) {
+  return NormalisedToImage(DequantiseDescriptor(bank.descriptor(row), bank.crop().size));
+}
+
+StatusOr<RealismResult> EvaluateRealism(const Bank& bank, const KnnIndex& index,
+                                        const std::vector<fs::path>& images,
+                                        const RealismOptions& o) {
+  if (bank.size() == 0) return Status::Error("the bank is empty");
+  RealismResult result;
+  ProgressReporter progress(images.size(), {.label = "realism", .enabled = o.progress});
+  std::vector<double> errors;
+  for (size_t b = 0; b < images.size(); b += o.batch) {
+    std::vector<PreparedEye> eyes;
+    std::vector<size_t> which;
+    for (size_t i = b; i < std::min(images.size(), b + o.batch); ++i) {
+      cv::Mat img = cv::imread(images[i].string(), cv::IMREAD_GRAYSCALE);
+      if (img.empty()) {
+        result.invalid.push_back({images[i], "cannot read the image"});
+        continue;
+      }
+      auto eye = PrepareCrop(img, bank.crop());
+      if (!eye.ok()) {
+        result.invalid.push_back({images[i], eye.message()});
+        continue;
+      }
+      which.push_back(i);
+      eyes.push_back(std::move(eye).value());
+      if (o.match_mirrored) eyes.push_back(MirrorPrepared(eyes.back(), bank.crop()));
+    }
+    std::vector<const uint8_t*> batch;
+    for (const auto& e : eyes) batch.push_back(e.descriptor.data());
+    std::vector<std::vector<Neighbor>> found;
+    index.Search(batch, 1, &found);
+    const size_t per = o.match_mirrored ? 2 : 1;
+    for (size_t j = 0; j < which.size(); ++j) {
+      RealismPair best;
+      best.image = images[which[j]];
+      best.pixel_error = INFINITY;
+      for (size_t m = 0; m < per; ++m) {
+        const size_t q = j * per + m;
+        if (found[q].empty()) continue;
+        const float err = ExactDistance(eyes[q].normalised, bank, found[q][0].row);
+        if (err < best.pixel_error) {
+          best.pixel_error = err;
+          best.row = found[q][0].row;
+          best.mirrored = m == 1;
+        }
+      }
+      errors.push_back(best.pixel_error);
+      result.pairs.push_back(best);
+    }
+    progress.Add(std::min(images.size(), b + o.batch) - b);
+  }
+  progress.Done();
+  result.summary = Summarise(std::move(errors));
+  return result;
+}
+
+cv::Mat RealismSheet(const Bank& bank, const RealismResult& result, int pairs, int scale) {
+  std::vector<const RealismPair*> sorted;
+  for (const auto& p : result.pairs) sorted.push_back(&p);
+  std::sort(sorted.begin(), sorted.end(),
+            [](auto* a, auto* b) { return a->pixel_error < b->pixel_error; });
+  const int n = std::min<int>(pairs, static_cast<int>(sorted.size()));
+  const cv::Size c = bank.crop().size;
+  const int cw = c.width * scale, ch = c.height * scale, label = 14, gap = 6;
+  const int cols = 4, rows = (n + cols - 1) / cols;
+  const int cell_w = 2 * cw + gap, cell_h = ch + label;
+  cv::Mat sheet(std::max(1, rows) * (cell_h + gap) + gap, cols * (cell_w + gap) + gap, CV_8UC1,
+                cv::Scalar(255));
+  for (int i = 0; i < n; ++i) {
+    const RealismPair& p =
+        *sorted[n > 1 ? static_cast<size_t>(i) * (sorted.size() - 1) / (n - 1) : 0];
+    cv::Mat real = cv::imread(p.image.string(), cv::IMREAD_GRAYSCALE);
+    auto prepared = PrepareCrop(real, bank.crop());
+    if (!prepared.ok()) continue;
+    cv::Mat1f q = prepared->normalised;
+    if (p.mirrored) cv::flip(q, q, 1);
+    cv::Mat left = NormalisedToImage(q), right = BankCropImage(bank, p.row), big;
+    const int x = gap + (i % cols) * (cell_w + gap), y = gap + (i / cols) * (cell_h + gap);
+    cv::resize(left, big, {cw, ch}, 0, 0, cv::INTER_NEAREST);
+    big.copyTo(sheet(cv::Rect(x, y, cw, ch)));
+    cv::resize(right, big, {cw, ch}, 0, 0, cv::INTER_NEAREST);
+    big.copyTo(sheet(cv::Rect(x + cw + gap / 2, y, cw, ch)));
+    cv::putText(sheet, fmt::format("{:.3f}", p.pixel_error), {x, y + ch + label - 3},
+                cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0), 1, cv::LINE_AA);
+  }
+  return sheet;
+}
+
+StatusOr<GazeEvalResult> EvaluateGaze(const Bank& bank, const KnnIndex& index,
+                                      const fs::path& dataset, const GazeEvalOptions& o) {
+  if (bank.size() == 0) return Status::Error("the bank is empty");
+  auto files = ListSamples(dataset);
+  if (!files.ok()) return files.status();
+  if (files->empty())
+    return Status::Error(fmt::format("{}: no UnityEyes .json samples in it", dataset.string()));
+  GazeEvalResult result;
+  std::vector<double> errors;
+  ProgressReporter progress(files->size(), {.label = "gaze", .enabled = o.progress});
+  for (size_t b = 0; b < files->size(); b += o.batch) {
+    std::vector<PreparedEye> eyes;
+    std::vector<GazeEvalSample> rows;
+    std::vector<glm::dvec3> truth;
+    for (size_t i = b; i < std::min(files->size(), b + o.batch); ++i) {
+      const SampleFiles& f = (*files)[i];
+      auto invalid = [&](const std::string& why) { result.invalid.push_back({f.json, why}); };
+      if (f.image.empty()) {
+        invalid("no image beside the JSON");
+        continue;
+      }
+      auto sample = ReadEyeSampleFile(f.json, o.image_size);
+      if (!sample.ok()) {
+        invalid(sample.message());
+        continue;
+      }
+      cv::Mat img = cv::imread(f.image.string(), cv::IMREAD_COLOR);
+      if (img.empty()) {
+        invalid("cannot read " + f.image.string());
+        continue;
+      }
+      auto corners = AlignmentCorners(*sample);
+      if (!corners.ok()) {
+        invalid(corners.message());
+        continue;
+      }
+      auto eye = PrepareEye(img, corners->medial, corners->lateral, corners->eye, bank.crop());
+      if (!eye.ok()) {
+        invalid(eye.message());
+        continue;
+      }
+      eyes.push_back(std::move(eye).value());
+      GazeEvalSample row;
+      row.json = f.json;
+      rows.push_back(row);
+      truth.push_back(sample->gaze_in_camera);
+    }
+    std::vector<const uint8_t*> batch;
+    for (const auto& e : eyes) batch.push_back(e.descriptor.data());
+    std::vector<std::vector<Neighbor>> found;
+    index.Search(batch, o.k, &found);
+    for (size_t j = 0; j < eyes.size(); ++j) {
+      const GazeEstimate est = EstimateGaze(bank, eyes[j].transform, found[j]);
+      GazeEvalSample& row = rows[j];
+      row.error_deg = RadToDeg(AngularDistanceRad(est.gaze_in_camera, truth[j]));
+      row.pixel_error = found[j].empty() ? 0 : found[j][0].distance;
+      const PitchYaw t = PitchYawFromVector(truth[j]);
+      row.true_pitch_deg = RadToDeg(t.pitch_rad);
+      row.true_yaw_deg = RadToDeg(t.yaw_rad);
+      row.est_pitch_deg = RadToDeg(est.pitch_rad);
+      row.est_yaw_deg = RadToDeg(est.yaw_rad);
+      errors.push_back(row.error_deg);
+      result.samples.push_back(row);
+    }
+    progress.Add(std::min(files->size(), b + o.batch) - b);
+  }
+  progress.Done();
+  result.summary = Summarise(std::move(errors));
+  return result;
+}
+
+}  // namespace gazebank::tracker

@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: MIT
+// The paper's two measures (section 7), over a bank and a kNN index.
+//
+// Realism: each real eye image (already an aligned crop of the bank's geometry, e.g. MPIIGaze's
+// normalised eyes) is normalised and matched; its pixel error is the mean absolute difference to
+// its nearest bank crop, the query exact and the bank side as stored (8-bit). The MPIIGaze eyes
+// mix left and right eyes with no label saying which, and a bank holds left eyes only, so each
+// image is also matched mirrored and the closer of the two counts: the same as a bank holding
+// both eyes.
+//
+// Gaze: each sample of a labelled folder (UnityEyes layout) is aligned by its own corner
+// landmarks, matched, and its gaze error is the angle between the estimate and the label.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+#include "core/bank.h"
+#include "tracker/knn.h"
+
+namespace gazebank::tracker {
+
+struct RealismOptions {
+  bool match_mirrored = true;  // also match each image mirrored; keep the closer
+  int batch = 32;              // images per pass over the bank
+  bool progress = true;
+};
+
+struct RealismPair {
+  std::filesystem::path image;
+  float pixel_error = 0;  // exact query vs stored neighbour
+  uint64_t row = 0;
+  bool mirrored = false;
+};
+
+struct ErrorSummary {
+  uint64_t n = 0;
+  double mean = 0, median = 0, p90 = 0;
+};
+ErrorSummary Summarise(std::vector<double> values);
+
+struct RealismResult {
+  std::vector<RealismPair> pairs;
+  std::vector<std::pair<std::filesystem::path, std::string>> invalid;  // image, reason
+  ErrorSummary summary;
+};
+
+StatusOr<RealismResult> EvaluateRealism(const Bank& bank, const KnnIndex& index,
+                                        const std::vector<std::filesystem::path>& images,
+                                        const RealismOptions& options);
+
+// A contact sheet like the paper's figure 13: rows of (real eye | nearest bank crop) pairs,
+// `pairs` of them spread evenly over the results sorted by pixel error (best first), each
+// labelled with its error.
+cv::Mat RealismSheet(const Bank& bank, const RealismResult& result, int pairs = 24, int scale = 2);
+
+struct GazeEvalOptions {
+  int k = 1;
+  int batch = 32;
+  std::optional<cv::Size> image_size;  // for original UnityEyes files without extras
+  bool progress = true;
+};
+
+struct GazeEvalSample {
+  std::filesystem::path json;
+  double error_deg = 0;
+  float pixel_error = 0;
+  double true_pitch_deg = 0, true_yaw_deg = 0, est_pitch_deg = 0, est_yaw_deg = 0;
+};
+
+struct GazeEvalResult {
+  std::vector<GazeEvalSample> samples;
+  std::vector<std::pair<std::filesystem::path, std::string>> invalid;
+  ErrorSummary summary;
+};
+
+StatusOr<GazeEvalResult> EvaluateGaze(const Bank& bank, const KnnIndex& index,
+                                      const std::filesystem::path& dataset,
+                                      const GazeEvalOptions& options);
+
+// The bank row's crop as an 8-bit image for people (normalised values x 48 + 128).
+cv::Mat BankCropImage(const Bank& bank, uint64_t row);
+cv::Mat NormalisedToImage(const cv::Mat1f& normalised);
+
+}  // namespace gazebank::tracker
