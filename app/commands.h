@@ -15,5 +15,6 @@ Runner RegisterInspect(CLI::App& app);
 Runner RegisterBankBuild(CLI::App& app);
 Runner RegisterBankInfo(CLI::App& app);
 Runner RegisterEval(CLI::App& app);
+Runner RegisterBench(CLI::App& app);
 
 }  // namespace gazebank::app

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   add(gazebank::app::RegisterBankBuild(app));
   add(gazebank::app::RegisterBankInfo(app));
   add(gazebank::app::RegisterEval(app));
+  add(gazebank::app::RegisterBench(app));
   CLI11_PARSE(app, argc, argv);
   gazebank::InitLogging(quiet     ? gazebank::LogLevel::kQuiet
                         : verbose ? gazebank::LogLevel::kVerbose

@@ -180,6 +180,18 @@ Bank::~Bank() {
   if (map_) ::munmap(map_, map_bytes_);
 }
 
+std::unique_ptr<Bank> Bank::Prefix(uint64_t count) const {
+  std::unique_ptr<Bank> b(new Bank());
+  b->path_ = path_;
+  b->info_ = info_;
+  b->info_.count = std::min(count, info_.count);
+  b->map_ = nullptr;  // borrowed
+  b->map_bytes_ = kBankHeaderBytes + b->info_.count * (info_.stride + sizeof(BankRecord));
+  b->descriptors_ = descriptors_;
+  b->records_ = records_;
+  return b;
+}
+
 StatusOr<std::unique_ptr<Bank>> Bank::Open(const fs::path& path, bool verify_payload) {
   auto fail = [&](const std::string& what) {
     return Status::Error(fmt::format("bank {}: {}", path.string(), what));

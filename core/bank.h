@@ -92,6 +92,10 @@ class Bank {
   static StatusOr<std::unique_ptr<Bank>> Open(const std::filesystem::path& path,
                                               bool verify_payload = true);
 
+  // The first `count` samples as a bank of their own, sharing this one's mapping (it must not
+  // outlive this bank): bank-size studies without copying.
+  std::unique_ptr<Bank> Prefix(uint64_t count) const;
+
   const BankInfo& info() const { return info_; }
   uint64_t size() const { return info_.count; }
   uint32_t stride() const { return info_.stride; }

@@ -42,3 +42,21 @@ gazebank_test(tracker_knn_test
 gazebank_test(tracker_eval_test
   SOURCES tracker/eval_test.cpp
   LIBS gazebank_tracker gazebank_synth)
+
+# Bad input on the command line: a clear message and a non-zero exit, never a crash.
+function(gazebank_cli_failure name regex)
+  add_test(NAME cli.${name}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_failure.sh "${regex}" ${ARGN})
+endfunction()
+set(tmp ${CMAKE_CURRENT_BINARY_DIR}/cli_tmp)
+file(MAKE_DIRECTORY ${tmp})
+file(WRITE ${tmp}/not_a_bank.bank "this is not a bank file, but it is long enough to hold a header? no")
+gazebank_cli_failure(bank_missing "no such file.*gazebank-synth bank" $<TARGET_FILE:gazebank> bank-info ${tmp}/missing.bank)
+gazebank_cli_failure(bank_foreign "too short|magic" $<TARGET_FILE:gazebank> bank-info ${tmp}/not_a_bank.bank)
+gazebank_cli_failure(eval_images_missing "no such (file|folder)" $<TARGET_FILE:gazebank> eval realism --bank ${tmp}/missing.bank --images ${tmp}/none)
+gazebank_cli_failure(eval_bad_index "index" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --index annoy)
+gazebank_cli_failure(bench_bad_list "--checks.*comma-separated" $<TARGET_FILE:gazebank> bench knn --bank ${tmp}/missing.bank --dataset ${tmp} --checks 1,x)
+gazebank_cli_failure(synth_bank_bad_crop "crop geometry" $<TARGET_FILE:gazebank-synth> bank --out ${tmp}/x.bank --crop 60x38:50,19,10,19)
+gazebank_cli_failure(synth_bank_out_is_folder "is a folder" $<TARGET_FILE:gazebank-synth> bank --out ${tmp} --assets ${tmp})
+gazebank_cli_failure(synth_merge_missing "bank .*missing.bank" $<TARGET_FILE:gazebank-synth> bank-merge ${tmp}/missing.bank --out ${tmp}/m.bank)
+gazebank_cli_failure(bank_build_empty "no UnityEyes .json samples" $<TARGET_FILE:gazebank> bank-build --images ${tmp} --out ${tmp}/b.bank)

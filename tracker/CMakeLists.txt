@@ -9,6 +9,7 @@ add_library(gazebank_tracker
   eval.cpp
   gaze.cpp
   knn.cpp
+  knn_study.cpp
 )
 target_include_directories(gazebank_tracker PUBLIC ${GAZEBANK_ROOT})
 target_include_directories(gazebank_tracker SYSTEM PRIVATE ${FLANN_INCLUDE_DIR})

@@ -129,63 +129,69 @@ cv::Mat RealismSheet(const Bank& bank, const RealismResult& result, int pairs, i
   return sheet;
 }
 
-StatusOr<GazeEvalResult> EvaluateGaze(const Bank& bank, const KnnIndex& index,
-                                      const fs::path& dataset, const GazeEvalOptions& o) {
-  if (bank.size() == 0) return Status::Error("the bank is empty");
+StatusOr<GazeQueries> LoadGazeQueries(const fs::path& dataset, const CropGeometry& crop,
+                                      const GazeEvalOptions& o) {
   auto files = ListSamples(dataset);
   if (!files.ok()) return files.status();
   if (files->empty())
     return Status::Error(fmt::format("{}: no UnityEyes .json samples in it", dataset.string()));
-  GazeEvalResult result;
-  std::vector<double> errors;
-  ProgressReporter progress(files->size(), {.label = "gaze", .enabled = o.progress});
-  for (size_t b = 0; b < files->size(); b += o.batch) {
-    std::vector<PreparedEye> eyes;
-    std::vector<GazeEvalSample> rows;
-    std::vector<glm::dvec3> truth;
-    for (size_t i = b; i < std::min(files->size(), b + o.batch); ++i) {
-      const SampleFiles& f = (*files)[i];
-      auto invalid = [&](const std::string& why) { result.invalid.push_back({f.json, why}); };
-      if (f.image.empty()) {
-        invalid("no image beside the JSON");
-        continue;
-      }
-      auto sample = ReadEyeSampleFile(f.json, o.image_size);
-      if (!sample.ok()) {
-        invalid(sample.message());
-        continue;
-      }
-      cv::Mat img = cv::imread(f.image.string(), cv::IMREAD_COLOR);
-      if (img.empty()) {
-        invalid("cannot read " + f.image.string());
-        continue;
-      }
-      auto corners = AlignmentCorners(*sample);
-      if (!corners.ok()) {
-        invalid(corners.message());
-        continue;
-      }
-      auto eye = PrepareEye(img, corners->medial, corners->lateral, corners->eye, bank.crop());
-      if (!eye.ok()) {
-        invalid(eye.message());
-        continue;
-      }
-      eyes.push_back(std::move(eye).value());
-      GazeEvalSample row;
-      row.json = f.json;
-      rows.push_back(row);
-      truth.push_back(sample->gaze_in_camera);
+  GazeQueries q;
+  ProgressReporter progress(files->size(), {.label = "align", .enabled = o.progress});
+  for (const SampleFiles& f : *files) {
+    progress.Add();
+    auto invalid = [&](const std::string& why) { q.invalid.push_back({f.json, why}); };
+    if (f.image.empty()) {
+      invalid("no image beside the JSON");
+      continue;
     }
-    std::vector<const uint8_t*> batch;
-    for (const auto& e : eyes) batch.push_back(e.descriptor.data());
+    auto sample = ReadEyeSampleFile(f.json, o.image_size);
+    if (!sample.ok()) {
+      invalid(sample.message());
+      continue;
+    }
+    cv::Mat img = cv::imread(f.image.string(), cv::IMREAD_COLOR);
+    if (img.empty()) {
+      invalid("cannot read " + f.image.string());
+      continue;
+    }
+    auto corners = AlignmentCorners(*sample);
+    if (!corners.ok()) {
+      invalid(corners.message());
+      continue;
+    }
+    auto eye = PrepareEye(img, corners->medial, corners->lateral, corners->eye, crop);
+    if (!eye.ok()) {
+      invalid(eye.message());
+      continue;
+    }
+    q.eyes.push_back(std::move(eye).value());
+    q.truth.push_back(sample->gaze_in_camera);
+    q.json.push_back(f.json);
+  }
+  progress.Done();
+  return q;
+}
+
+GazeEvalResult ScoreGaze(const Bank& bank, const KnnIndex& index, const GazeQueries& q,
+                         const GazeEvalOptions& o) {
+  GazeEvalResult result;
+  result.invalid = q.invalid;
+  std::vector<double> errors;
+  const size_t batch = static_cast<size_t>(std::max(1, o.batch));
+  for (size_t b = 0; b < q.eyes.size(); b += batch) {
+    const size_t e = std::min(q.eyes.size(), b + batch);
+    std::vector<const uint8_t*> ptrs;
+    for (size_t j = b; j < e; ++j) ptrs.push_back(q.eyes[j].descriptor.data());
     std::vector<std::vector<Neighbor>> found;
-    index.Search(batch, o.k, &found);
-    for (size_t j = 0; j < eyes.size(); ++j) {
-      const GazeEstimate est = EstimateGaze(bank, eyes[j].transform, found[j]);
-      GazeEvalSample& row = rows[j];
-      row.error_deg = RadToDeg(AngularDistanceRad(est.gaze_in_camera, truth[j]));
-      row.pixel_error = found[j].empty() ? 0 : found[j][0].distance;
-      const PitchYaw t = PitchYawFromVector(truth[j]);
+    index.Search(ptrs, o.k, &found);
+    for (size_t j = b; j < e; ++j) {
+      const std::vector<Neighbor>& nb = found[j - b];
+      const GazeEstimate est = EstimateGaze(bank, q.eyes[j].transform, nb);
+      GazeEvalSample row;
+      row.json = q.json[j];
+      row.error_deg = RadToDeg(AngularDistanceRad(est.gaze_in_camera, q.truth[j]));
+      row.pixel_error = nb.empty() ? 0 : nb[0].distance;
+      const PitchYaw t = PitchYawFromVector(q.truth[j]);
       row.true_pitch_deg = RadToDeg(t.pitch_rad);
       row.true_yaw_deg = RadToDeg(t.yaw_rad);
       row.est_pitch_deg = RadToDeg(est.pitch_rad);
@@ -193,11 +199,17 @@ StatusOr<GazeEvalResult> EvaluateGaze(const Bank& bank, const KnnIndex& index,
       errors.push_back(row.error_deg);
       result.samples.push_back(row);
     }
-    progress.Add(std::min(files->size(), b + o.batch) - b);
   }
-  progress.Done();
   result.summary = Summarise(std::move(errors));
   return result;
+}
+
+StatusOr<GazeEvalResult> EvaluateGaze(const Bank& bank, const KnnIndex& index,
+                                      const fs::path& dataset, const GazeEvalOptions& o) {
+  if (bank.size() == 0) return Status::Error("the bank is empty");
+  auto q = LoadGazeQueries(dataset, bank.crop(), o);
+  if (!q.ok()) return q.status();
+  return ScoreGaze(bank, index, *q, o);
 }
 
 }  // namespace gazebank::tracker

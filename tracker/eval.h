@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/bank.h"
+#include "tracker/gaze.h"
 #include "tracker/knn.h"
 
 namespace gazebank::tracker {
@@ -78,6 +79,19 @@ struct GazeEvalResult {
 StatusOr<GazeEvalResult> EvaluateGaze(const Bank& bank, const KnnIndex& index,
                                       const std::filesystem::path& dataset,
                                       const GazeEvalOptions& options);
+
+// The two halves of EvaluateGaze, for studies that score one query set many times: the
+// dataset's eyes aligned and prepared once, then matched.
+struct GazeQueries {
+  std::vector<PreparedEye> eyes;
+  std::vector<glm::dvec3> truth;  // gaze_in_camera labels
+  std::vector<std::filesystem::path> json;
+  std::vector<std::pair<std::filesystem::path, std::string>> invalid;
+};
+StatusOr<GazeQueries> LoadGazeQueries(const std::filesystem::path& dataset,
+                                      const CropGeometry& crop, const GazeEvalOptions& options);
+GazeEvalResult ScoreGaze(const Bank& bank, const KnnIndex& index, const GazeQueries& queries,
+                         const GazeEvalOptions& options);
 
 // The bank row's crop as an 8-bit image for people (normalised values x 48 + 128).
 cv::Mat BankCropImage(const Bank& bank, uint64_t row);

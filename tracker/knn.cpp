@@ -227,11 +227,31 @@ StatusOr<std::unique_ptr<FlannIndex>> FlannIndex::Build(const Bank& bank,
   return self;
 }
 
-std::string FlannIndex::Describe() const {
-  return fmt::format(
-      "flann (pca {}, {} trees, {} checks, re-rank {})", impl_->dims, options_.trees,
-      options_.checks < 0 ? std::string("unlimited") : std::to_string(options_.checks),
-      options_.rerank);
+std::string FlannIndex::DescribeWith(const FlannOptions& o) const {
+  return fmt::format("flann (pca {}, {} trees, {} checks, re-rank {})", impl_->dims, options_.trees,
+                     o.checks < 0 ? std::string("unlimited") : std::to_string(o.checks), o.rerank);
+}
+
+std::string FlannIndex::Describe() const { return DescribeWith(options_); }
+
+namespace {
+class FlannView final : public KnnIndex {
+ public:
+  FlannView(const FlannIndex& index, const FlannOptions& o) : index_(index), options_(o) {}
+  void Search(QueryBatch q, int k, std::vector<std::vector<Neighbor>>* out) const override {
+    index_.SearchWithOptions(options_, q, k, out);
+  }
+  std::string Describe() const override { return index_.DescribeWith(options_); }
+  size_t memory_bytes() const override { return index_.memory_bytes(); }
+
+ private:
+  const FlannIndex& index_;
+  FlannOptions options_;
+};
+}  // namespace
+
+std::unique_ptr<KnnIndex> FlannIndex::WithSearchOptions(const FlannOptions& search) const {
+  return std::make_unique<FlannView>(*this, search);
 }
 
 size_t FlannIndex::memory_bytes() const {
@@ -241,6 +261,11 @@ size_t FlannIndex::memory_bytes() const {
 }
 
 void FlannIndex::Search(QueryBatch queries, int k, std::vector<std::vector<Neighbor>>* out) const {
+  SearchWithOptions(options_, queries, k, out);
+}
+
+void FlannIndex::SearchWithOptions(const FlannOptions& options, QueryBatch queries, int k,
+                                   std::vector<std::vector<Neighbor>>* out) const {
   GB_CHECK(k >= 1);
   const Impl& m = *impl_;
   const size_t nq = queries.size();
@@ -248,13 +273,13 @@ void FlannIndex::Search(QueryBatch queries, int k, std::vector<std::vector<Neigh
   if (nq == 0) return;
   const int d = bank_.crop().descriptor_length();
   const int candidates =
-      static_cast<int>(std::min<uint64_t>(bank_.size(), std::max(options_.rerank, k)));
+      static_cast<int>(std::min<uint64_t>(bank_.size(), std::max(options.rerank, k)));
   cv::Mat1f qr = m.pca.project(ReducedQueries(queries, bank_.crop().size));
   std::vector<std::vector<size_t>> idx;
   std::vector<std::vector<float>> dist;
   flann::Matrix<float> qm(qr.ptr<float>(), nq, m.dims);
-  flann::SearchParams params(options_.checks < 0 ? flann::FLANN_CHECKS_UNLIMITED : options_.checks);
-  params.cores = ResolveThreads(options_.threads);
+  flann::SearchParams params(options.checks < 0 ? flann::FLANN_CHECKS_UNLIMITED : options.checks);
+  params.cores = ResolveThreads(options.threads);
   m.index->knnSearch(qm, idx, dist, candidates, params);
   for (size_t i = 0; i < nq; ++i) {
     std::vector<Neighbor>& v = (*out)[i];

@@ -81,6 +81,13 @@ class FlannIndex final : public KnnIndex {
   size_t memory_bytes() const override;
   double build_seconds() const { return build_seconds_; }
 
+  // The same trees searched with other checks / rerank (the build options are ignored): for
+  // sweeping search settings without rebuilding. The view must not outlive this index.
+  std::unique_ptr<KnnIndex> WithSearchOptions(const FlannOptions& search) const;
+  void SearchWithOptions(const FlannOptions& search, QueryBatch queries, int k,
+                         std::vector<std::vector<Neighbor>>* out) const;
+  std::string DescribeWith(const FlannOptions& search) const;
+
  private:
   struct Impl;
   FlannIndex(const Bank& bank, const FlannOptions& options);

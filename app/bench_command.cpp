@@ -1,0 +1,175 @@
+// SPDX-License-Identifier: MIT
+// `gazebank bench knn --bank FILE --dataset DIR`: the matcher's speed/accuracy study
+// (tracker/knn_study.h), written as CSV, a PNG plot and a Markdown table.
+#include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "app/commands.h"
+#include "app/index_flags.h"
+#include "core/file_io.h"
+#include "core/log.h"
+#include "tracker/knn.h"
+#include "tracker/knn_study.h"
+
+namespace gazebank::app {
+namespace {
+
+template <typename T>
+StatusOr<std::vector<T>> ParseList(const std::string& text, const char* flag) {
+  std::vector<T> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      size_t used = 0;
+      const long long v = std::stoll(item, &used);
+      if (used != item.size() || v < (std::is_signed_v<T> ? -1 : 1))
+        throw std::invalid_argument("");
+      out.push_back(static_cast<T>(v));
+    } catch (const std::exception&) {
+      return Status::Error(
+          fmt::format("{} '{}': expected a comma-separated list of numbers", flag, text));
+    }
+  }
+  if (out.empty()) return Status::Error(fmt::format("{} is empty", flag));
+  return out;
+}
+
+struct KnnBenchFlags {
+  std::string bank, dataset, sizes, ks = "1,2,3,5,10", pca_dims = "32,64", checks = "16,64,256";
+  std::string csv = "out/bench/knn.csv", plot = "out/bench/knn.png", size;
+  int trees = 4, rerank = 32, threads = 0, timed = 60;
+  uint64_t tile_to = 0;
+};
+
+std::string Table(const std::vector<tracker::KnnStudyRow>& rows) {
+  std::string t =
+      "| bank | index | ms/query | ms/2 eyes | recall@1 | median err k=1 | best k | median err "
+      "best k | memory MB |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const auto& r = rows[i];
+    if (r.k != 1 && r.accuracy_measured) continue;
+    // The best k among this setting's rows.
+    const tracker::KnnStudyRow* best = &r;
+    for (size_t j = i; j < rows.size(); ++j) {
+      const auto& o = rows[j];
+      if (o.bank_size != r.bank_size || o.index != r.index || o.pca_dims != r.pca_dims ||
+          o.checks != r.checks)
+        break;
+      if (o.median_error_deg < best->median_error_deg) best = &o;
+    }
+    const std::string name =
+        r.index == "exact"
+            ? std::string("exact")
+            : fmt::format("flann pca{} t{} c{} rr{}", r.pca_dims, r.trees, r.checks, r.rerank);
+    if (!r.accuracy_measured)
+      t += fmt::format("| {} (tiled) | {} | {:.3f} | {:.3f} | - | - | - | - | {:.0f} |\n",
+                       r.bank_size, name, r.ms_per_query, r.ms_per_pair, r.memory_mb);
+    else
+      t += fmt::format("| {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.2f} | {} | {:.2f} | {:.0f} |\n",
+                       r.bank_size, name, r.ms_per_query, r.ms_per_pair, r.recall_at_1,
+                       r.median_error_deg, best->k, best->median_error_deg, r.memory_mb);
+  }
+  return t;
+}
+
+int RunKnnBench(const KnnBenchFlags& f) {
+  tracker::KnnStudyOptions o;
+  o.trees = f.trees;
+  o.rerank = f.rerank;
+  o.threads = f.threads;
+  o.timed_queries = f.timed;
+  if (!f.sizes.empty()) {
+    auto s = ParseList<uint64_t>(f.sizes, "--sizes");
+    if (!s.ok()) return GB_LOG_ERROR("{}", s.message()), 2;
+    o.sizes = *s;
+  }
+  auto ks = ParseList<int>(f.ks, "--k");
+  auto dims = ParseList<int>(f.pca_dims, "--pca-dims");
+  auto checks = ParseList<int>(f.checks, "--checks");
+  for (const Status& st : {ks.status(), dims.status(), checks.status()})
+    if (!st.ok()) return GB_LOG_ERROR("{}", st.message()), 2;
+  o.ks = *ks;
+  o.pca_dims = *dims;
+  o.checks = *checks;
+  tracker::GazeEvalOptions go;
+  if (!f.size.empty()) {
+    int w = 0, h = 0;
+    if (std::sscanf(f.size.c_str(), "%dx%d", &w, &h) != 2 || w <= 0 || h <= 0)
+      return GB_LOG_ERROR("--size '{}': expected WIDTHxHEIGHT", f.size), 2;
+    go.image_size = cv::Size(w, h);
+  }
+  auto bank = OpenBank(f.bank);
+  if (!bank.ok()) return GB_LOG_ERROR("{}", bank.message()), 1;
+  auto queries = tracker::LoadGazeQueries(f.dataset, (*bank)->crop(), go);
+  if (!queries.ok()) return GB_LOG_ERROR("{}", queries.message()), 1;
+  if (queries->eyes.empty()) return GB_LOG_ERROR("{}: no usable held-out sample", f.dataset), 1;
+  const std::string machine = fmt::format("{} threads, {} SAD", std::thread::hardware_concurrency(),
+                                          tracker::SadKernelName());
+  GB_LOG_INFO("{} held-out queries; {}", queries->eyes.size(), machine);
+  auto rows = tracker::RunKnnStudy(**bank, *queries, o);
+  if (f.tile_to > (*bank)->size()) {
+    // Past the rendered bank: timing only, on repeated rows.
+    const std::filesystem::path tiled =
+        std::filesystem::temp_directory_path() / fmt::format("gazebank-tiled-{}.bank", ::getpid());
+    GB_LOG_INFO("writing a {}-row tiled bank for timing at {}", f.tile_to, tiled.string());
+    if (Status st = tracker::WriteTiledBank(**bank, f.tile_to, tiled); !st.ok())
+      return GB_LOG_ERROR("{}", st.message()), 1;
+    auto big = Bank::Open(tiled, false);
+    if (!big.ok()) return GB_LOG_ERROR("{}", big.message()), 1;
+    tracker::KnnStudyOptions to = o;
+    to.sizes = {f.tile_to};
+    auto more = tracker::RunKnnStudy(**big, *queries, to, /*timing_only=*/true);
+    rows.insert(rows.end(), more.begin(), more.end());
+    big->reset();
+    std::filesystem::remove(tiled);
+  }
+  for (const std::string& path : {f.csv, f.plot}) {
+    const auto parent = std::filesystem::path(path).parent_path();
+    if (!parent.empty())
+      if (Status st = EnsureDirectory(parent); !st.ok()) return GB_LOG_ERROR("{}", st.message()), 1;
+  }
+  if (Status st = WriteFileAtomic(f.csv, tracker::KnnStudyCsv(rows)); !st.ok())
+    return GB_LOG_ERROR("{}", st.message()), 1;
+  const cv::Mat plot = tracker::KnnStudyPlot(
+      rows, fmt::format("{} held-out eyes; {}", queries->eyes.size(), machine));
+  if (!cv::imwrite(f.plot, plot)) return GB_LOG_ERROR("cannot write {}", f.plot), 1;
+  fmt::print("{}", Table(rows));
+  GB_LOG_INFO("wrote {} and {}", f.csv, f.plot);
+  return 0;
+}
+
+}  // namespace
+
+Runner RegisterBench(CLI::App& app) {
+  auto* bench = app.add_subcommand("bench", "benchmarks (not tests): speed and accuracy");
+  bench->require_subcommand(1);
+  auto f = std::make_shared<KnnBenchFlags>();
+  auto* knn = bench->add_subcommand(
+      "knn", "kNN speed/accuracy: bank sizes x exact/FLANN settings x k on a held-out set");
+  knn->add_option("--bank", f->bank, "bank file (prefixes give the smaller sizes)")->required();
+  knn->add_option("--dataset", f->dataset, "held-out labelled folder (UnityEyes layout)")
+      ->required();
+  knn->add_option("--sizes", f->sizes,
+                  "bank sizes, e.g. 10000,30000,100000 (default: those <= bank)");
+  knn->add_option("--k", f->ks, "neighbour counts")->capture_default_str();
+  knn->add_option("--pca-dims", f->pca_dims, "FLANN PCA sizes")->capture_default_str();
+  knn->add_option("--checks", f->checks, "FLANN checks")->capture_default_str();
+  knn->add_option("--trees", f->trees, "FLANN kd-trees")->capture_default_str();
+  knn->add_option("--rerank", f->rerank, "FLANN candidates re-ranked")->capture_default_str();
+  knn->add_option("--threads", f->threads, "search threads (0 = all)")->capture_default_str();
+  knn->add_option("--timed", f->timed, "queries timed per setting")->capture_default_str();
+  knn->add_option("--tile-to", f->tile_to,
+                  "also time a bank of this many rows made by repeating the bank (timing only)");
+  knn->add_option("--size", f->size, "image size WxH of original UnityEyes files");
+  knn->add_option("--csv", f->csv, "CSV output")->capture_default_str();
+  knn->add_option("--plot", f->plot, "PNG plot output")->capture_default_str();
+  return [f] { return RunKnnBench(*f); };
+}
+
+}  // namespace gazebank::app

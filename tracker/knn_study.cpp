@@ -1,0 +1,250 @@
+// SPDX-License-Identifier: MIT
+#include "tracker/knn_study.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "core/angles.h"
+#include "core/log.h"
+#include "tracker/gaze.h"
+
+namespace gazebank::tracker {
+
+namespace {
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+// Median wall time of searching `batch` queries at once, over `rounds` different batches.
+double TimeSearch(const KnnIndex& index, const GazeQueries& q, int batch, int rounds) {
+  std::vector<double> ms;
+  const size_t n = q.eyes.size();
+  for (int r = 0; r < rounds; ++r) {
+    std::vector<const uint8_t*> ptrs;
+    for (int b = 0; b < batch; ++b) ptrs.push_back(q.eyes[(r * batch + b) % n].descriptor.data());
+    std::vector<std::vector<Neighbor>> out;
+    const auto t0 = std::chrono::steady_clock::now();
+    index.Search(ptrs, 1, &out);
+    ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return Median(ms);
+}
+
+std::vector<std::vector<Neighbor>> SearchAll(const KnnIndex& index, const GazeQueries& q, int k) {
+  std::vector<std::vector<Neighbor>> all;
+  for (size_t b = 0; b < q.eyes.size(); b += 32) {
+    std::vector<const uint8_t*> ptrs;
+    for (size_t j = b; j < std::min(q.eyes.size(), b + 32); ++j)
+      ptrs.push_back(q.eyes[j].descriptor.data());
+    std::vector<std::vector<Neighbor>> out;
+    index.Search(ptrs, k, &out);
+    for (auto& o : out) all.push_back(std::move(o));
+  }
+  return all;
+}
+
+void AddAccuracyRows(const Bank& bank, const GazeQueries& q,
+                     const std::vector<std::vector<Neighbor>>& found,
+                     const std::vector<std::vector<Neighbor>>* exact, const KnnStudyRow& base,
+                     const std::vector<int>& ks, std::vector<KnnStudyRow>* rows) {
+  double recall = 1;
+  if (exact) {
+    int hits = 0;
+    for (size_t i = 0; i < found.size(); ++i)
+      hits += !found[i].empty() && !(*exact)[i].empty() && found[i][0].sad == (*exact)[i][0].sad;
+    recall = found.empty() ? 0 : static_cast<double>(hits) / found.size();
+  }
+  for (int k : ks) {
+    std::vector<double> err;
+    for (size_t i = 0; i < found.size(); ++i) {
+      std::vector<Neighbor> nb(found[i].begin(),
+                               found[i].begin() + std::min<size_t>(k, found[i].size()));
+      const GazeEstimate e = EstimateGaze(bank, q.eyes[i].transform, nb);
+      err.push_back(RadToDeg(AngularDistanceRad(e.gaze_in_camera, q.truth[i])));
+    }
+    KnnStudyRow row = base;
+    row.k = k;
+    row.recall_at_1 = recall;
+    const ErrorSummary s = Summarise(err);
+    row.median_error_deg = s.median;
+    row.mean_error_deg = s.mean;
+    rows->push_back(row);
+  }
+}
+
+}  // namespace
+
+std::vector<KnnStudyRow> RunKnnStudy(const Bank& full, const GazeQueries& q,
+                                     const KnnStudyOptions& o, bool timing_only) {
+  std::vector<uint64_t> sizes = o.sizes;
+  if (sizes.empty()) {
+    for (uint64_t s : {10000ull, 30000ull, 100000ull, 300000ull, 1000000ull})
+      if (s <= full.size()) sizes.push_back(s);
+    if (sizes.empty() || sizes.back() != full.size()) sizes.push_back(full.size());
+  }
+  const int kmax = *std::max_element(o.ks.begin(), o.ks.end());
+  std::vector<KnnStudyRow> rows;
+  for (uint64_t size : sizes) {
+    const std::unique_ptr<Bank> bank = full.Prefix(size);
+    const double bank_mb = bank->size() * (bank->stride() + sizeof(BankRecord)) / 1e6;
+    ExactIndex exact(*bank, o.threads);
+    KnnStudyRow base;
+    base.bank_size = bank->size();
+    base.index = "exact";
+    base.ms_per_query = TimeSearch(exact, q, 1, o.timed_queries);
+    base.ms_per_pair = TimeSearch(exact, q, 2, o.timed_queries);
+    base.memory_mb = bank_mb;
+    base.accuracy_measured = !timing_only;
+    GB_LOG_INFO("bank {}: exact {:.2f} ms/query, {:.2f} ms/pair", size, base.ms_per_query,
+                base.ms_per_pair);
+    std::vector<std::vector<Neighbor>> exact_found;
+    if (!timing_only) {
+      exact_found = SearchAll(exact, q, kmax);
+      AddAccuracyRows(*bank, q, exact_found, nullptr, base, o.ks, &rows);
+    } else {
+      rows.push_back(base);
+    }
+    for (int dims : o.pca_dims) {
+      FlannOptions fo;
+      fo.pca_dims = dims;
+      fo.trees = o.trees;
+      fo.rerank = std::max(o.rerank, kmax);
+      fo.threads = o.threads;
+      auto flann = FlannIndex::Build(*bank, fo);
+      if (!flann.ok()) {
+        GB_LOG_WARN("bank {}: {}", size, flann.message());
+        continue;
+      }
+      for (int checks : o.checks) {
+        FlannOptions run = fo;
+        run.checks = checks;
+        auto searcher = (*flann)->WithSearchOptions(run);
+        KnnStudyRow r = base;
+        r.index = "flann";
+        r.pca_dims = dims;
+        r.trees = o.trees;
+        r.checks = checks;
+        r.rerank = run.rerank;
+        r.build_s = (*flann)->build_seconds();
+        r.memory_mb = bank_mb + (*flann)->memory_bytes() / 1e6;
+        r.ms_per_query = TimeSearch(*searcher, q, 1, o.timed_queries);
+        r.ms_per_pair = TimeSearch(*searcher, q, 2, o.timed_queries);
+        GB_LOG_INFO("bank {}: {} {:.3f} ms/query", size, searcher->Describe(), r.ms_per_query);
+        if (!timing_only) {
+          AddAccuracyRows(*bank, q, SearchAll(*searcher, q, kmax), &exact_found, r, o.ks, &rows);
+        } else {
+          rows.push_back(r);
+        }
+      }
+    }
+  }
+  return rows;
+}
+
+std::string KnnStudyCsv(const std::vector<KnnStudyRow>& rows) {
+  std::string out =
+      "bank_size,index,pca_dims,trees,checks,rerank,k,ms_per_query,ms_per_pair,recall_at_1,"
+      "median_gaze_error_deg,mean_gaze_error_deg,memory_mb,build_s,accuracy_measured\n";
+  for (const auto& r : rows)
+    out += fmt::format("{},{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{:.1f},{:.2f},{}\n",
+                       r.bank_size, r.index, r.pca_dims, r.trees, r.checks, r.rerank, r.k,
+                       r.ms_per_query, r.ms_per_pair, r.recall_at_1, r.median_error_deg,
+                       r.mean_error_deg, r.memory_mb, r.build_s, r.accuracy_measured ? 1 : 0);
+  return out;
+}
+
+cv::Mat KnnStudyPlot(const std::vector<KnnStudyRow>& rows, const std::string& title) {
+  std::map<std::string, std::vector<const KnnStudyRow*>> curves;
+  double xmin = 1e9, xmax = -1e9, ymin = 1e9, ymax = -1e9;
+  for (const auto& r : rows) {
+    if (r.k != 1 || !r.accuracy_measured) continue;
+    const std::string name =
+        r.index == "exact" ? "exact" : fmt::format("flann pca{} checks{}", r.pca_dims, r.checks);
+    curves[name].push_back(&r);
+    xmin = std::min(xmin, std::log10(std::max(1e-3, r.ms_per_query)));
+    xmax = std::max(xmax, std::log10(std::max(1e-3, r.ms_per_query)));
+    ymin = std::min(ymin, r.median_error_deg);
+    ymax = std::max(ymax, r.median_error_deg);
+  }
+  const int W = 900, H = 560, L = 70, R = 230, T = 40, B = 60;
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  if (curves.empty()) return img;
+  xmin = std::floor(xmin), xmax = std::max(xmin + 1, std::ceil(xmax));
+  ymin = std::floor(ymin - 0.5), ymax = std::ceil(ymax + 0.5);
+  auto px = [&](double ms, double err) {
+    const double x = (std::log10(std::max(1e-3, ms)) - xmin) / (xmax - xmin);
+    const double y = (err - ymin) / (ymax - ymin);
+    return cv::Point(L + static_cast<int>(x * (W - L - R)),
+                     H - B - static_cast<int>(y * (H - T - B)));
+  };
+  const cv::Scalar black(0, 0, 0), grey(210, 210, 210);
+  for (double e = xmin; e <= xmax + 1e-9; e += 1) {
+    const cv::Point p = px(std::pow(10, e), ymin);
+    cv::line(img, {p.x, T}, {p.x, H - B}, grey);
+    cv::putText(img, fmt::format("{:g}", std::pow(10, e)), {p.x - 12, H - B + 18},
+                cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
+  }
+  for (double y = ymin; y <= ymax + 1e-9; y += 1) {
+    const cv::Point p = px(std::pow(10, xmin), y);
+    cv::line(img, {L, p.y}, {W - R, p.y}, grey);
+    cv::putText(img, fmt::format("{:g}", y), {L - 30, p.y + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                black, 1, cv::LINE_AA);
+  }
+  cv::rectangle(img, {L, T}, {W - R, H - B}, black);
+  cv::putText(img, "ms per query (log)", {L + (W - L - R) / 2 - 70, H - 20},
+              cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
+  cv::putText(img, "median gaze error (deg), k=1", {8, T - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+              black, 1, cv::LINE_AA);
+  cv::putText(img, title, {L + 260, T - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
+  const cv::Scalar palette[] = {{0, 0, 0},      {200, 60, 20},  {20, 140, 20}, {20, 20, 200},
+                                {160, 20, 160}, {20, 150, 180}, {120, 120, 0}, {80, 80, 80}};
+  int ci = 0;
+  for (const auto& [name, pts] : curves) {
+    const cv::Scalar c = palette[ci % 8];
+    std::vector<const KnnStudyRow*> sorted = pts;
+    std::sort(sorted.begin(), sorted.end(),
+              [](auto* a, auto* b) { return a->bank_size < b->bank_size; });
+    for (size_t i = 0; i < sorted.size(); ++i) {
+      const cv::Point p = px(sorted[i]->ms_per_query, sorted[i]->median_error_deg);
+      cv::circle(img, p, 4, c, cv::FILLED, cv::LINE_AA);
+      if (i > 0)
+        cv::line(img, px(sorted[i - 1]->ms_per_query, sorted[i - 1]->median_error_deg), p, c, 2,
+                 cv::LINE_AA);
+      if (ci == 0)
+        cv::putText(img, fmt::format("{}k", sorted[i]->bank_size / 1000), p + cv::Point(6, -6),
+                    cv::FONT_HERSHEY_SIMPLEX, 0.4, c, 1, cv::LINE_AA);
+    }
+    const int ly = T + 18 + 20 * ci;
+    cv::line(img, {W - R + 12, ly - 4}, {W - R + 32, ly - 4}, c, 2, cv::LINE_AA);
+    cv::putText(img, name, {W - R + 38, ly}, cv::FONT_HERSHEY_SIMPLEX, 0.45, c, 1, cv::LINE_AA);
+    ++ci;
+  }
+  return img;
+}
+
+Status WriteTiledBank(const Bank& bank, uint64_t rows, const std::filesystem::path& path) {
+  if (bank.size() == 0) return Status::Error("cannot tile an empty bank");
+  auto w = BankWriter::Create(path, bank.crop());
+  if (!w.ok()) return w.status();
+  for (uint64_t i = 0; i < rows; ++i) {
+    const uint64_t src = i % bank.size();
+    BankRecord r = bank.record(src);
+    r.index = i;
+    GB_RETURN_IF_ERROR((*w)->Add({bank.descriptor(src), bank.stride()}, r));
+  }
+  return (*w)->Finish({{"generator", "gazebank bench knn (tiled, timing only)"},
+                       {"tiled_from", bank.path().string()}});
+}
+
+}  // namespace gazebank::tracker
