@@ -20,6 +20,7 @@ namespace {
 
 struct RealismFlags {
   std::string bank, images, sheet;
+  uint64_t limit = 0;
   bool json = false, no_mirror = false;
   IndexFlags index;
 };
@@ -44,8 +45,18 @@ void PrintHistogram(const tracker::RealismResult& r) {
   }
 }
 
+// The bank, or its first `limit` samples (0 = all).
+StatusOr<std::unique_ptr<Bank>> OpenLimited(const std::string& path, uint64_t limit) {
+  auto bank = OpenBank(path);
+  if (!bank.ok() || limit == 0 || limit >= (*bank)->size()) return bank;
+  // Prefix borrows the mapping: keep the parent alive for the process (commands are one-shot).
+  static std::vector<std::unique_ptr<Bank>> parents;
+  parents.push_back(std::move(bank).value());
+  return parents.back()->Prefix(limit);
+}
+
 int RunRealism(const RealismFlags& f) {
-  auto bank = OpenBank(f.bank);
+  auto bank = OpenLimited(f.bank, f.limit);
   if (!bank.ok()) return GB_LOG_ERROR("{}", bank.message()), 1;
   auto images = tracker::ListImages(f.images);
   if (!images.ok()) return GB_LOG_ERROR("{}", images.message()), 1;
@@ -93,13 +104,14 @@ int RunRealism(const RealismFlags& f) {
 
 struct GazeFlags {
   std::string bank, dataset, size, csv;
+  uint64_t limit = 0;
   int k = 1;
   bool json = false;
   IndexFlags index;
 };
 
 int RunGaze(const GazeFlags& f) {
-  auto bank = OpenBank(f.bank);
+  auto bank = OpenLimited(f.bank, f.limit);
   if (!bank.ok()) return GB_LOG_ERROR("{}", bank.message()), 1;
   tracker::GazeEvalOptions o;
   o.k = f.k;
@@ -164,6 +176,8 @@ Runner RegisterEval(CLI::App& app) {
   realism->add_flag("--json", rf->json, "print one JSON object instead of text");
   realism->add_flag("--no-mirror", rf->no_mirror,
                     "do not also match each image mirrored (only for known left eyes)");
+  realism->add_option("--limit", rf->limit, "use only the bank's first N samples")
+      ->capture_default_str();
   rf->index.Add(realism);
   auto gf = std::make_shared<GazeFlags>();
   auto* gaze = eval->add_subcommand("gaze", "gaze error on a labelled UnityEyes-format folder");
@@ -173,6 +187,8 @@ Runner RegisterEval(CLI::App& app) {
   gaze->add_option("--size", gf->size, "image size WxH of original UnityEyes files");
   gaze->add_option("--csv", gf->csv, "write per-sample errors");
   gaze->add_flag("--json", gf->json, "print one JSON object instead of text");
+  gaze->add_option("--limit", gf->limit, "use only the bank's first N samples")
+      ->capture_default_str();
   gf->index.Add(gaze);
   return [=] { return realism->parsed() ? RunRealism(*rf) : RunGaze(*gf); };
 }

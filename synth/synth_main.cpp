@@ -177,13 +177,18 @@ int main(int argc, char** argv) {
     return result->complete ? 0 : 3;
   }
   if (merge_cmd->parsed()) {
-    // The merged bank covers the union the shards declare: same start and count, shard 0/1.
-    auto first = Bank::Open(merge_inputs.at(0));
-    if (!first.ok()) return Fail(first.message());
-    auto set = IndexSet::FromJson((*first)->info().metadata.value("indices", nlohmann::json()));
-    if (!set.ok()) return Fail(merge_inputs[0] + ": " + set.message());
-    const IndexSet expected{set->start, set->count, 0, 1};
-    first->reset();
+    // The merged bank covers the union of the ranges the inputs declare (shards of one range,
+    // or consecutive ranges), as one shard 0/1.
+    uint64_t lo = UINT64_MAX, hi = 0;
+    for (const std::string& in : merge_inputs) {
+      auto in_bank = Bank::Open(in, /*verify_payload=*/false);
+      if (!in_bank.ok()) return Fail(in_bank.message());
+      auto set = IndexSet::FromJson((*in_bank)->info().metadata.value("indices", nlohmann::json()));
+      if (!set.ok()) return Fail(in + ": " + set.message());
+      lo = std::min(lo, set->start);
+      hi = std::max(hi, set->start + set->count);
+    }
+    const IndexSet expected{lo, hi - lo, 0, 1};
     auto merged = MergeBanks({merge_inputs.begin(), merge_inputs.end()}, merge_out, expected);
     if (!merged.ok()) return Fail(merged.message());
     GB_LOG_INFO("{}: {} samples (indices {}..{}) from {} shards", merge_out, merged->count,
