@@ -32,14 +32,12 @@ int RunBuild(const BuildFlags& f) {
     return 2;
   }
   o.crop = *crop;
-  if (!f.size.empty()) {
-    int w = 0, h = 0;
-    if (std::sscanf(f.size.c_str(), "%dx%d", &w, &h) != 2 || w <= 0 || h <= 0) {
-      GB_LOG_ERROR("--size '{}': expected WIDTHxHEIGHT", f.size);
-      return 2;
-    }
-    o.image_size = cv::Size(w, h);
+  auto size = ParseSizeFlag(f.size, "--size");
+  if (!size.ok()) {
+    GB_LOG_ERROR("{}", size.message());
+    return 2;
   }
+  o.image_size = *size;
   auto r = tracker::BuildBankFromImages(o);
   if (!r.ok()) {
     GB_LOG_ERROR("{}", r.message());

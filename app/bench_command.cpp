@@ -98,12 +98,9 @@ int RunKnnBench(const KnnBenchFlags& f) {
   o.pca_dims = *dims;
   o.checks = *checks;
   tracker::GazeEvalOptions go;
-  if (!f.size.empty()) {
-    int w = 0, h = 0;
-    if (std::sscanf(f.size.c_str(), "%dx%d", &w, &h) != 2 || w <= 0 || h <= 0)
-      return GB_LOG_ERROR("--size '{}': expected WIDTHxHEIGHT", f.size), 2;
-    go.image_size = cv::Size(w, h);
-  }
+  auto size = ParseSizeFlag(f.size, "--size");
+  if (!size.ok()) return GB_LOG_ERROR("{}", size.message()), 2;
+  go.image_size = *size;
   auto bank = OpenBank(f.bank);
   if (!bank.ok()) return GB_LOG_ERROR("{}", bank.message()), 1;
   auto queries = tracker::LoadGazeQueries(f.dataset, (*bank)->crop(), go);

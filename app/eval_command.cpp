@@ -117,12 +117,9 @@ int RunGaze(const GazeFlags& f) {
   o.k = f.k;
   o.progress = !f.json;
   if (f.k < 1) return GB_LOG_ERROR("--k must be at least 1"), 2;
-  if (!f.size.empty()) {
-    int w = 0, h = 0;
-    if (std::sscanf(f.size.c_str(), "%dx%d", &w, &h) != 2 || w <= 0 || h <= 0)
-      return GB_LOG_ERROR("--size '{}': expected WIDTHxHEIGHT", f.size), 2;
-    o.image_size = cv::Size(w, h);
-  }
+  auto size = ParseSizeFlag(f.size, "--size");
+  if (!size.ok()) return GB_LOG_ERROR("{}", size.message()), 2;
+  o.image_size = *size;
   auto index = f.index.Build(**bank);
   if (!index.ok()) return GB_LOG_ERROR("{}", index.message()), 1;
   const auto t0 = std::chrono::steady_clock::now();

@@ -34,6 +34,16 @@ StatusOr<std::unique_ptr<tracker::KnnIndex>> IndexFlags::Build(const Bank& bank)
   return std::unique_ptr<tracker::KnnIndex>(std::move(index).value());
 }
 
+StatusOr<std::optional<cv::Size>> ParseSizeFlag(const std::string& text, const char* flag) {
+  if (text.empty()) return std::optional<cv::Size>();
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
+      w <= 0 || h <= 0)
+    return Status::Error(fmt::format("{} '{}': expected WIDTHxHEIGHT, e.g. 800x600", flag, text));
+  return std::optional<cv::Size>(cv::Size(w, h));
+}
+
 StatusOr<std::unique_ptr<Bank>> OpenBank(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "core/bank.h"
@@ -22,6 +23,9 @@ struct IndexFlags {
   void Add(CLI::App* cmd);
   StatusOr<std::unique_ptr<tracker::KnnIndex>> Build(const Bank& bank) const;
 };
+
+// "WxH" of a --size flag; empty text gives no size.
+StatusOr<std::optional<cv::Size>> ParseSizeFlag(const std::string& text, const char* flag);
 
 // Opens a bank, with a message that says what to do when it is missing.
 StatusOr<std::unique_ptr<Bank>> OpenBank(const std::string& path);

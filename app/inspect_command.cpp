@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/index_flags.h"
 #include "core/angles.h"
 #include "core/eye_sample.h"
 #include "core/log.h"
@@ -19,24 +20,13 @@ struct InspectOptions {
   std::string size;  // WxH for original files that do not record it
 };
 
-std::optional<cv::Size> ParseSize(const std::string& text) {
-  int w = 0, h = 0;
-  char x = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w <= 0 ||
-      h <= 0)
-    return std::nullopt;
-  return cv::Size(w, h);
-}
-
 int RunInspect(const InspectOptions& o) {
-  std::optional<cv::Size> size;
-  if (!o.size.empty()) {
-    size = ParseSize(o.size);
-    if (!size) {
-      GB_LOG_ERROR("--size '{}': expected WIDTHxHEIGHT, e.g. 800x600", o.size);
-      return 2;
-    }
+  auto parsed = ParseSizeFlag(o.size, "--size");
+  if (!parsed.ok()) {
+    GB_LOG_ERROR("{}", parsed.message());
+    return 2;
   }
+  const std::optional<cv::Size> size = *parsed;
   int failures = 0;
   for (const auto& file : o.files) {
     auto s = ReadEyeSampleFile(file, size);

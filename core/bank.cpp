@@ -15,6 +15,7 @@
 
 #include <fmt/format.h>
 
+#include "core/angles.h"
 #include "core/file_io.h"
 
 namespace gazebank {
@@ -53,6 +54,26 @@ Status IoError(const fs::path& path, const char* what) {
 bool WriteAll(FILE* f, const void* data, size_t n) { return std::fwrite(data, 1, n, f) == n; }
 
 }  // namespace
+
+BankRecord MakeBankRecord(const EyeSample& sample, const CropTransform& transform, uint64_t seed,
+                          uint64_t index) {
+  BankRecord r{};
+  const glm::dvec3 g = sample.gaze_in_camera, gc = transform.GazeToCrop(g);
+  for (int k = 0; k < 3; ++k) {
+    r.gaze_in_camera[k] = static_cast<float>(g[k]);
+    r.gaze_in_crop[k] = static_cast<float>(gc[k]);
+  }
+  const PitchYaw py = PitchYawFromVector(g);
+  r.gaze_pitch_rad = static_cast<float>(py.pitch_rad);
+  r.gaze_yaw_rad = static_cast<float>(py.yaw_rad);
+  r.head_pitch_rad = static_cast<float>(sample.camera_pitch_rad);
+  r.head_yaw_rad = static_cast<float>(sample.camera_yaw_rad);
+  r.roll_rad = static_cast<float>(transform.roll_rad());
+  r.eye = static_cast<uint8_t>(transform.eye());
+  r.seed = seed;
+  r.index = index;
+  return r;
+}
 
 // ---------------------------------------------------------------------------------------------
 // Writer

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "core/eye_crop.h"
+#include "core/eye_sample.h"
 #include "core/status.h"
 
 namespace gazebank {
@@ -45,6 +46,10 @@ struct BankRecord {
   uint64_t index;
 };
 static_assert(sizeof(BankRecord) == 64);
+
+// The record of a sample aligned by `transform` (labels from its metadata).
+BankRecord MakeBankRecord(const EyeSample& sample, const CropTransform& transform, uint64_t seed,
+                          uint64_t index);
 
 inline constexpr uint32_t kBankVersion = 1;
 inline constexpr size_t kBankHeaderBytes = 512;

@@ -74,21 +74,7 @@ StatusOr<BankSample> RenderBankSample(Renderer& renderer, const EyeModelPack& pa
     cv::resize(grey, out.crop, o.crop.size, 0, 0, cv::INTER_AREA);
   else
     out.crop = grey;
-  BankRecord& r = out.record;
-  const glm::dvec3 g = out.sample.gaze_in_camera, gc = t->GazeToCrop(g);
-  for (int k = 0; k < 3; ++k) {
-    r.gaze_in_camera[k] = static_cast<float>(g[k]);
-    r.gaze_in_crop[k] = static_cast<float>(gc[k]);
-  }
-  const PitchYaw py = PitchYawFromVector(g);
-  r.gaze_pitch_rad = static_cast<float>(py.pitch_rad);
-  r.gaze_yaw_rad = static_cast<float>(py.yaw_rad);
-  r.head_pitch_rad = static_cast<float>(out.sample.camera_pitch_rad);
-  r.head_yaw_rad = static_cast<float>(out.sample.camera_yaw_rad);
-  r.roll_rad = static_cast<float>(t->roll_rad());
-  r.eye = static_cast<uint8_t>(Eye::kLeft);
-  r.seed = o.seed;
-  r.index = index;
+  out.record = MakeBankRecord(out.sample, *t, o.seed, index);
   return out;
 }
 

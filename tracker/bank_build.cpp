@@ -33,31 +33,12 @@ StatusOr<BankBuildResult> BuildBankFromImages(const BankBuildOptions& o) {
   for (const SampleFiles& f : *files) {
     progress.Add();
     ++position;
-    auto skip = [&](const std::string& why) { result.skipped.push_back({f.json, why}); };
-    if (f.image.empty()) {
-      skip("no image beside the JSON");
-      continue;
-    }
-    auto sample = ReadEyeSampleFile(f.json, o.image_size);
-    if (!sample.ok()) {
-      skip(sample.message());
-      continue;
-    }
-    cv::Mat img = cv::imread(f.image.string(), cv::IMREAD_COLOR);
-    if (img.empty()) {
-      skip("cannot read " + f.image.string());
-      continue;
-    }
-    auto corners = AlignmentCorners(*sample);
-    if (!corners.ok()) {
-      skip(corners.message());
-      continue;
-    }
-    auto eye = PrepareEye(img, corners->medial, corners->lateral, corners->eye, o.crop);
+    auto eye = LoadLabelledEye(f.json, f.image, o.crop, o.image_size);
     if (!eye.ok()) {
-      skip(eye.message());
+      result.skipped.push_back({f.json, eye.message()});
       continue;
     }
+    const EyeSample* sample = &eye->sample;
     // The sample's index: from our extras, else the file's number, else its position.
     uint64_t index = position;
     const std::string stem = f.json.stem().string();
@@ -74,22 +55,9 @@ StatusOr<BankBuildResult> BuildBankFromImages(const BankBuildOptions& o) {
     else if (index != last + 1)
       contiguous = false;
     last = index;
-    BankRecord r{};
-    const glm::dvec3 g = sample->gaze_in_camera, gc = eye->transform.GazeToCrop(g);
-    for (int k = 0; k < 3; ++k) {
-      r.gaze_in_camera[k] = static_cast<float>(g[k]);
-      r.gaze_in_crop[k] = static_cast<float>(gc[k]);
-    }
-    const PitchYaw py = PitchYawFromVector(g);
-    r.gaze_pitch_rad = static_cast<float>(py.pitch_rad);
-    r.gaze_yaw_rad = static_cast<float>(py.yaw_rad);
-    r.head_pitch_rad = static_cast<float>(sample->camera_pitch_rad);
-    r.head_yaw_rad = static_cast<float>(sample->camera_yaw_rad);
-    r.roll_rad = static_cast<float>(eye->transform.roll_rad());
-    r.eye = static_cast<uint8_t>(corners->eye);
-    r.seed = sample->extras ? sample->extras->seed : 0;
-    r.index = index;
-    GB_RETURN_IF_ERROR((*writer)->Add(eye->descriptor, r));
+    const BankRecord r = MakeBankRecord(*sample, eye->prepared.transform,
+                                        sample->extras ? sample->extras->seed : 0, index);
+    GB_RETURN_IF_ERROR((*writer)->Add(eye->prepared.descriptor, r));
     ++result.added;
   }
   progress.Done();

@@ -139,33 +139,13 @@ StatusOr<GazeQueries> LoadGazeQueries(const fs::path& dataset, const CropGeometr
   ProgressReporter progress(files->size(), {.label = "align", .enabled = o.progress});
   for (const SampleFiles& f : *files) {
     progress.Add();
-    auto invalid = [&](const std::string& why) { q.invalid.push_back({f.json, why}); };
-    if (f.image.empty()) {
-      invalid("no image beside the JSON");
-      continue;
-    }
-    auto sample = ReadEyeSampleFile(f.json, o.image_size);
-    if (!sample.ok()) {
-      invalid(sample.message());
-      continue;
-    }
-    cv::Mat img = cv::imread(f.image.string(), cv::IMREAD_COLOR);
-    if (img.empty()) {
-      invalid("cannot read " + f.image.string());
-      continue;
-    }
-    auto corners = AlignmentCorners(*sample);
-    if (!corners.ok()) {
-      invalid(corners.message());
-      continue;
-    }
-    auto eye = PrepareEye(img, corners->medial, corners->lateral, corners->eye, crop);
+    auto eye = LoadLabelledEye(f.json, f.image, crop, o.image_size);
     if (!eye.ok()) {
-      invalid(eye.message());
+      q.invalid.push_back({f.json, eye.message()});
       continue;
     }
-    q.eyes.push_back(std::move(eye).value());
-    q.truth.push_back(sample->gaze_in_camera);
+    q.truth.push_back(eye->sample.gaze_in_camera);
+    q.eyes.push_back(std::move(eye->prepared));
     q.json.push_back(f.json);
   }
   progress.Done();

@@ -3,6 +3,7 @@
 
 #include <glm/geometric.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
@@ -55,6 +56,22 @@ StatusOr<PreparedEye> PrepareCrop(const cv::Mat& crop, const CropGeometry& geome
   auto norm = NormaliseCrop(grey, normalise_options);
   if (!norm.ok()) return norm.status();
   return Finish(std::move(grey), std::move(norm).value(), CropTransform(), geometry);
+}
+
+StatusOr<LabelledEye> LoadLabelledEye(const std::filesystem::path& json,
+                                      const std::filesystem::path& image,
+                                      const CropGeometry& geometry,
+                                      std::optional<cv::Size> image_size) {
+  if (image.empty()) return Status::Error("no image beside the JSON");
+  auto sample = ReadEyeSampleFile(json, image_size);
+  if (!sample.ok()) return sample.status();
+  cv::Mat img = cv::imread(image.string(), cv::IMREAD_COLOR);
+  if (img.empty()) return Status::Error("cannot read " + image.string());
+  auto corners = AlignmentCorners(*sample);
+  if (!corners.ok()) return corners.status();
+  auto eye = PrepareEye(img, corners->medial, corners->lateral, corners->eye, geometry);
+  if (!eye.ok()) return eye.status();
+  return LabelledEye{std::move(sample).value(), corners->eye, std::move(eye).value()};
 }
 
 PreparedEye MirrorPrepared(const PreparedEye& eye, const CropGeometry& geometry) {

@@ -10,10 +10,13 @@
 #include <glm/vec3.hpp>
 #include <opencv2/core/mat.hpp>
 
+#include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "core/bank.h"
 #include "core/eye_crop.h"
+#include "core/eye_sample.h"
 #include "tracker/knn.h"
 
 namespace gazebank::tracker {
@@ -36,6 +39,17 @@ StatusOr<PreparedEye> PrepareEye(const cv::Mat& image, const cv::Point2d& medial
 // eyes), 8-bit grey or BGR.
 StatusOr<PreparedEye> PrepareCrop(const cv::Mat& crop, const CropGeometry& geometry,
                                   const NormaliseOptions& normalise_options = {});
+
+// A rendered sample (image + UnityEyes JSON) aligned by its own corner landmarks.
+struct LabelledEye {
+  EyeSample sample;
+  Eye eye = Eye::kLeft;
+  PreparedEye prepared;
+};
+StatusOr<LabelledEye> LoadLabelledEye(const std::filesystem::path& json,
+                                      const std::filesystem::path& image,
+                                      const CropGeometry& geometry,
+                                      std::optional<cv::Size> image_size = std::nullopt);
 
 // The same crop mirrored left-right (a right eye seen as a left one), descriptor recomputed.
 PreparedEye MirrorPrepared(const PreparedEye& eye, const CropGeometry& geometry);
