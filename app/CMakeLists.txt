@@ -6,5 +6,6 @@ add_executable(gazebank
   eval_command.cpp
   index_flags.cpp
   inspect_command.cpp
+  track_command.cpp
 )
 target_link_libraries(gazebank PRIVATE gazebank_tracker gazebank_core CLI11::CLI11 gazebank_warnings)

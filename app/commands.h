@@ -16,5 +16,6 @@ Runner RegisterBankBuild(CLI::App& app);
 Runner RegisterBankInfo(CLI::App& app);
 Runner RegisterEval(CLI::App& app);
 Runner RegisterBench(CLI::App& app);
+Runner RegisterTrack(CLI::App& app);
 
 }  // namespace gazebank::app

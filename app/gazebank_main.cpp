@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   add(gazebank::app::RegisterBankInfo(app));
   add(gazebank::app::RegisterEval(app));
   add(gazebank::app::RegisterBench(app));
+  add(gazebank::app::RegisterTrack(app));
   CLI11_PARSE(app, argc, argv);
   gazebank::InitLogging(quiet     ? gazebank::LogLevel::kQuiet
                         : verbose ? gazebank::LogLevel::kVerbose

@@ -5,15 +5,30 @@ include(GoogleTest)
 # and are reported as skipped, never as passed, when it is absent.
 set(GAZEBANK_SHARED_DIR "${GAZEBANK_ROOT}/../shared" CACHE PATH "The shared data folder")
 
-# gazebank_test(NAME SOURCES... LIBS ...)
+# The bank the replay and eval tests share, rendered once per build tree by a CTest fixture.
+set(GAZEBANK_TEST_BANK ${CMAKE_BINARY_DIR}/test_cache/paper_fast_3000.bank)
+if(TARGET gazebank-synth)
+  add_test(NAME fixture.test_bank
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_test_bank.sh $<TARGET_FILE:gazebank-synth>
+                   ${GAZEBANK_SHARED_DIR} ${GAZEBANK_TEST_BANK})
+  set_tests_properties(fixture.test_bank PROPERTIES FIXTURES_SETUP test_bank)
+endif()
+
+# gazebank_test(NAME [NEEDS_BANK] SOURCES... LIBS ...)
 function(gazebank_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "NEEDS_BANK" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main gazebank_warnings)
+  set(fixture "")
+  if(T_NEEDS_BANK)
+    set(fixture FIXTURES_REQUIRED test_bank)
+  endif()
+  # Where the data is, compiled in (the environment variables of tests/test_paths.h override).
+  target_compile_definitions(${name} PRIVATE GB_TEST_SOURCE_DIR="${GAZEBANK_ROOT}"
+                             GB_TEST_SHARED_DIR="${GAZEBANK_SHARED_DIR}"
+                             GB_TEST_BANK_PATH="${GAZEBANK_TEST_BANK}")
   gtest_discover_tests(${name}
-    PROPERTIES
-      ENVIRONMENT "GAZEBANK_SHARED=${GAZEBANK_SHARED_DIR};GAZEBANK_SOURCE_DIR=${GAZEBANK_ROOT}"
-      SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
+    PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" ${fixture}
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -39,7 +54,7 @@ gazebank_test(tracker_knn_test
   SOURCES tracker/knn_test.cpp
   LIBS gazebank_tracker)
 
-gazebank_test(tracker_eval_test
+gazebank_test(tracker_eval_test NEEDS_BANK
   SOURCES tracker/eval_test.cpp
   LIBS gazebank_tracker gazebank_synth)
 
@@ -60,3 +75,11 @@ gazebank_cli_failure(synth_bank_bad_crop "crop geometry" $<TARGET_FILE:gazebank-
 gazebank_cli_failure(synth_bank_out_is_folder "is a folder" $<TARGET_FILE:gazebank-synth> bank --out ${tmp} --assets ${tmp})
 gazebank_cli_failure(synth_merge_missing "bank .*missing.bank" $<TARGET_FILE:gazebank-synth> bank-merge ${tmp}/missing.bank --out ${tmp}/m.bank)
 gazebank_cli_failure(bank_build_empty "no UnityEyes .json samples" $<TARGET_FILE:gazebank> bank-build --images ${tmp} --out ${tmp}/b.bank)
+
+gazebank_test(tracker_replay_test NEEDS_BANK
+  SOURCES tracker/replay_test.cpp
+  LIBS gazebank_tracker)
+
+gazebank_test(tracker_pipeline_test
+  SOURCES tracker/pipeline_test.cpp
+  LIBS gazebank_tracker)

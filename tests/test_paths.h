@@ -11,15 +11,53 @@ namespace gazebank::testing {
 // The shared folder (../shared by default, GAZEBANK_SHARED overrides).
 inline std::filesystem::path SharedDir() {
   if (const char* env = std::getenv("GAZEBANK_SHARED")) return env;
+#ifdef GB_TEST_SHARED_DIR
+  return GB_TEST_SHARED_DIR;
+#else
   return "../shared";
+#endif
 }
 
 inline std::filesystem::path SourceDir() {
   if (const char* env = std::getenv("GAZEBANK_SOURCE_DIR")) return env;
+#ifdef GB_TEST_SOURCE_DIR
+  return GB_TEST_SOURCE_DIR;
+#else
   return ".";
+#endif
+}
+
+// The replay recordings (scripts/fetch-recordings puts them in .cache/recordings).
+inline std::filesystem::path RecordingsDir() {
+  if (const char* env = std::getenv("GAZEBANK_RECORDINGS")) return env;
+  return SourceDir() / ".cache" / "recordings";
+}
+
+// The bank the CTest fixture `fixture.test_bank` renders (3000 samples, paper crop, fast).
+inline std::filesystem::path TestBankPath() {
+  if (const char* env = std::getenv("GAZEBANK_TEST_BANK")) return env;
+#ifdef GB_TEST_BANK_PATH
+  return GB_TEST_BANK_PATH;
+#else
+  return "test_cache/paper_fast_3000.bank";
+#endif
 }
 
 }  // namespace gazebank::testing
+
+#define GB_REQUIRE_TEST_BANK()                                                           \
+  do {                                                                                   \
+    if (!std::filesystem::exists(::gazebank::testing::TestBankPath()))                   \
+      GTEST_SKIP() << "needs the test bank (rendered by the fixture.test_bank CTest test, " \
+                      "which needs the UnityEyes pack beside the project)";              \
+  } while (false)
+
+#define GB_REQUIRE_RECORDING(name)                                                         \
+  do {                                                                                     \
+    if (!std::filesystem::exists(::gazebank::testing::RecordingsDir() / (name)))           \
+      GTEST_SKIP() << "needs the replay recording " << (name)                              \
+                   << " (run scripts/fetch-recordings; scripts/test does it)";             \
+  } while (false)
 
 // Skips (visibly: ctest reports it as skipped) when a shared file is missing.
 #define GB_REQUIRE_SHARED_FILE(path)                                                \

@@ -1,5 +1,7 @@
 # SPDX-License-Identifier: MIT
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(dlib REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_path(FLANN_INCLUDE_DIR flann/flann.hpp REQUIRED)
 find_library(LZ4_LIBRARY lz4 REQUIRED)  # FLANN's headers use LZ4 for index serialisation
 
@@ -7,6 +9,12 @@ add_library(gazebank_tracker
   bank_build.cpp
   dataset.cpp
   eval.cpp
+  frame_source.cpp
+  landmarks.cpp
+  one_euro.cpp
+  overlay.cpp
+  pipeline.cpp
+  track_outputs.cpp
   gaze.cpp
   knn.cpp
   knn_study.cpp
@@ -14,5 +22,5 @@ add_library(gazebank_tracker
 target_include_directories(gazebank_tracker PUBLIC ${GAZEBANK_ROOT})
 target_include_directories(gazebank_tracker SYSTEM PRIVATE ${FLANN_INCLUDE_DIR})
 target_link_libraries(gazebank_tracker
-  PUBLIC gazebank_core
-  PRIVATE OpenMP::OpenMP_CXX ${LZ4_LIBRARY} gazebank_warnings)
+  PUBLIC gazebank_core opencv_videoio
+  PRIVATE dlib::dlib OpenMP::OpenMP_CXX ${LZ4_LIBRARY} gazebank_warnings)

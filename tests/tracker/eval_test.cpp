@@ -30,15 +30,11 @@ class RenderedEval : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     const std::string assets = (gazebank::testing::SharedDir() / "unityeyes").string();
-    synth::BankJobOptions b;
-    b.out = dir_ / "train.bank";
-    b.count = 1500;
-    b.seed = 1;
-    b.assets_dir = assets;
-    b.preset = synth::Preset::kFast;
-    b.progress = false;
-    auto br = synth::RunBankJob(b);
-    ASSERT_TRUE(br.ok()) << br.message();
+    if (!fs::exists(gazebank::testing::TestBankPath())) return;
+    auto bank = Bank::Open(gazebank::testing::TestBankPath());
+    ASSERT_TRUE(bank.ok()) << bank.message();
+    full_bank_ = std::move(bank).value().release();
+    bank_ = full_bank_->Prefix(1500).release();
     synth::RenderJobOptions r;
     r.out_dir = dir_ / "heldout";
     r.count = 40;
@@ -52,18 +48,23 @@ class RenderedEval : public ::testing::Test {
   }
   static void TearDownTestSuite() {
     if (!dir_.empty()) fs::remove_all(dir_);
+    delete bank_;
+    delete full_bank_;
   }
-  void SetUp() override { GB_REQUIRE_SHARED_PACK(); }
+  void SetUp() override {
+    GB_REQUIRE_SHARED_PACK();
+    GB_REQUIRE_TEST_BANK();
+  }
   static inline fs::path dir_;
+  static inline Bank* full_bank_ = nullptr;
+  static inline Bank* bank_ = nullptr;  // its first 1500 samples
 };
 
 TEST_F(RenderedEval, HeldOutSetOfBothEyesIsMatchedWithSmallGazeError) {
-  auto bank = Bank::Open(dir_ / "train.bank");
-  ASSERT_TRUE(bank.ok()) << bank.message();
-  ExactIndex index(**bank);
+  ExactIndex index(*bank_);
   GazeEvalOptions o;
   o.progress = false;
-  auto r = EvaluateGaze(**bank, index, dir_ / "heldout", o);
+  auto r = EvaluateGaze(*bank_, index, dir_ / "heldout", o);
   ASSERT_TRUE(r.ok()) << r.message();
   EXPECT_EQ(r->summary.n, 40u);
   EXPECT_TRUE(r->invalid.empty());
@@ -109,15 +110,14 @@ TEST_F(RenderedEval, ABankBuiltFromTheImagesMatchesEachSampleToItselfWithZeroGaz
 }
 
 TEST_F(RenderedEval, RealismFindsACropAndItsMirrorImage) {
-  auto bank = Bank::Open(dir_ / "train.bank");
-  ASSERT_TRUE(bank.ok());
+  const Bank* bank = bank_;
   const fs::path crops = dir_ / "crops";
   fs::create_directories(crops);
   std::vector<fs::path> images;
   for (uint64_t row : {3u, 500u, 1200u}) {
     // The stored bytes themselves as an image: an affine map of the normalised crop.
-    const cv::Size size = (*bank)->crop().size;
-    cv::Mat img = cv::Mat(size, CV_8UC1, const_cast<uint8_t*>((*bank)->descriptor(row))).clone();
+    const cv::Size size = bank->crop().size;
+    cv::Mat img = cv::Mat(size, CV_8UC1, const_cast<uint8_t*>(bank->descriptor(row))).clone();
     const fs::path p = crops / ("r" + std::to_string(row) + ".png");
     const fs::path m = crops / ("m" + std::to_string(row) + ".png");
     ASSERT_TRUE(cv::imwrite(p.string(), img));
@@ -126,10 +126,10 @@ TEST_F(RenderedEval, RealismFindsACropAndItsMirrorImage) {
     images.push_back(p);
     images.push_back(m);
   }
-  ExactIndex index(**bank);
+  ExactIndex index(*bank);
   RealismOptions o;
   o.progress = false;
-  auto r = EvaluateRealism(**bank, index, images, o);
+  auto r = EvaluateRealism(*bank, index, images, o);
   ASSERT_TRUE(r.ok()) << r.message();
   ASSERT_EQ(r->pairs.size(), 6u);
   const uint64_t rows[] = {3, 3, 500, 500, 1200, 1200};
@@ -140,12 +140,12 @@ TEST_F(RenderedEval, RealismFindsACropAndItsMirrorImage) {
   }
   // Without mirrored matching the mirror images find something else, further away.
   o.match_mirrored = false;
-  auto plain = EvaluateRealism(**bank, index, images, o);
+  auto plain = EvaluateRealism(*bank, index, images, o);
   ASSERT_TRUE(plain.ok());
   EXPECT_GT(plain->pairs[1].pixel_error, 0.2);
   // A crop of the wrong size is reported, not matched.
   cv::imwrite((crops / "small.png").string(), cv::Mat(20, 30, CV_8UC1, cv::Scalar(9)));
-  auto bad = EvaluateRealism(**bank, index, {crops / "small.png"}, o);
+  auto bad = EvaluateRealism(*bank, index, {crops / "small.png"}, o);
   ASSERT_TRUE(bad.ok());
   EXPECT_EQ(bad->summary.n, 0u);
   ASSERT_EQ(bad->invalid.size(), 1u);

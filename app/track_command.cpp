@@ -1,0 +1,126 @@
+// SPDX-License-Identifier: MIT
+// `gazebank track --input (VIDEO | DIR) --bank FILE [--csv F] [--jsonl F] [--video F]`: the
+// pipeline on a file or image folder, headless, writing per-frame results.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <string>
+
+#include "app/commands.h"
+#include "app/index_flags.h"
+#include "core/log.h"
+#include "core/progress.h"
+#include "tracker/frame_source.h"
+#include "tracker/overlay.h"
+#include "tracker/pipeline.h"
+#include "tracker/track_outputs.h"
+
+namespace gazebank::app {
+namespace {
+
+struct TrackFlags {
+  std::string input, bank, csv, jsonl, video, landmarks = tracker::kDefaultShapePredictor;
+  int k = 5;
+  int64_t max_frames = 0;
+  bool no_smooth = false;
+  IndexFlags index;
+};
+
+int RunTrack(const TrackFlags& f) {
+  if (f.csv.empty() && f.jsonl.empty() && f.video.empty())
+    GB_LOG_WARN("no --csv, --jsonl or --video given: results are only summarised");
+  auto bank = OpenBank(f.bank);
+  if (!bank.ok()) return GB_LOG_ERROR("{}", bank.message()), 1;
+  auto source = tracker::OpenSource(f.input);
+  if (!source.ok()) return GB_LOG_ERROR("{}", source.message()), 1;
+  auto index = f.index.Build(**bank);
+  if (!index.ok()) return GB_LOG_ERROR("{}", index.message()), 1;
+  tracker::PipelineOptions po;
+  po.k = f.k;
+  po.smooth = !f.no_smooth;
+  po.landmarks.model_path = f.landmarks;
+  po.keep_crops = !f.video.empty();
+  auto pipeline = tracker::Pipeline::Create(**bank, std::move(index).value(), po);
+  if (!pipeline.ok()) return GB_LOG_ERROR("{}", pipeline.message()), 1;
+  GB_LOG_INFO("input: {}", (*source)->Describe());
+  GB_LOG_INFO("bank: {} samples, crop {}; {}; k={}", (*bank)->size(), (*bank)->crop().ToString(),
+              (*pipeline)->index().Describe(), f.k);
+
+  tracker::Frame frame;
+  auto first = (*source)->Next(&frame);
+  if (!first.ok()) return GB_LOG_ERROR("{}", first.message()), 1;
+  if (!*first) return GB_LOG_ERROR("{}: no frames", f.input), 1;
+  auto outputs = tracker::TrackOutputs::Open({f.csv, f.jsonl, f.video}, (*source)->nominal_fps(),
+                                             frame.bgr.size());
+  if (!outputs.ok()) return GB_LOG_ERROR("{}", outputs.message()), 1;
+  const auto count = (*source)->frame_count();
+  ProgressReporter progress(count ? static_cast<uint64_t>(*count) : 0, {.label = "track"});
+  int64_t frames = 0, with_face = 0, with_gaze = 0;
+  double total_ms = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  Status stream_error;
+  for (bool have = true; have;) {
+    const tracker::GazeResult r = (*pipeline)->Process(frame);
+    ++frames;
+    total_ms += r.timings.total_ms;
+    with_face += !r.faces.empty();
+    with_gaze += !r.faces.empty() && r.faces[0].has_gaze;
+    cv::Mat overlay;
+    if ((*outputs)->wants_video()) {
+      overlay = frame.bgr.clone();
+      tracker::DrawOverlay(&overlay, r, {},
+                           fmt::format("frame {}  pipeline {:.1f} ms", r.frame, r.timings.total_ms));
+    }
+    if (Status st = (*outputs)->Write(r, overlay.empty() ? nullptr : &overlay); !st.ok())
+      return GB_LOG_ERROR("{}", st.message()), 1;
+    progress.Add();
+    if (f.max_frames > 0 && frames >= f.max_frames) break;
+    auto next = (*source)->Next(&frame);
+    if (!next.ok()) {
+      stream_error = next.status();
+      break;
+    }
+    have = *next;
+  }
+  progress.Done();
+  if (Status st = (*outputs)->Finish(); !st.ok()) return GB_LOG_ERROR("{}", st.message()), 1;
+  const double secs =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  GB_LOG_INFO("{} frames in {:.1f} s ({:.1f} FPS; pipeline {:.1f} ms/frame); a face in {}, gaze in {}",
+              frames, secs, frames / secs, total_ms / frames, with_face, with_gaze);
+  for (const std::string& p : {f.csv, f.jsonl, f.video})
+    if (!p.empty()) GB_LOG_INFO("wrote {}", p);
+  if (!stream_error.ok()) {
+    GB_LOG_ERROR("the input failed after {} frames: {} (results up to there are written)", frames,
+                 stream_error.message());
+    return 3;
+  }
+  if (auto damage = (*source)->damage()) {
+    GB_LOG_ERROR("{} (results up to there are written)", *damage);
+    return 3;
+  }
+  return 0;
+}
+
+}  // namespace
+
+Runner RegisterTrack(CLI::App& app) {
+  auto f = std::make_shared<TrackFlags>();
+  auto* cmd = app.add_subcommand("track", "track gaze in a video file or image folder (headless)");
+  cmd->add_option("--input", f->input, "video file or folder of images")->required();
+  cmd->add_option("--bank", f->bank, "bank file")->required();
+  cmd->add_option("--csv", f->csv, "per-frame CSV (OpenFace gaze columns)");
+  cmd->add_option("--jsonl", f->jsonl, "per-frame JSON lines with everything");
+  cmd->add_option("--video", f->video, "overlay video (.mp4 or .avi)");
+  cmd->add_option("--k", f->k, "neighbours blended per eye")->capture_default_str();
+  cmd->add_option("--landmarks", f->landmarks, "dlib 68-point shape predictor")
+      ->capture_default_str();
+  cmd->add_option("--max-frames", f->max_frames, "stop after this many frames (0 = all)");
+  cmd->add_flag("--no-smooth", f->no_smooth, "report raw per-frame gaze (no One Euro filter)");
+  f->index.kind = "flann";
+  f->index.flann.checks = 256;
+  f->index.Add(cmd);
+  return [f] { return RunTrack(*f); };
+}
+
+}  // namespace gazebank::app

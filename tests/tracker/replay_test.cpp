@@ -1,0 +1,190 @@
+// SPDX-License-Identifier: MIT
+// Replay: the whole pipeline on the recorded clips of recordings/manifest, against committed
+// expected outputs (recordings/expected/<clip>.csv, tolerances in tolerances.json beside them),
+// plus invariants that need no labels. GAZEBANK_UPDATE_EXPECTED=1 rewrites the expected files.
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "core/angles.h"
+#include "core/file_io.h"
+#include "tests/test_paths.h"
+#include "tracker/eval.h"
+#include "tracker/frame_source.h"
+#include "tracker/pipeline.h"
+
+namespace gazebank::tracker {
+namespace {
+namespace fs = std::filesystem;
+
+struct FrameRow {
+  int faces = 0;
+  std::array<float, 8> corners{};  // eye 0 medial x,y, lateral x,y, then eye 1
+  bool has_gaze = false;
+  double gx_deg = 0, gy_deg = 0;  // OpenFace gaze angles of the first face
+  glm::dvec3 eye_gaze[2];
+  bool eye_measured[2] = {false, false};
+};
+
+std::string ToCsv(const std::vector<FrameRow>& rows, const std::string& clip) {
+  std::string s = fmt::format(
+      "# expected replay of {}: test bank (3000 samples, paper crop, fast, seed 1), exact index, "
+      "k=5, One Euro on\nframe,faces,e0_mx,e0_my,e0_lx,e0_ly,e1_mx,e1_my,e1_lx,e1_ly,has_gaze,"
+      "gaze_x_deg,gaze_y_deg\n",
+      clip);
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const FrameRow& r = rows[i];
+    s += fmt::format("{},{}", i, r.faces);
+    for (float c : r.corners) s += fmt::format(",{:.1f}", c);
+    s += fmt::format(",{},{:.2f},{:.2f}\n", r.has_gaze ? 1 : 0, r.gx_deg, r.gy_deg);
+  }
+  return s;
+}
+
+std::vector<FrameRow> FromCsv(const std::string& text) {
+  std::vector<FrameRow> rows;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line.rfind("frame,", 0) == 0) continue;
+    std::istringstream ls(line);
+    std::string cell;
+    std::vector<double> v;
+    while (std::getline(ls, cell, ',')) v.push_back(std::stod(cell));
+    if (v.size() != 13) continue;
+    FrameRow r;
+    r.faces = static_cast<int>(v[1]);
+    for (int k = 0; k < 8; ++k) r.corners[k] = static_cast<float>(v[2 + k]);
+    r.has_gaze = v[10] != 0;
+    r.gx_deg = v[11];
+    r.gy_deg = v[12];
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
+}
+
+class Replay : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Replay, MatchesExpectedOutputsAndInvariants) {
+  const std::string clip = GetParam();
+  GB_REQUIRE_RECORDING(clip + ".mp4");
+  GB_REQUIRE_TEST_BANK();
+  auto bank = Bank::Open(gazebank::testing::TestBankPath());
+  ASSERT_TRUE(bank.ok()) << bank.message();
+  auto source = OpenVideoFile(gazebank::testing::RecordingsDir() / (clip + ".mp4"));
+  ASSERT_TRUE(source.ok()) << source.message();
+  PipelineOptions po;
+  po.k = 5;
+  auto pipeline = Pipeline::Create(**bank, std::make_unique<ExactIndex>(**bank), po);
+  ASSERT_TRUE(pipeline.ok()) << pipeline.message();
+
+  std::vector<FrameRow> rows;
+  Frame frame;
+  for (;;) {
+    auto more = (*source)->Next(&frame);
+    ASSERT_TRUE(more.ok()) << more.message();
+    if (!*more) break;
+    const GazeResult r = (*pipeline)->Process(frame);
+    FrameRow row;
+    row.faces = static_cast<int>(r.faces.size());
+    if (!r.faces.empty()) {
+      const FaceResult& f = r.faces[0];
+      for (int e = 0; e < 2; ++e) {
+        row.corners[4 * e + 0] = f.eyes[e].medial.x;
+        row.corners[4 * e + 1] = f.eyes[e].medial.y;
+        row.corners[4 * e + 2] = f.eyes[e].lateral.x;
+        row.corners[4 * e + 3] = f.eyes[e].lateral.y;
+        row.eye_gaze[e] = f.eyes[e].gaze;
+        row.eye_measured[e] = f.eyes[e].measured;
+        for (double c : {f.eyes[e].gaze.x, f.eyes[e].gaze.y, f.eyes[e].gaze.z})
+          ASSERT_TRUE(std::isfinite(c)) << "frame " << r.frame;
+        if (f.eyes[e].has_gaze) {
+          ASSERT_NEAR(glm::length(f.eyes[e].gaze), 1.0, 1e-6);
+        }
+      }
+      row.has_gaze = f.has_gaze;
+      row.gx_deg = RadToDeg(f.gaze_angle_x_rad);
+      row.gy_deg = RadToDeg(f.gaze_angle_y_rad);
+    }
+    rows.push_back(row);
+  }
+  ASSERT_FALSE(rows.empty());
+  auto tol_text = ReadFile(gazebank::testing::SourceDir() / "recordings/expected/tolerances.json");
+  ASSERT_TRUE(tol_text.ok()) << tol_text.message();
+  const nlohmann::json tol = nlohmann::json::parse(*tol_text);
+
+  // Invariants.
+  int with_face = 0;
+  std::vector<double> disagreement, jitter;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    with_face += rows[i].faces > 0;
+    if (rows[i].eye_measured[0] && rows[i].eye_measured[1])
+      disagreement.push_back(RadToDeg(AngularDistanceRad(rows[i].eye_gaze[0], rows[i].eye_gaze[1])));
+    if (i > 0 && rows[i].has_gaze && rows[i - 1].has_gaze)
+      jitter.push_back(std::hypot(rows[i].gx_deg - rows[i - 1].gx_deg,
+                                  rows[i].gy_deg - rows[i - 1].gy_deg));
+  }
+  const double face_fraction = static_cast<double>(with_face) / rows.size();
+  const double disagree = Percentile(disagreement, 0.5), jit = Percentile(jitter, 0.5);
+  std::printf("%s: %zu frames, face in %.3f, eyes disagree by %.1f deg (median), jitter %.2f "
+              "deg/frame (median)\n",
+              clip.c_str(), rows.size(), face_fraction, disagree, jit);
+  EXPECT_GE(face_fraction, tol["min_face_fraction"].get<double>());
+  EXPECT_LE(disagree, tol["max_eye_disagreement_median_deg"].get<double>());
+  EXPECT_LE(jit, tol["max_jitter_median_deg"].get<double>());
+
+  const fs::path expected_path =
+      gazebank::testing::SourceDir() / "recordings/expected" / (clip + ".csv");
+  if (const char* u = std::getenv("GAZEBANK_UPDATE_EXPECTED"); u && std::string(u) == "1") {
+    ASSERT_TRUE(WriteFileAtomic(expected_path, ToCsv(rows, clip)).ok());
+    std::printf("updated %s\n", expected_path.c_str());
+    return;
+  }
+  auto expected_text = ReadFile(expected_path);
+  ASSERT_TRUE(expected_text.ok()) << expected_text.message()
+                                  << " (create it with GAZEBANK_UPDATE_EXPECTED=1)";
+  const std::vector<FrameRow> expected = FromCsv(*expected_text);
+  ASSERT_EQ(expected.size(), rows.size()) << "frame count differs from the expected file";
+  int face_mismatch = 0;
+  double worst_corner = 0;
+  std::vector<double> gaze_diff;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].faces != expected[i].faces) {
+      ++face_mismatch;
+      continue;
+    }
+    if (rows[i].faces == 0) continue;
+    for (int k = 0; k < 8; ++k)
+      worst_corner = std::max<double>(worst_corner, std::abs(rows[i].corners[k] - expected[i].corners[k]));
+    if (rows[i].has_gaze && expected[i].has_gaze)
+      gaze_diff.push_back(std::hypot(rows[i].gx_deg - expected[i].gx_deg,
+                                     rows[i].gy_deg - expected[i].gy_deg));
+  }
+  std::printf("%s vs expected: %d face-count mismatches, worst corner %.2f px, gaze diff median "
+              "%.2f p95 %.2f deg\n",
+              clip.c_str(), face_mismatch, worst_corner, Percentile(gaze_diff, 0.5),
+              Percentile(gaze_diff, 0.95));
+  EXPECT_LE(face_mismatch, tol["face_count_mismatch_fraction"].get<double>() * rows.size());
+  EXPECT_LE(worst_corner, tol["corner_px"].get<double>());
+  EXPECT_LE(Percentile(gaze_diff, 0.5), tol["gaze_median_diff_deg"].get<double>());
+  EXPECT_LE(Percentile(gaze_diff, 0.95), tol["gaze_p95_diff_deg"].get<double>());
+}
+
+INSTANTIATE_TEST_SUITE_P(Clips, Replay, ::testing::Values("cap12", "cap13"),
+                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
+
+}  // namespace
+}  // namespace gazebank::tracker

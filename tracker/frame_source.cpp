@@ -1,0 +1,129 @@
+// SPDX-License-Identifier: MIT
+#include "tracker/frame_source.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <cmath>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "tracker/dataset.h"
+
+namespace gazebank::tracker {
+namespace fs = std::filesystem;
+
+namespace {
+
+class VideoFileSource final : public FrameSource {
+ public:
+  VideoFileSource(fs::path path, cv::VideoCapture cap)
+      : path_(std::move(path)), cap_(std::move(cap)) {
+    fps_ = cap_.get(cv::CAP_PROP_FPS);
+    const double n = cap_.get(cv::CAP_PROP_FRAME_COUNT);
+    if (n > 0 && std::isfinite(n)) count_ = static_cast<int64_t>(n);
+  }
+  StatusOr<bool> Next(Frame* frame) override {
+    if (done_) return false;
+    cv::Mat img;
+    if (!cap_.read(img) || img.empty()) {
+      done_ = true;
+      if (count_ && next_ < *count_ - 1)  // FFmpeg's count can be one high; allow that
+        damage_ = fmt::format("{}: the stream ended at frame {} of the {} its header promises "
+                              "(truncated or damaged)",
+                              path_.string(), next_, *count_);
+      return false;
+    }
+    frame->bgr = img.channels() == 3 ? img : cv::Mat();
+    if (frame->bgr.empty()) return Status::Error(path_.string() + ": frame is not 8-bit colour");
+    const double ms = cap_.get(cv::CAP_PROP_POS_MSEC);
+    // Presentation time when the backend gives one; else the frame number over the rate.
+    frame->timestamp_s = (ms > 0 || next_ == 0) ? ms / 1000.0 : next_ / (fps_ > 0 ? fps_ : 30.0);
+    frame->index = next_++;
+    frame->intrinsics.reset();
+    return true;
+  }
+  std::string Describe() const override {
+    return fmt::format("video {} ({} frames, {:.2f} fps)", path_.string(),
+                       count_ ? std::to_string(*count_) : std::string("?"), fps_);
+  }
+  std::optional<int64_t> frame_count() const override { return count_; }
+  double nominal_fps() const override { return fps_; }
+  std::optional<std::string> damage() const override { return damage_; }
+
+ private:
+  fs::path path_;
+  cv::VideoCapture cap_;
+  double fps_ = 0;
+  std::optional<int64_t> count_;
+  int64_t next_ = 0;
+  bool done_ = false;
+  std::optional<std::string> damage_;
+};
+
+class ImageFolderSource final : public FrameSource {
+ public:
+  ImageFolderSource(fs::path dir, std::vector<fs::path> files)
+      : dir_(std::move(dir)), files_(std::move(files)) {}
+  StatusOr<bool> Next(Frame* frame) override {
+    if (next_ >= files_.size()) return false;
+    const fs::path& p = files_[next_];
+    cv::Mat img = cv::imread(p.string(), cv::IMREAD_COLOR);
+    if (img.empty()) return Status::Error(fmt::format("{}: cannot read the image", p.string()));
+    frame->bgr = img;
+    frame->index = static_cast<int64_t>(next_);
+    frame->timestamp_s = next_ / 30.0;
+    frame->intrinsics.reset();
+    ++next_;
+    return true;
+  }
+  std::string Describe() const override {
+    return fmt::format("image folder {} ({} images)", dir_.string(), files_.size());
+  }
+  std::optional<int64_t> frame_count() const override {
+    return static_cast<int64_t>(files_.size());
+  }
+  double nominal_fps() const override { return 30; }
+
+ private:
+  fs::path dir_;
+  std::vector<fs::path> files_;
+  size_t next_ = 0;
+};
+
+}  // namespace
+
+StatusOr<std::unique_ptr<FrameSource>> OpenVideoFile(const fs::path& path,
+                                                     const SourceOptions& options) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return Status::Error(fmt::format("{}: no such file", path.string()));
+  (void)options;
+  cv::VideoCapture cap(path.string(), cv::CAP_FFMPEG);
+  if (!cap.isOpened())
+    return Status::Error(fmt::format(
+        "{}: cannot open as a video (not a video, corrupt, or a codec FFmpeg lacks)",
+        path.string()));
+  return std::unique_ptr<FrameSource>(new VideoFileSource(path, std::move(cap)));
+}
+
+StatusOr<std::unique_ptr<FrameSource>> OpenImageFolder(const fs::path& dir) {
+  auto files = ListImages(dir);
+  if (!files.ok()) return files.status();
+  if (files->empty())
+    return Status::Error(fmt::format("{}: no .jpg or .png images in it", dir.string()));
+  return std::unique_ptr<FrameSource>(new ImageFolderSource(dir, std::move(files).value()));
+}
+
+StatusOr<std::unique_ptr<FrameSource>> OpenSource(const std::string& spec,
+                                                  const SourceOptions& options) {
+  if (spec.rfind("/dev/video", 0) == 0)
+    return Status::Error(fmt::format(
+        "{}: camera capture (V4L2) is not part of this build yet; record a video and pass the file",
+        spec));
+  std::error_code ec;
+  if (fs::is_directory(spec, ec)) return OpenImageFolder(spec);
+  return OpenVideoFile(spec, options);
+}
+
+}  // namespace gazebank::tracker

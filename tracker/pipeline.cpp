@@ -1,0 +1,178 @@
+// SPDX-License-Identifier: MIT
+#include "tracker/pipeline.h"
+
+#include <glm/geometric.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <set>
+
+#include "core/angles.h"
+#include "tracker/eval.h"
+#include "tracker/gaze.h"
+
+namespace gazebank::tracker {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double Ms(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+// Landmark indices of each eye: first of its six points, medial and lateral corners.
+struct EyeLandmarks {
+  int first, medial, lateral;
+  Eye eye;
+};
+constexpr EyeLandmarks kEyes[2] = {{36, 39, 36, Eye::kRight}, {42, 42, 45, Eye::kLeft}};
+}  // namespace
+
+std::string PipelineOptions::Check() const {
+  if (std::string e = landmarks.Check(); !e.empty()) return e;
+  if (k < 1) return "k must be >= 1";
+  if (!(closed_eye_ratio >= 0) || !(max_pixel_error > 0) || !(hold_s >= 0))
+    return "closed_eye_ratio, max_pixel_error and hold_s must be non-negative";
+  return {};
+}
+
+Pipeline::Pipeline(const Bank& bank, std::unique_ptr<KnnIndex> index,
+                   const PipelineOptions& options)
+    : bank_(bank), index_(std::move(index)), options_(options) {}
+Pipeline::~Pipeline() = default;
+
+StatusOr<std::unique_ptr<Pipeline>> Pipeline::Create(const Bank& bank,
+                                                     std::unique_ptr<KnnIndex> index,
+                                                     const PipelineOptions& options) {
+  if (std::string e = options.Check(); !e.empty()) return Status::Error("pipeline: " + e);
+  if (bank.size() == 0) return Status::Error("the bank is empty");
+  auto lm = LandmarkTracker::Create(options.landmarks);
+  if (!lm.ok()) return lm.status();
+  std::unique_ptr<Pipeline> p(new Pipeline(bank, std::move(index), options));
+  p->landmarks_ = std::move(lm).value();
+  return p;
+}
+
+void Pipeline::Reset() {
+  landmarks_->Reset();
+  eye_state_.clear();
+}
+
+GazeResult Pipeline::Process(const Frame& frame) {
+  const auto t0 = Clock::now();
+  GazeResult out;
+  out.frame = frame.index;
+  out.timestamp_s = frame.timestamp_s;
+  LandmarkTimings lt;
+  const std::vector<FaceLandmarks> faces = landmarks_->Process(frame.bgr, &lt);
+  out.timings.landmarks_detect_ms = lt.detect_ms;
+  out.timings.landmarks_shape_ms = lt.shape_ms;
+
+  // Align every eye, then match them in one batch.
+  const auto t1 = Clock::now();
+  struct Pending {
+    size_t face;
+    int eye;
+    PreparedEye prepared;
+  };
+  std::vector<Pending> pending;
+  out.faces.resize(faces.size());
+  for (size_t f = 0; f < faces.size(); ++f) {
+    FaceResult& fr = out.faces[f];
+    fr.id = faces[f].id;
+    fr.box = faces[f].box;
+    fr.landmarks = faces[f].points;
+    fr.detected = faces[f].detected;
+    for (int e = 0; e < 2; ++e) {
+      EyeResult& er = fr.eyes[e];
+      const EyeLandmarks& el = kEyes[e];
+      er.medial = fr.landmarks[el.medial];
+      er.lateral = fr.landmarks[el.lateral];
+      er.eye_aspect_ratio = EyeAspectRatio(fr.landmarks, el.first);
+      if (er.eye_aspect_ratio < options_.closed_eye_ratio) {
+        er.status = "closed";
+        continue;
+      }
+      auto prepared = PrepareEye(frame.bgr, er.medial, er.lateral, el.eye, bank_.crop());
+      if (!prepared.ok()) {
+        er.status = prepared.message();
+        continue;
+      }
+      pending.push_back({f, e, std::move(prepared).value()});
+    }
+  }
+  const auto t2 = Clock::now();
+  std::vector<const uint8_t*> batch;
+  for (const auto& p : pending) batch.push_back(p.prepared.descriptor.data());
+  std::vector<std::vector<Neighbor>> found;
+  if (!batch.empty()) index_->Search(batch, options_.k, &found);
+  const auto t3 = Clock::now();
+  for (size_t i = 0; i < pending.size(); ++i) {
+    EyeResult& er = out.faces[pending[i].face].eyes[pending[i].eye];
+    if (found[i].empty()) {
+      er.status = "no neighbour";
+      continue;
+    }
+    const GazeEstimate est = EstimateGaze(bank_, pending[i].prepared.transform, found[i]);
+    er.measured = true;
+    er.status = "ok";
+    er.raw_gaze = est.gaze_in_camera;
+    er.pixel_error = est.distance;
+    er.neighbor_row = found[i][0].row;
+    er.confidence = static_cast<float>(std::clamp(
+        (options_.max_pixel_error - est.distance) / (options_.max_pixel_error * 0.5), 0.0, 1.0));
+    if (options_.keep_crops) {
+      er.crop = pending[i].prepared.crop;
+      er.neighbor_crop = BankCropImage(bank_, er.neighbor_row);
+    }
+  }
+
+  // Filter, hold, and combine.
+  std::set<std::pair<int, int>> seen;
+  for (FaceResult& fr : out.faces) {
+    glm::dvec3 sum(0.0);
+    float conf = 0;
+    int n = 0;
+    for (int e = 0; e < 2; ++e) {
+      EyeResult& er = fr.eyes[e];
+      const auto key = std::make_pair(fr.id, e);
+      seen.insert(key);
+      EyeState& st = eye_state_.try_emplace(key, EyeState{GazeFilter(options_.filter)}).first->second;
+      if (er.measured) {
+        er.gaze = options_.smooth ? st.filter.Filter(er.raw_gaze, frame.timestamp_s) : er.raw_gaze;
+        st.last = er.gaze;
+        st.last_t = frame.timestamp_s;
+        st.has_last = true;
+        er.has_gaze = true;
+      } else if (st.has_last && frame.timestamp_s - st.last_t <= options_.hold_s) {
+        er.gaze = st.last;
+        er.has_gaze = true;
+        er.confidence = 0;
+        if (er.status != "closed") er.status = "held: " + er.status;
+      }
+      if (er.has_gaze) {
+        const PitchYaw py = PitchYawFromVector(er.gaze);
+        er.pitch_rad = py.pitch_rad;
+        er.yaw_rad = py.yaw_rad;
+        sum += er.gaze;
+        conf += er.confidence;
+        ++n;
+      }
+    }
+    if (n > 0) {
+      fr.has_gaze = true;
+      fr.gaze = glm::normalize(sum);
+      fr.confidence = conf / 2.0f;  // an eye without a measurement counts as 0
+      // OpenFace: gaze_angle_x = atan2(x, -z), gaze_angle_y = atan2(y, -z).
+      fr.gaze_angle_x_rad = std::atan2(fr.gaze.x, -fr.gaze.z);
+      fr.gaze_angle_y_rad = std::atan2(fr.gaze.y, -fr.gaze.z);
+    }
+  }
+  // Faces that were lost: their filters start afresh if they come back.
+  for (auto it = eye_state_.begin(); it != eye_state_.end();)
+    it = seen.count(it->first) ? std::next(it) : eye_state_.erase(it);
+  out.timings.align_ms = Ms(t1, t2);
+  out.timings.knn_ms = Ms(t2, t3);
+  out.timings.total_ms = Ms(t0, Clock::now());
+  return out;
+}
+
+}  // namespace gazebank::tracker

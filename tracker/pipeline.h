@@ -1,0 +1,106 @@
+// SPDX-License-Identifier: MIT
+// The per-frame pipeline: frame -> faces and landmarks -> per eye: corners, aligned crop,
+// neighbours in the bank, gaze -> one GazeResult with per-stage timings.
+//
+// Eyes follow OpenFace's numbering: eye 0 is the one on the image's left (the subject's right
+// eye, landmarks 36-41), eye 1 the subject's left eye (42-47). All eyes of a frame are matched in
+// one batch. Per face and eye, the gaze goes through a One Euro filter (tracker/one_euro.h) that
+// is reset when the face is lost. A closed eye (eye aspect ratio under `closed_eye_ratio`) or an
+// eye with no usable crop gives no new measurement: the last filtered gaze is held, flagged, with
+// confidence 0, for at most `hold_s`; after that the eye reports no gaze.
+#pragma once
+
+#include <glm/vec3.hpp>
+#include <opencv2/core/mat.hpp>
+
+#include <array>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/bank.h"
+#include "tracker/frame_source.h"
+#include "tracker/knn.h"
+#include "tracker/landmarks.h"
+#include "tracker/one_euro.h"
+
+namespace gazebank::tracker {
+
+struct PipelineOptions {
+  LandmarkOptions landmarks;
+  int k = 5;                         // neighbours blended
+  OneEuroOptions filter;
+  bool smooth = true;
+  double closed_eye_ratio = 0.15;    // eye aspect ratio below which an eye counts as closed
+  double max_pixel_error = 0.75;     // a nearest neighbour further than this gives confidence 0
+  double hold_s = 0.5;               // how long a held gaze is reported for a closed eye
+  bool keep_crops = false;           // keep each eye's crop and neighbour (for the window)
+  std::string Check() const;
+};
+
+struct EyeResult {
+  bool has_gaze = false;   // a gaze is reported (measured this frame, or held)
+  bool measured = false;   // from this frame's crop
+  std::string status;      // "ok", "closed", "held", or why there is no crop
+  cv::Point2f medial, lateral;
+  double eye_aspect_ratio = 0;
+  glm::dvec3 gaze{0, 0, -1};      // filtered, camera frame
+  glm::dvec3 raw_gaze{0, 0, -1};  // this frame's unfiltered estimate
+  double pitch_rad = 0, yaw_rad = 0;  // of gaze
+  float pixel_error = 0;          // nearest neighbour's distance
+  float confidence = 0;           // 0..1
+  uint64_t neighbor_row = 0;
+  cv::Mat crop, neighbor_crop;    // with keep_crops: 8-bit grey
+};
+
+struct FaceResult {
+  int id = 0;
+  cv::Rect2f box;
+  std::array<cv::Point2f, 68> landmarks{};
+  bool detected = false;
+  std::array<EyeResult, 2> eyes;
+  bool has_gaze = false;       // at least one eye reports a gaze
+  glm::dvec3 gaze{0, 0, -1};   // mean of the eyes that report one
+  double gaze_angle_x_rad = 0, gaze_angle_y_rad = 0;  // OpenFace's gaze_angle_x / _y
+  float confidence = 0;
+};
+
+struct StageTimings {
+  double landmarks_detect_ms = 0, landmarks_shape_ms = 0, align_ms = 0, knn_ms = 0, total_ms = 0;
+};
+
+struct GazeResult {
+  int64_t frame = 0;
+  double timestamp_s = 0;
+  std::vector<FaceResult> faces;
+  StageTimings timings;
+};
+
+class Pipeline {
+ public:
+  ~Pipeline();
+  static StatusOr<std::unique_ptr<Pipeline>> Create(const Bank& bank,
+                                                    std::unique_ptr<KnnIndex> index,
+                                                    const PipelineOptions& options);
+  GazeResult Process(const Frame& frame);
+  void Reset();
+  const KnnIndex& index() const { return *index_; }
+  const Bank& bank() const { return bank_; }
+
+ private:
+  Pipeline(const Bank& bank, std::unique_ptr<KnnIndex> index, const PipelineOptions& options);
+  struct EyeState {
+    GazeFilter filter;
+    glm::dvec3 last{0, 0, -1};
+    double last_t = -1e9;
+    bool has_last = false;
+  };
+  const Bank& bank_;
+  std::unique_ptr<KnnIndex> index_;
+  PipelineOptions options_;
+  std::unique_ptr<LandmarkTracker> landmarks_;
+  std::map<std::pair<int, int>, EyeState> eye_state_;  // (face id, eye)
+};
+
+}  // namespace gazebank::tracker

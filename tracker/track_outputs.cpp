@@ -1,0 +1,189 @@
+// SPDX-License-Identifier: MIT
+#include "tracker/track_outputs.h"
+
+#include <opencv2/videoio.hpp>
+
+#include <cstdio>
+#include <fstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "core/file_io.h"
+
+namespace gazebank::tracker {
+namespace fs = std::filesystem;
+
+std::string CsvHeader() {
+  std::string h =
+      "frame,face_id,timestamp,confidence,success,gaze_0_x,gaze_0_y,gaze_0_z,gaze_1_x,gaze_1_y,"
+      "gaze_1_z,gaze_angle_x,gaze_angle_y";
+  for (int e = 0; e < 2; ++e)
+    h += fmt::format(
+        ",eye_{0}_medial_x,eye_{0}_medial_y,eye_{0}_lateral_x,eye_{0}_lateral_y,eye_{0}_"
+        "confidence,eye_{0}_pixel_error,eye_{0}_measured",
+        e);
+  return h + "\n";
+}
+
+std::string CsvRows(const GazeResult& r) {
+  // OpenFace numbers frames from 1.
+  if (r.faces.empty())
+    return fmt::format("{},0,{:.3f},0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n",
+                       r.frame + 1, r.timestamp_s);
+  std::string out;
+  for (const FaceResult& f : r.faces) {
+    out += fmt::format("{},{},{:.3f},{:.3f},{}", r.frame + 1, f.id, r.timestamp_s, f.confidence,
+                       f.has_gaze ? 1 : 0);
+    for (int e = 0; e < 2; ++e) {
+      const EyeResult& er = f.eyes[e];
+      const glm::dvec3 g = er.has_gaze ? er.gaze : glm::dvec3(0.0);
+      out += fmt::format(",{:.5f},{:.5f},{:.5f}", g.x, g.y, g.z);
+    }
+    out += fmt::format(",{:.5f},{:.5f}", f.gaze_angle_x_rad, f.gaze_angle_y_rad);
+    for (int e = 0; e < 2; ++e) {
+      const EyeResult& er = f.eyes[e];
+      out += fmt::format(",{:.2f},{:.2f},{:.2f},{:.2f},{:.3f},{:.4f},{}", er.medial.x, er.medial.y,
+                         er.lateral.x, er.lateral.y, er.confidence, er.pixel_error,
+                         er.measured ? 1 : 0);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::string JsonLine(const GazeResult& r) {
+  nlohmann::json j;
+  j["frame"] = r.frame;
+  j["timestamp_s"] = r.timestamp_s;
+  j["timings_ms"] = {{"detect", r.timings.landmarks_detect_ms},
+                     {"shape", r.timings.landmarks_shape_ms},
+                     {"align", r.timings.align_ms},
+                     {"knn", r.timings.knn_ms},
+                     {"total", r.timings.total_ms}};
+  j["faces"] = nlohmann::json::array();
+  for (const FaceResult& f : r.faces) {
+    nlohmann::json jf;
+    jf["id"] = f.id;
+    jf["box"] = {f.box.x, f.box.y, f.box.width, f.box.height};
+    jf["detected"] = f.detected;
+    jf["has_gaze"] = f.has_gaze;
+    jf["confidence"] = f.confidence;
+    jf["gaze"] = {f.gaze.x, f.gaze.y, f.gaze.z};
+    jf["gaze_angle_rad"] = {f.gaze_angle_x_rad, f.gaze_angle_y_rad};
+    nlohmann::json lm = nlohmann::json::array();
+    for (const auto& p : f.landmarks) lm.push_back({p.x, p.y});
+    jf["landmarks"] = lm;
+    for (int e = 0; e < 2; ++e) {
+      const EyeResult& er = f.eyes[e];
+      jf["eyes"].push_back({{"has_gaze", er.has_gaze},
+                            {"measured", er.measured},
+                            {"status", er.status},
+                            {"medial", {er.medial.x, er.medial.y}},
+                            {"lateral", {er.lateral.x, er.lateral.y}},
+                            {"eye_aspect_ratio", er.eye_aspect_ratio},
+                            {"gaze", {er.gaze.x, er.gaze.y, er.gaze.z}},
+                            {"raw_gaze", {er.raw_gaze.x, er.raw_gaze.y, er.raw_gaze.z}},
+                            {"pitch_rad", er.pitch_rad},
+                            {"yaw_rad", er.yaw_rad},
+                            {"pixel_error", er.pixel_error},
+                            {"confidence", er.confidence},
+                            {"neighbor_row", er.neighbor_row}});
+    }
+    j["faces"].push_back(jf);
+  }
+  return j.dump() + "\n";
+}
+
+struct TrackOutputs::Impl {
+  TrackOutputPaths paths;
+  fs::path csv_tmp, jsonl_tmp, video_tmp;
+  std::ofstream csv, jsonl;
+  cv::VideoWriter video;
+  bool finished = false;
+  ~Impl() {
+    if (finished) return;
+    std::error_code ec;
+    for (const fs::path& p : {csv_tmp, jsonl_tmp, video_tmp})
+      if (!p.empty()) fs::remove(p, ec);
+  }
+};
+
+TrackOutputs::TrackOutputs(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+TrackOutputs::~TrackOutputs() = default;
+
+bool TrackOutputs::wants_video() const { return !impl_->paths.video.empty(); }
+
+StatusOr<std::unique_ptr<TrackOutputs>> TrackOutputs::Open(const TrackOutputPaths& paths,
+                                                           double fps, cv::Size size) {
+  auto impl = std::make_unique<Impl>();
+  impl->paths = paths;
+  for (const fs::path& p : {paths.csv, paths.jsonl, paths.video}) {
+    if (p.empty()) continue;
+    std::error_code ec;
+    if (fs::is_directory(p, ec))
+      return Status::Error(fmt::format("{} is a folder; give a file name", p.string()));
+    if (!p.parent_path().empty()) GB_RETURN_IF_ERROR(EnsureDirectory(p.parent_path()));
+  }
+  if (!paths.csv.empty()) {
+    impl->csv_tmp = TempPathFor(paths.csv);
+    impl->csv.open(impl->csv_tmp);
+    if (!impl->csv) return Status::Error("cannot write " + impl->csv_tmp.string());
+    impl->csv << CsvHeader();
+  }
+  if (!paths.jsonl.empty()) {
+    impl->jsonl_tmp = TempPathFor(paths.jsonl);
+    impl->jsonl.open(impl->jsonl_tmp);
+    if (!impl->jsonl) return Status::Error("cannot write " + impl->jsonl_tmp.string());
+  }
+  if (!paths.video.empty()) {
+    // The temporary keeps the extension: OpenCV picks the container from it.
+    impl->video_tmp = paths.video.parent_path() /
+                      ("." + paths.video.stem().string() + ".tmp" + paths.video.extension().string());
+    const std::string ext = paths.video.extension().string();
+    const int fourcc = ext == ".avi" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
+                                     : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
+    if (!impl->video.open(impl->video_tmp.string(), cv::CAP_FFMPEG, fourcc, fps > 0 ? fps : 25,
+                          size))
+      return Status::Error(fmt::format("cannot write video {} (use .mp4 or .avi)",
+                                       paths.video.string()));
+  }
+  return std::unique_ptr<TrackOutputs>(new TrackOutputs(std::move(impl)));
+}
+
+Status TrackOutputs::Write(const GazeResult& r, const cv::Mat* overlay) {
+  Impl& m = *impl_;
+  if (m.csv.is_open()) m.csv << CsvRows(r);
+  if (m.jsonl.is_open()) m.jsonl << JsonLine(r);
+  if (m.video.isOpened() && overlay) m.video.write(*overlay);
+  if ((m.csv.is_open() && !m.csv) || (m.jsonl.is_open() && !m.jsonl))
+    return Status::Error("writing the results failed (disk full?)");
+  return Status::Ok();
+}
+
+Status TrackOutputs::Finish() {
+  Impl& m = *impl_;
+  auto place = [](const fs::path& tmp, const fs::path& target) -> Status {
+    if (std::rename(tmp.c_str(), target.c_str()) != 0)
+      return Status::Error(fmt::format("cannot move {} into place", target.string()));
+    return Status::Ok();
+  };
+  if (m.csv.is_open()) {
+    m.csv.close();
+    if (!m.csv) return Status::Error("writing " + m.paths.csv.string() + " failed");
+    GB_RETURN_IF_ERROR(place(m.csv_tmp, m.paths.csv));
+  }
+  if (m.jsonl.is_open()) {
+    m.jsonl.close();
+    if (!m.jsonl) return Status::Error("writing " + m.paths.jsonl.string() + " failed");
+    GB_RETURN_IF_ERROR(place(m.jsonl_tmp, m.paths.jsonl));
+  }
+  if (m.video.isOpened()) {
+    m.video.release();
+    GB_RETURN_IF_ERROR(place(m.video_tmp, m.paths.video));
+  }
+  m.finished = true;
+  return Status::Ok();
+}
+
+}  // namespace gazebank::tracker

@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: MIT
+// What `gazebank track` writes per frame: a CSV with OpenFace's gaze columns (frame, face_id,
+// timestamp, confidence, success, gaze_0_x .. gaze_1_z, gaze_angle_x, gaze_angle_y; eye 0 is the
+// left-most eye in the image) plus eye-corner and per-eye columns, a JSONL file with everything,
+// and an overlay video. Each goes to a temporary file beside its target and is renamed into place
+// by Finish(), so a target is either complete or untouched; a run stopped by damage in its input
+// still finishes what it wrote.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "core/status.h"
+#include "tracker/pipeline.h"
+
+namespace gazebank::tracker {
+
+struct TrackOutputPaths {
+  std::filesystem::path csv, jsonl, video;  // empty = not written
+};
+
+class TrackOutputs {
+ public:
+  ~TrackOutputs();
+  static StatusOr<std::unique_ptr<TrackOutputs>> Open(const TrackOutputPaths& paths, double fps,
+                                                      cv::Size frame_size);
+  bool wants_video() const;
+  Status Write(const GazeResult& result, const cv::Mat* overlay_frame);
+  Status Finish();
+
+ private:
+  struct Impl;
+  explicit TrackOutputs(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// The CSV header and one frame's rows (one per face; a single success=0 row when none).
+std::string CsvHeader();
+std::string CsvRows(const GazeResult& result);
+std::string JsonLine(const GazeResult& result);
+
+}  // namespace gazebank::tracker
