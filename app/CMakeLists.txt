@@ -9,3 +9,26 @@ add_executable(gazebank
   track_command.cpp
 )
 target_link_libraries(gazebank PRIVATE gazebank_tracker gazebank_core CLI11::CLI11 gazebank_warnings)
+
+# The live window: GLFW + OpenGL + Dear ImGui. Debian's libimgui-dev ships the library without its
+# platform backends, whose sources it installs as examples; they are compiled from there.
+find_package(glfw3 QUIET)
+find_package(OpenGL QUIET COMPONENTS OpenGL)
+set(IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
+find_library(IMGUI_LIBRARY imgui)
+find_library(STB_LIBRARY stb)
+if(glfw3_FOUND AND OpenGL_OpenGL_FOUND AND IMGUI_LIBRARY AND EXISTS ${IMGUI_BACKENDS}/imgui_impl_glfw.cpp)
+  add_library(gazebank_imgui_backends STATIC ${IMGUI_BACKENDS}/imgui_impl_glfw.cpp
+                                             ${IMGUI_BACKENDS}/imgui_impl_opengl3.cpp)
+  target_include_directories(gazebank_imgui_backends SYSTEM PUBLIC /usr/include/imgui
+                             /usr/include/imgui/backends)
+  target_link_libraries(gazebank_imgui_backends PUBLIC ${IMGUI_LIBRARY} ${STB_LIBRARY} glfw
+                        OpenGL::OpenGL ${CMAKE_DL_LIBS})
+  target_sources(gazebank PRIVATE live_command.cpp)
+  target_compile_definitions(gazebank PRIVATE GAZEBANK_HAVE_WINDOW)
+  target_link_libraries(gazebank PRIVATE gazebank_imgui_backends)
+  set(GAZEBANK_HAVE_WINDOW ON PARENT_SCOPE)
+else()
+  message(WARNING "gazebank live (the window) is not built: it needs libglfw3-dev, libgl-dev and "
+                  "libimgui-dev (with its backend sources in ${IMGUI_BACKENDS})")
+endif()

@@ -17,5 +17,6 @@ Runner RegisterBankInfo(CLI::App& app);
 Runner RegisterEval(CLI::App& app);
 Runner RegisterBench(CLI::App& app);
 Runner RegisterTrack(CLI::App& app);
+Runner RegisterLive(CLI::App& app);  // only with GAZEBANK_HAVE_WINDOW
 
 }  // namespace gazebank::app

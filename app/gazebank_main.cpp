@@ -24,6 +24,9 @@ int main(int argc, char** argv) {
   add(gazebank::app::RegisterEval(app));
   add(gazebank::app::RegisterBench(app));
   add(gazebank::app::RegisterTrack(app));
+#ifdef GAZEBANK_HAVE_WINDOW
+  add(gazebank::app::RegisterLive(app));
+#endif
   CLI11_PARSE(app, argc, argv);
   gazebank::InitLogging(quiet     ? gazebank::LogLevel::kQuiet
                         : verbose ? gazebank::LogLevel::kVerbose

@@ -68,8 +68,9 @@ int RunTrack(const TrackFlags& f) {
     cv::Mat overlay;
     if ((*outputs)->wants_video()) {
       overlay = frame.bgr.clone();
-      tracker::DrawOverlay(&overlay, r, {},
-                           fmt::format("frame {}  pipeline {:.1f} ms", r.frame, r.timings.total_ms));
+      tracker::DrawOverlay(
+          &overlay, r, {},
+          fmt::format("frame {}  pipeline {:.1f} ms", r.frame, r.timings.total_ms));
     }
     if (Status st = (*outputs)->Write(r, overlay.empty() ? nullptr : &overlay); !st.ok())
       return GB_LOG_ERROR("{}", st.message()), 1;
@@ -84,10 +85,10 @@ int RunTrack(const TrackFlags& f) {
   }
   progress.Done();
   if (Status st = (*outputs)->Finish(); !st.ok()) return GB_LOG_ERROR("{}", st.message()), 1;
-  const double secs =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  GB_LOG_INFO("{} frames in {:.1f} s ({:.1f} FPS; pipeline {:.1f} ms/frame); a face in {}, gaze in {}",
-              frames, secs, frames / secs, total_ms / frames, with_face, with_gaze);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  GB_LOG_INFO(
+      "{} frames in {:.1f} s ({:.1f} FPS; pipeline {:.1f} ms/frame); a face in {}, gaze in {}",
+      frames, secs, frames / secs, total_ms / frames, with_face, with_gaze);
   for (const std::string& p : {f.csv, f.jsonl, f.video})
     if (!p.empty()) GB_LOG_INFO("wrote {}", p);
   if (!stream_error.ok()) {

@@ -83,3 +83,13 @@ gazebank_test(tracker_replay_test NEEDS_BANK
 gazebank_test(tracker_pipeline_test
   SOURCES tracker/pipeline_test.cpp
   LIBS gazebank_tracker)
+
+# The live window in a real X server (Xvfb), screenshot checked.
+if(TARGET gazebank AND GAZEBANK_HAVE_WINDOW)
+  add_test(NAME window.live_screenshot
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/window_test.sh $<TARGET_FILE:gazebank>
+                   ${GAZEBANK_TEST_BANK} ${GAZEBANK_ROOT}/.cache/recordings/cap12.mp4
+                   ${CMAKE_CURRENT_BINARY_DIR}/window_test)
+  set_tests_properties(window.live_screenshot PROPERTIES SKIP_RETURN_CODE 77
+                       FIXTURES_REQUIRED test_bank)
+endif()

@@ -30,9 +30,10 @@ class VideoFileSource final : public FrameSource {
     if (!cap_.read(img) || img.empty()) {
       done_ = true;
       if (count_ && next_ < *count_ - 1)  // FFmpeg's count can be one high; allow that
-        damage_ = fmt::format("{}: the stream ended at frame {} of the {} its header promises "
-                              "(truncated or damaged)",
-                              path_.string(), next_, *count_);
+        damage_ = fmt::format(
+            "{}: the stream ended at frame {} of the {} its header promises "
+            "(truncated or damaged)",
+            path_.string(), next_, *count_);
       return false;
     }
     frame->bgr = img.channels() == 3 ? img : cv::Mat();
@@ -101,9 +102,9 @@ StatusOr<std::unique_ptr<FrameSource>> OpenVideoFile(const fs::path& path,
   (void)options;
   cv::VideoCapture cap(path.string(), cv::CAP_FFMPEG);
   if (!cap.isOpened())
-    return Status::Error(fmt::format(
-        "{}: cannot open as a video (not a video, corrupt, or a codec FFmpeg lacks)",
-        path.string()));
+    return Status::Error(
+        fmt::format("{}: cannot open as a video (not a video, corrupt, or a codec FFmpeg lacks)",
+                    path.string()));
   return std::unique_ptr<FrameSource>(new VideoFileSource(path, std::move(cap)));
 }
 

@@ -17,9 +17,9 @@
 namespace gazebank::tracker {
 
 struct Frame {
-  cv::Mat bgr;               // 8-bit BGR
-  double timestamp_s = 0;    // presentation time (files) or capture time (cameras)
-  int64_t index = 0;         // 0-based frame number in the stream
+  cv::Mat bgr;             // 8-bit BGR
+  double timestamp_s = 0;  // presentation time (files) or capture time (cameras)
+  int64_t index = 0;       // 0-based frame number in the stream
   std::optional<CameraIntrinsics> intrinsics;  // when the source knows them
 };
 

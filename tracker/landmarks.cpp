@@ -35,8 +35,8 @@ double Ms(Clock::time_point a, Clock::time_point b) {
 }
 cv::Rect2f Bounds(const std::array<cv::Point2f, 68>& p) {
   float x0 = p[0].x, y0 = p[0].y, x1 = x0, y1 = y0;
-  for (const auto& q : p) x0 = std::min(x0, q.x), y0 = std::min(y0, q.y), x1 = std::max(x1, q.x),
-                          y1 = std::max(y1, q.y);
+  for (const auto& q : p)
+    x0 = std::min(x0, q.x), y0 = std::min(y0, q.y), x1 = std::max(x1, q.x), y1 = std::max(y1, q.y);
   return {x0, y0, x1 - x0, y1 - y0};
 }
 float Iou(const cv::Rect2f& a, const cv::Rect2f& b) {
@@ -91,8 +91,8 @@ StatusOr<std::unique_ptr<LandmarkTracker>> LandmarkTracker::Create(const Landmar
         fmt::format("landmark model {} is not a dlib shape predictor: {}", o.model_path, e.what()));
   }
   if (impl->predictor.num_parts() != 68)
-    return Status::Error(fmt::format("landmark model {} has {} points; 68 are needed",
-                                     o.model_path, impl->predictor.num_parts()));
+    return Status::Error(fmt::format("landmark model {} has {} points; 68 are needed", o.model_path,
+                                     impl->predictor.num_parts()));
   return std::unique_ptr<LandmarkTracker>(new LandmarkTracker(std::move(impl)));
 }
 
@@ -117,8 +117,8 @@ std::vector<FaceLandmarks> LandmarkTracker::Process(const cv::Mat& frame, Landma
 
   if (detect) {
     const auto t0 = Clock::now();
-    const double scale =
-        std::min(1.0, static_cast<double>(m.options.detect_max_side) / std::max(grey.cols, grey.rows));
+    const double scale = std::min(
+        1.0, static_cast<double>(m.options.detect_max_side) / std::max(grey.cols, grey.rows));
     cv::Mat small;
     if (scale < 1.0)
       cv::resize(grey, small, {}, scale, scale, cv::INTER_AREA);
@@ -134,8 +134,8 @@ std::vector<FaceLandmarks> LandmarkTracker::Process(const cv::Mat& frame, Landma
     std::vector<Impl::Track> next;
     for (const auto& d : dets) {
       if (static_cast<int>(next.size()) >= m.options.max_faces) break;
-      const cv::Rect2f box(d.rect.left() / scale, d.rect.top() / scale,
-                           d.rect.width() / scale, d.rect.height() / scale);
+      const cv::Rect2f box(d.rect.left() / scale, d.rect.top() / scale, d.rect.width() / scale,
+                           d.rect.height() / scale);
       if (box.width < m.options.min_face_px) continue;
       Impl::Track tr;
       tr.face.box = box;

@@ -33,8 +33,7 @@ class OneEuroFilter {
 
 class GazeFilter {
  public:
-  explicit GazeFilter(const OneEuroOptions& options = {})
-      : x_(options), y_(options), z_(options) {}
+  explicit GazeFilter(const OneEuroOptions& options = {}) : x_(options), y_(options), z_(options) {}
   glm::dvec3 Filter(const glm::dvec3& gaze, double t);
   void Reset() { x_.Reset(), y_.Reset(), z_.Reset(); }
 

@@ -13,8 +13,7 @@ namespace {
 const cv::Scalar kEyeColour[2] = {{60, 220, 60}, {60, 160, 255}};  // BGR: eye 0 green, 1 orange
 
 void Label(cv::Mat* img, const std::string& text, cv::Point at, double scale = 0.4) {
-  cv::putText(*img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 3,
-              cv::LINE_AA);
+  cv::putText(*img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
   cv::putText(*img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(255, 255, 255), 1,
               cv::LINE_AA);
 }
@@ -26,7 +25,8 @@ void DrawOverlay(cv::Mat* img, const GazeResult& r, const OverlayOptions& o,
   for (const FaceResult& f : r.faces) {
     if (o.landmarks) {
       for (const auto& p : f.landmarks) cv::circle(*img, p, 1, cv::Scalar(255, 255, 0), -1);
-      cv::rectangle(*img, f.box, f.detected ? cv::Scalar(255, 255, 255) : cv::Scalar(160, 160, 160));
+      cv::rectangle(*img, f.box,
+                    f.detected ? cv::Scalar(255, 255, 255) : cv::Scalar(160, 160, 160));
     }
     const float face = std::max(1.0f, f.box.width);
     int crop_rows = 0;
@@ -39,8 +39,8 @@ void DrawOverlay(cv::Mat* img, const GazeResult& r, const OverlayOptions& o,
       }
       if (o.arrows && er.has_gaze) {
         // The gaze projected on the image plane, as long as the face is wide for a 90 deg turn.
-        const cv::Point2f tip = c + cv::Point2f(static_cast<float>(er.gaze.x),
-                                                static_cast<float>(er.gaze.y)) * face;
+        const cv::Point2f tip =
+            c + cv::Point2f(static_cast<float>(er.gaze.x), static_cast<float>(er.gaze.y)) * face;
         cv::arrowedLine(*img, c, tip, er.measured ? kEyeColour[e] : cv::Scalar(128, 128, 128), 2,
                         cv::LINE_AA, 0, 0.2);
       }
@@ -59,7 +59,8 @@ void DrawOverlay(cv::Mat* img, const GazeResult& r, const OverlayOptions& o,
         if (x + pair.cols <= img->cols && y + pair.rows <= img->rows) {
           pair.copyTo((*img)(cv::Rect(x, y, pair.cols, pair.rows)));
           cv::rectangle(*img, cv::Rect(x, y, pair.cols, pair.rows), kEyeColour[e]);
-          if (o.text) Label(img, fmt::format("{:.2f}", er.pixel_error), {x + 2, y + pair.rows - 4}, 0.35);
+          if (o.text)
+            Label(img, fmt::format("{:.2f}", er.pixel_error), {x + 2, y + pair.rows - 4}, 0.35);
         }
         crop_rows = std::max(crop_rows, (side ? 1 : 2) * (pair.rows + 4));
       }

@@ -135,7 +135,8 @@ GazeResult Pipeline::Process(const Frame& frame) {
       EyeResult& er = fr.eyes[e];
       const auto key = std::make_pair(fr.id, e);
       seen.insert(key);
-      EyeState& st = eye_state_.try_emplace(key, EyeState{GazeFilter(options_.filter)}).first->second;
+      EyeState& st =
+          eye_state_.try_emplace(key, EyeState{GazeFilter(options_.filter)}).first->second;
       if (er.measured) {
         er.gaze = options_.smooth ? st.filter.Filter(er.raw_gaze, frame.timestamp_s) : er.raw_gaze;
         st.last = er.gaze;

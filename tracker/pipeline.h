@@ -29,29 +29,29 @@ namespace gazebank::tracker {
 
 struct PipelineOptions {
   LandmarkOptions landmarks;
-  int k = 5;                         // neighbours blended
+  int k = 5;  // neighbours blended
   OneEuroOptions filter;
   bool smooth = true;
-  double closed_eye_ratio = 0.15;    // eye aspect ratio below which an eye counts as closed
-  double max_pixel_error = 0.75;     // a nearest neighbour further than this gives confidence 0
-  double hold_s = 0.5;               // how long a held gaze is reported for a closed eye
-  bool keep_crops = false;           // keep each eye's crop and neighbour (for the window)
+  double closed_eye_ratio = 0.15;  // eye aspect ratio below which an eye counts as closed
+  double max_pixel_error = 0.75;   // a nearest neighbour further than this gives confidence 0
+  double hold_s = 0.5;             // how long a held gaze is reported for a closed eye
+  bool keep_crops = false;         // keep each eye's crop and neighbour (for the window)
   std::string Check() const;
 };
 
 struct EyeResult {
-  bool has_gaze = false;   // a gaze is reported (measured this frame, or held)
-  bool measured = false;   // from this frame's crop
-  std::string status;      // "ok", "closed", "held", or why there is no crop
+  bool has_gaze = false;  // a gaze is reported (measured this frame, or held)
+  bool measured = false;  // from this frame's crop
+  std::string status;     // "ok", "closed", "held", or why there is no crop
   cv::Point2f medial, lateral;
   double eye_aspect_ratio = 0;
-  glm::dvec3 gaze{0, 0, -1};      // filtered, camera frame
-  glm::dvec3 raw_gaze{0, 0, -1};  // this frame's unfiltered estimate
+  glm::dvec3 gaze{0, 0, -1};          // filtered, camera frame
+  glm::dvec3 raw_gaze{0, 0, -1};      // this frame's unfiltered estimate
   double pitch_rad = 0, yaw_rad = 0;  // of gaze
-  float pixel_error = 0;          // nearest neighbour's distance
-  float confidence = 0;           // 0..1
+  float pixel_error = 0;              // nearest neighbour's distance
+  float confidence = 0;               // 0..1
   uint64_t neighbor_row = 0;
-  cv::Mat crop, neighbor_crop;    // with keep_crops: 8-bit grey
+  cv::Mat crop, neighbor_crop;  // with keep_crops: 8-bit grey
 };
 
 struct FaceResult {
@@ -60,8 +60,8 @@ struct FaceResult {
   std::array<cv::Point2f, 68> landmarks{};
   bool detected = false;
   std::array<EyeResult, 2> eyes;
-  bool has_gaze = false;       // at least one eye reports a gaze
-  glm::dvec3 gaze{0, 0, -1};   // mean of the eyes that report one
+  bool has_gaze = false;                              // at least one eye reports a gaze
+  glm::dvec3 gaze{0, 0, -1};                          // mean of the eyes that report one
   double gaze_angle_x_rad = 0, gaze_angle_y_rad = 0;  // OpenFace's gaze_angle_x / _y
   float confidence = 0;
 };

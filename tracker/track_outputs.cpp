@@ -29,8 +29,8 @@ std::string CsvHeader() {
 std::string CsvRows(const GazeResult& r) {
   // OpenFace numbers frames from 1.
   if (r.faces.empty())
-    return fmt::format("{},0,{:.3f},0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n",
-                       r.frame + 1, r.timestamp_s);
+    return fmt::format("{},0,{:.3f},0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n", r.frame + 1,
+                       r.timestamp_s);
   std::string out;
   for (const FaceResult& f : r.faces) {
     out += fmt::format("{},{},{:.3f},{:.3f},{}", r.frame + 1, f.id, r.timestamp_s, f.confidence,
@@ -138,15 +138,15 @@ StatusOr<std::unique_ptr<TrackOutputs>> TrackOutputs::Open(const TrackOutputPath
   }
   if (!paths.video.empty()) {
     // The temporary keeps the extension: OpenCV picks the container from it.
-    impl->video_tmp = paths.video.parent_path() /
-                      ("." + paths.video.stem().string() + ".tmp" + paths.video.extension().string());
+    impl->video_tmp = paths.video.parent_path() / ("." + paths.video.stem().string() + ".tmp" +
+                                                   paths.video.extension().string());
     const std::string ext = paths.video.extension().string();
     const int fourcc = ext == ".avi" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
                                      : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
     if (!impl->video.open(impl->video_tmp.string(), cv::CAP_FFMPEG, fourcc, fps > 0 ? fps : 25,
                           size))
-      return Status::Error(fmt::format("cannot write video {} (use .mp4 or .avi)",
-                                       paths.video.string()));
+      return Status::Error(
+          fmt::format("cannot write video {} (use .mp4 or .avi)", paths.video.string()));
   }
   return std::unique_ptr<TrackOutputs>(new TrackOutputs(std::move(impl)));
 }

@@ -42,7 +42,8 @@ TEST(OneEuro, SmoothsJitterOfAStillSignalAndFollowsAStep) {
 TEST(OneEuro, GazeFilterKeepsUnitLength) {
   GazeFilter g;
   for (int i = 0; i < 20; ++i) {
-    const glm::dvec3 out = g.Filter(glm::normalize(glm::dvec3(0.1 * std::sin(i), 0.2, -1.0)), i / 30.0);
+    const glm::dvec3 out =
+        g.Filter(glm::normalize(glm::dvec3(0.1 * std::sin(i), 0.2, -1.0)), i / 30.0);
     EXPECT_NEAR(glm::length(out), 1.0, 1e-9);
   }
 }

@@ -132,16 +132,18 @@ TEST_P(Replay, MatchesExpectedOutputsAndInvariants) {
   for (size_t i = 0; i < rows.size(); ++i) {
     with_face += rows[i].faces > 0;
     if (rows[i].eye_measured[0] && rows[i].eye_measured[1])
-      disagreement.push_back(RadToDeg(AngularDistanceRad(rows[i].eye_gaze[0], rows[i].eye_gaze[1])));
+      disagreement.push_back(
+          RadToDeg(AngularDistanceRad(rows[i].eye_gaze[0], rows[i].eye_gaze[1])));
     if (i > 0 && rows[i].has_gaze && rows[i - 1].has_gaze)
-      jitter.push_back(std::hypot(rows[i].gx_deg - rows[i - 1].gx_deg,
-                                  rows[i].gy_deg - rows[i - 1].gy_deg));
+      jitter.push_back(
+          std::hypot(rows[i].gx_deg - rows[i - 1].gx_deg, rows[i].gy_deg - rows[i - 1].gy_deg));
   }
   const double face_fraction = static_cast<double>(with_face) / rows.size();
   const double disagree = Percentile(disagreement, 0.5), jit = Percentile(jitter, 0.5);
-  std::printf("%s: %zu frames, face in %.3f, eyes disagree by %.1f deg (median), jitter %.2f "
-              "deg/frame (median)\n",
-              clip.c_str(), rows.size(), face_fraction, disagree, jit);
+  std::printf(
+      "%s: %zu frames, face in %.3f, eyes disagree by %.1f deg (median), jitter %.2f "
+      "deg/frame (median)\n",
+      clip.c_str(), rows.size(), face_fraction, disagree, jit);
   EXPECT_GE(face_fraction, tol["min_face_fraction"].get<double>());
   EXPECT_LE(disagree, tol["max_eye_disagreement_median_deg"].get<double>());
   EXPECT_LE(jit, tol["max_jitter_median_deg"].get<double>());
@@ -168,15 +170,17 @@ TEST_P(Replay, MatchesExpectedOutputsAndInvariants) {
     }
     if (rows[i].faces == 0) continue;
     for (int k = 0; k < 8; ++k)
-      worst_corner = std::max<double>(worst_corner, std::abs(rows[i].corners[k] - expected[i].corners[k]));
+      worst_corner =
+          std::max<double>(worst_corner, std::abs(rows[i].corners[k] - expected[i].corners[k]));
     if (rows[i].has_gaze && expected[i].has_gaze)
-      gaze_diff.push_back(std::hypot(rows[i].gx_deg - expected[i].gx_deg,
-                                     rows[i].gy_deg - expected[i].gy_deg));
+      gaze_diff.push_back(
+          std::hypot(rows[i].gx_deg - expected[i].gx_deg, rows[i].gy_deg - expected[i].gy_deg));
   }
-  std::printf("%s vs expected: %d face-count mismatches, worst corner %.2f px, gaze diff median "
-              "%.2f p95 %.2f deg\n",
-              clip.c_str(), face_mismatch, worst_corner, Percentile(gaze_diff, 0.5),
-              Percentile(gaze_diff, 0.95));
+  std::printf(
+      "%s vs expected: %d face-count mismatches, worst corner %.2f px, gaze diff median "
+      "%.2f p95 %.2f deg\n",
+      clip.c_str(), face_mismatch, worst_corner, Percentile(gaze_diff, 0.5),
+      Percentile(gaze_diff, 0.95));
   EXPECT_LE(face_mismatch, tol["face_count_mismatch_fraction"].get<double>() * rows.size());
   EXPECT_LE(worst_corner, tol["corner_px"].get<double>());
   EXPECT_LE(Percentile(gaze_diff, 0.5), tol["gaze_median_diff_deg"].get<double>());
