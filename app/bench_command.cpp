@@ -15,6 +15,9 @@
 #include "core/log.h"
 #include "tracker/knn.h"
 #include "tracker/knn_study.h"
+#include "tracker/pipeline.h"
+#include "tracker/frame_source.h"
+#include <opencv2/imgproc.hpp>
 
 namespace gazebank::app {
 namespace {
@@ -141,6 +144,108 @@ int RunKnnBench(const KnnBenchFlags& f) {
   return 0;
 }
 
+struct TrackBenchFlags {
+  std::string input, bank, size = "640x480";
+  int frames = 300, k = 5;
+  uint64_t tile_to = 0;
+  IndexFlags index;
+};
+
+int RunTrackBench(const TrackBenchFlags& f) {
+  auto size = ParseSizeFlag(f.size, "--size");
+  if (!size.ok() || !*size) return GB_LOG_ERROR("--size: expected WIDTHxHEIGHT"), 2;
+  auto opened = OpenBank(f.bank);
+  if (!opened.ok()) return GB_LOG_ERROR("{}", opened.message()), 1;
+  std::unique_ptr<Bank> bank = std::move(opened).value();
+  std::filesystem::path tiled;
+  if (f.tile_to > bank->size()) {
+    tiled = std::filesystem::temp_directory_path() /
+            fmt::format("gazebank-tiled-track-{}.bank", ::getpid());
+    GB_LOG_INFO("timing with a {}-row bank made by repeating {} rows (timing only)", f.tile_to,
+                bank->size());
+    if (Status st = tracker::WriteTiledBank(*bank, f.tile_to, tiled); !st.ok())
+      return GB_LOG_ERROR("{}", st.message()), 1;
+    auto big = Bank::Open(tiled, false);
+    if (!big.ok()) return GB_LOG_ERROR("{}", big.message()), 1;
+    bank = std::move(big).value();
+  }
+  auto index = f.index.Build(*bank);
+  if (!index.ok()) return GB_LOG_ERROR("{}", index.message()), 1;
+  tracker::PipelineOptions po;
+  po.k = f.k;
+  auto pipeline = tracker::Pipeline::Create(*bank, std::move(index).value(), po);
+  if (!pipeline.ok()) return GB_LOG_ERROR("{}", pipeline.message()), 1;
+  auto source = tracker::OpenSource(f.input);
+  if (!source.ok()) return GB_LOG_ERROR("{}", source.message()), 1;
+  std::vector<double> decode, detect, shape, align, knn, total, wall;
+  tracker::Frame frame;
+  int n = 0, detections = 0;
+  const auto t_start = std::chrono::steady_clock::now();
+  while (n < f.frames) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto more = (*source)->Next(&frame);
+    if (!more.ok()) return GB_LOG_ERROR("{}", more.message()), 1;
+    if (!*more) {  // loop the clip
+      source = tracker::OpenSource(f.input);
+      if (!source.ok() || !(*source)->Next(&frame).value()) break;
+    }
+    cv::resize(frame.bgr, frame.bgr, **size, 0, 0, cv::INTER_LINEAR);
+    frame.index = n;
+    frame.timestamp_s = n / 30.0;
+    const auto t1 = std::chrono::steady_clock::now();
+    const tracker::GazeResult r = (*pipeline)->Process(frame);
+    const auto t2 = std::chrono::steady_clock::now();
+    if (n >= 10) {  // warm-up excluded
+      decode.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+      detect.push_back(r.timings.landmarks_detect_ms);
+      shape.push_back(r.timings.landmarks_shape_ms);
+      align.push_back(r.timings.align_ms);
+      knn.push_back(r.timings.knn_ms);
+      total.push_back(r.timings.total_ms);
+      wall.push_back(std::chrono::duration<double, std::milli>(t2 - t0).count());
+      detections += r.timings.landmarks_detect_ms > 0;
+    }
+    ++n;
+  }
+  const double secs =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  auto med = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  auto p95 = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1, v.size() * 95 / 100)];
+  };
+  std::vector<double> detect_frames;
+  for (double d : detect)
+    if (d > 0) detect_frames.push_back(d);
+  fmt::print("input {} resized to {}x{}, {} frames timed, bank {} crops, {}, {} threads\n",
+             f.input, size->value().width, size->value().height, wall.size(), bank->size(),
+             (*pipeline)->index().Describe(), std::thread::hardware_concurrency());
+  fmt::print("| stage | median ms | p95 ms |\n| --- | --- | --- |\n");
+  fmt::print("| decode + resize | {:.2f} | {:.2f} |\n", med(decode), p95(decode));
+  fmt::print("| face detection (on {} of {} frames) | {:.2f} | {:.2f} |\n", detect_frames.size(),
+             detect.size(), med(detect_frames), p95(detect_frames));
+  fmt::print("| landmarks | {:.2f} | {:.2f} |\n", med(shape), p95(shape));
+  fmt::print("| align + normalise | {:.2f} | {:.2f} |\n", med(align), p95(align));
+  fmt::print("| kNN (both eyes) | {:.2f} | {:.2f} |\n", med(knn), p95(knn));
+  fmt::print("| pipeline | {:.2f} | {:.2f} |\n", med(total), p95(total));
+  fmt::print("| end to end | {:.2f} | {:.2f} |\n", med(wall), p95(wall));
+  double sum = 0;
+  for (double w : wall) sum += w;
+  fmt::print("end_to_end_fps={:.1f} median_frame_ms={:.2f} frames={} seconds={:.1f}\n",
+             wall.empty() ? 0 : 1000.0 * wall.size() / sum, med(wall), n, secs);
+  if (!tiled.empty()) {
+    pipeline->reset();
+    bank.reset();
+    std::filesystem::remove(tiled);
+  }
+  return 0;
+}
+
 }  // namespace
 
 Runner RegisterBench(CLI::App& app) {
@@ -166,7 +271,21 @@ Runner RegisterBench(CLI::App& app) {
   knn->add_option("--size", f->size, "image size WxH of original UnityEyes files");
   knn->add_option("--csv", f->csv, "CSV output")->capture_default_str();
   knn->add_option("--plot", f->plot, "PNG plot output")->capture_default_str();
-  return [f] { return RunKnnBench(*f); };
+  auto t = std::make_shared<TrackBenchFlags>();
+  auto* track = bench->add_subcommand(
+      "track", "end-to-end FPS and per-stage latency of the pipeline on a video");
+  track->add_option("--input", t->input, "video file (looped as needed)")->required();
+  track->add_option("--bank", t->bank, "bank file")->required();
+  track->add_option("--size", t->size, "frames are resized to this")->capture_default_str();
+  track->add_option("--frames", t->frames, "frames to run (10 warm-up frames not timed)")
+      ->capture_default_str();
+  track->add_option("--k", t->k, "neighbours blended per eye")->capture_default_str();
+  track->add_option("--tile-to", t->tile_to,
+                    "time with a bank of this many rows made by repeating the bank");
+  t->index.kind = "flann";
+  t->index.flann.checks = 256;
+  t->index.Add(track);
+  return [f, t, knn] { return knn->parsed() ? RunKnnBench(*f) : RunTrackBench(*t); };
 }
 
 }  // namespace gazebank::app
