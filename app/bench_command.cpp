@@ -9,15 +9,15 @@
 #include <sstream>
 #include <thread>
 
+#include <opencv2/imgproc.hpp>
 #include "app/commands.h"
 #include "app/index_flags.h"
 #include "core/file_io.h"
 #include "core/log.h"
+#include "tracker/frame_source.h"
 #include "tracker/knn.h"
 #include "tracker/knn_study.h"
 #include "tracker/pipeline.h"
-#include "tracker/frame_source.h"
-#include <opencv2/imgproc.hpp>
 
 namespace gazebank::app {
 namespace {
@@ -222,8 +222,8 @@ int RunTrackBench(const TrackBenchFlags& f) {
   std::vector<double> detect_frames;
   for (double d : detect)
     if (d > 0) detect_frames.push_back(d);
-  fmt::print("input {} resized to {}x{}, {} frames timed, bank {} crops, {}, {} threads\n",
-             f.input, size->value().width, size->value().height, wall.size(), bank->size(),
+  fmt::print("input {} resized to {}x{}, {} frames timed, bank {} crops, {}, {} threads\n", f.input,
+             size->value().width, size->value().height, wall.size(), bank->size(),
              (*pipeline)->index().Describe(), std::thread::hardware_concurrency());
   fmt::print("| stage | median ms | p95 ms |\n| --- | --- | --- |\n");
   fmt::print("| decode + resize | {:.2f} | {:.2f} |\n", med(decode), p95(decode));

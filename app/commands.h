@@ -17,6 +17,7 @@ Runner RegisterBankInfo(CLI::App& app);
 Runner RegisterEval(CLI::App& app);
 Runner RegisterBench(CLI::App& app);
 Runner RegisterTrack(CLI::App& app);
+Runner RegisterDevices(CLI::App& app);
 Runner RegisterLive(CLI::App& app);  // only with GAZEBANK_HAVE_WINDOW
 
 }  // namespace gazebank::app

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   add(gazebank::app::RegisterEval(app));
   add(gazebank::app::RegisterBench(app));
   add(gazebank::app::RegisterTrack(app));
+  add(gazebank::app::RegisterDevices(app));
 #ifdef GAZEBANK_HAVE_WINDOW
   add(gazebank::app::RegisterLive(app));
 #endif

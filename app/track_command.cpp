@@ -3,7 +3,9 @@
 // pipeline on a file or image folder, headless, writing per-frame results.
 #include <fmt/format.h>
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <string>
 
 #include "app/commands.h"
@@ -18,10 +20,17 @@
 namespace gazebank::app {
 namespace {
 
+// Ctrl-C (or SIGTERM) ends a run like the end of the input: outputs are finished, not lost.
+std::atomic<bool> g_stop{false};
+void OnSignal(int) { g_stop = true; }
+
 struct TrackFlags {
   std::string input, bank, csv, jsonl, video, landmarks = tracker::kDefaultShapePredictor;
   int k = 5;
   int64_t max_frames = 0;
+  std::string camera_size = "640x480";
+  double camera_fps = 30;
+  int reconnect = 0;
   bool no_smooth = false;
   IndexFlags index;
 };
@@ -31,7 +40,13 @@ int RunTrack(const TrackFlags& f) {
     GB_LOG_WARN("no --csv, --jsonl or --video given: results are only summarised");
   auto bank = OpenBank(f.bank);
   if (!bank.ok()) return GB_LOG_ERROR("{}", bank.message()), 1;
-  auto source = tracker::OpenSource(f.input);
+  tracker::SourceOptions so;
+  auto cs = ParseSizeFlag(f.camera_size, "--camera-size");
+  if (!cs.ok() || !*cs) return GB_LOG_ERROR("--camera-size: expected WIDTHxHEIGHT"), 2;
+  so.camera_size = **cs;
+  so.camera_fps = f.camera_fps;
+  so.reconnect_attempts = f.reconnect;
+  auto source = tracker::OpenSource(f.input, so);
   if (!source.ok()) return GB_LOG_ERROR("{}", source.message()), 1;
   auto index = f.index.Build(**bank);
   if (!index.ok()) return GB_LOG_ERROR("{}", index.message()), 1;
@@ -59,7 +74,9 @@ int RunTrack(const TrackFlags& f) {
   double total_ms = 0;
   const auto t0 = std::chrono::steady_clock::now();
   Status stream_error;
-  for (bool have = true; have;) {
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  for (bool have = true; have && !g_stop;) {
     const tracker::GazeResult r = (*pipeline)->Process(frame);
     ++frames;
     total_ms += r.timings.total_ms;
@@ -84,6 +101,7 @@ int RunTrack(const TrackFlags& f) {
     have = *next;
   }
   progress.Done();
+  if (g_stop) GB_LOG_WARN("interrupted after {} frames; finishing the outputs", frames);
   if (Status st = (*outputs)->Finish(); !st.ok()) return GB_LOG_ERROR("{}", st.message()), 1;
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   GB_LOG_INFO(
@@ -107,8 +125,14 @@ int RunTrack(const TrackFlags& f) {
 
 Runner RegisterTrack(CLI::App& app) {
   auto f = std::make_shared<TrackFlags>();
-  auto* cmd = app.add_subcommand("track", "track gaze in a video file or image folder (headless)");
-  cmd->add_option("--input", f->input, "video file or folder of images")->required();
+  auto* cmd =
+      app.add_subcommand("track", "track gaze in a video, image folder or camera (headless)");
+  cmd->add_option("--input", f->input, "video file, folder of images or /dev/videoN")->required();
+  cmd->add_option("--camera-size", f->camera_size, "camera mode wanted (nearest offered is used)")
+      ->capture_default_str();
+  cmd->add_option("--camera-fps", f->camera_fps, "camera frame rate wanted")->capture_default_str();
+  cmd->add_option("--reconnect", f->reconnect, "camera: reopen after an unplug this many times")
+      ->capture_default_str();
   cmd->add_option("--bank", f->bank, "bank file")->required();
   cmd->add_option("--csv", f->csv, "per-frame CSV (OpenFace gaze columns)");
   cmd->add_option("--jsonl", f->jsonl, "per-frame JSON lines with everything");

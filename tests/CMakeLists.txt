@@ -93,3 +93,7 @@ if(TARGET gazebank AND GAZEBANK_HAVE_WINDOW)
   set_tests_properties(window.live_screenshot PROPERTIES SKIP_RETURN_CODE 77
                        FIXTURES_REQUIRED test_bank)
 endif()
+
+gazebank_test(tracker_v4l2_test
+  SOURCES tracker/v4l2_test.cpp
+  LIBS gazebank_tracker)

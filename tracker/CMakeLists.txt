@@ -15,6 +15,7 @@ add_library(gazebank_tracker
   overlay.cpp
   pipeline.cpp
   track_outputs.cpp
+  v4l2_source.cpp
   gaze.cpp
   knn.cpp
   knn_study.cpp

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "tracker/dataset.h"
+#include "tracker/v4l2_source.h"
 
 namespace gazebank::tracker {
 namespace fs = std::filesystem;
@@ -118,10 +119,13 @@ StatusOr<std::unique_ptr<FrameSource>> OpenImageFolder(const fs::path& dir) {
 
 StatusOr<std::unique_ptr<FrameSource>> OpenSource(const std::string& spec,
                                                   const SourceOptions& options) {
-  if (spec.rfind("/dev/video", 0) == 0)
-    return Status::Error(fmt::format(
-        "{}: camera capture (V4L2) is not part of this build yet; record a video and pass the file",
-        spec));
+  if (spec.rfind("/dev/video", 0) == 0) {
+    V4l2Options v;
+    v.size = options.camera_size;
+    v.fps = options.camera_fps;
+    v.reconnect_attempts = options.reconnect_attempts;
+    return OpenV4l2Camera(spec, v);
+  }
   std::error_code ec;
   if (fs::is_directory(spec, ec)) return OpenImageFolder(spec);
   return OpenVideoFile(spec, options);

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Where frames come from: a video file or an image folder (OpenCV, FFmpeg backend), behind one
-// interface that a V4L2 camera source will also implement.
+// Where frames come from: a video file or an image folder (OpenCV, FFmpeg backend) or a V4L2
+// camera (tracker/v4l2_source.h), behind one interface.
 #pragma once
 
 #include <opencv2/core/mat.hpp>
@@ -40,6 +40,7 @@ class FrameSource {
 struct SourceOptions {
   cv::Size camera_size{640, 480};  // requested camera mode (nearest offered is used)
   double camera_fps = 30;
+  int reconnect_attempts = 0;  // cameras: reopen after an unplug this many times
 };
 
 // A video file through OpenCV's FFmpeg backend. Timestamps are the stream's presentation times.

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -185,6 +186,39 @@ TEST_P(Replay, MatchesExpectedOutputsAndInvariants) {
   EXPECT_LE(worst_corner, tol["corner_px"].get<double>());
   EXPECT_LE(Percentile(gaze_diff, 0.5), tol["gaze_median_diff_deg"].get<double>());
   EXPECT_LE(Percentile(gaze_diff, 0.95), tol["gaze_p95_diff_deg"].get<double>());
+}
+
+TEST(DamagedVideo, IsReadUpToTheDamageAndReported) {
+  GB_REQUIRE_RECORDING("cap13.mp4");
+  const fs::path src = gazebank::testing::RecordingsDir() / "cap13.mp4";
+  const fs::path cut =
+      fs::temp_directory_path() / ("gazebank_truncated_" + std::to_string(::getpid()) + ".mp4");
+  {
+    auto bytes = ReadFile(src);
+    ASSERT_TRUE(bytes.ok());
+    ASSERT_TRUE(
+        WriteFileAtomic(cut, std::string_view(*bytes).substr(0, bytes->size() * 2 / 3)).ok());
+  }
+  auto source = OpenVideoFile(cut);
+  ASSERT_TRUE(source.ok()) << source.message();
+  Frame f;
+  int frames = 0;
+  for (;;) {
+    auto more = (*source)->Next(&f);
+    ASSERT_TRUE(more.ok()) << more.message();
+    if (!*more) break;
+    ++frames;
+  }
+  EXPECT_GT(frames, 100);
+  EXPECT_LT(frames, 765);
+  ASSERT_TRUE((*source)->damage().has_value());
+  EXPECT_NE((*source)->damage()->find("truncated or damaged"), std::string::npos);
+  // Not a video at all: refused with a message.
+  ASSERT_TRUE(WriteFileAtomic(cut, std::string("not a video")).ok());
+  auto junk = OpenVideoFile(cut);
+  ASSERT_FALSE(junk.ok());
+  EXPECT_NE(junk.message().find("cannot open as a video"), std::string::npos);
+  fs::remove(cut);
 }
 
 INSTANTIATE_TEST_SUITE_P(Clips, Replay, ::testing::Values("cap12", "cap13"),
