@@ -86,6 +86,10 @@ bool GlContext::is_software() const {
          renderer_.find("SwiftShader") != std::string::npos;
 }
 
+void GlContext::Release() {
+  eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+}
+
 void GlContext::MakeCurrent() {
   eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_);
 }

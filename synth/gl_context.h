@@ -25,6 +25,8 @@ class GlContext {
   static StatusOr<std::unique_ptr<GlContext>> Create(const GlContextOptions& options = {});
 
   void MakeCurrent();
+  // Leaves no EGL context current on this thread (so a window's GLX context can be made current).
+  void Release();
   // "llvmpipe (LLVM 15.0.6, 256 bits) | Mesa 22.3.6 | EGL surfaceless" and the like.
   const std::string& description() const { return description_; }
   const std::string& renderer() const { return renderer_; }

@@ -64,6 +64,8 @@ class Renderer {
                            const EyeCamera& camera);
 
   const std::string& gl_description() const { return context_->description(); }
+  // Leaves the renderer's context not current (Render makes it current again).
+  void ReleaseContext() { context_->Release(); }
   const RenderStats& stats() const { return stats_; }
   const RenderOptions& options() const { return options_; }
   std::vector<std::string> environment_names() const;

@@ -9,6 +9,7 @@
 #include "core/log.h"
 #include "synth/bank_job.h"
 #include "synth/bench.h"
+#include "synth/interactive.h"
 #include "synth/render_job.h"
 
 namespace {
@@ -108,6 +109,24 @@ int main(int argc, char** argv) {
   merge_cmd->add_option("inputs", merge_inputs, "shard bank files")->required();
   merge_cmd->add_option("--out", merge_out, "merged bank file")->required();
 
+#ifdef GAZEBANK_HAVE_INTERACTIVE
+  InteractiveOptions inter;
+  std::string inter_size = "800x600", inter_preset = "balanced", inter_out = "out/interactive",
+              inter_shot;
+  auto* inter_cmd = app.add_subcommand(
+      "interactive",
+      "a window: left drag = camera, middle drag = gaze, wheel = zoom, R new, S save");
+  inter_cmd->add_option("--assets", inter.assets_dir, "UnityEyes asset pack (default: search)");
+  inter_cmd->add_option("--size", inter_size, "window size WxH")->capture_default_str();
+  inter_cmd->add_option("--preset", inter_preset, "fast, balanced or full")->capture_default_str();
+  inter_cmd->add_option("--seed", inter.seed, "random seed")->capture_default_str();
+  inter_cmd->add_option("--out", inter_out, "where S saves images + JSON")->capture_default_str();
+  inter_cmd->add_option("--keys", inter.keys, "keys pressed at start, e.g. RRS (for scripts)");
+  inter_cmd->add_option("--screenshot", inter_shot, "save the window as PNG after --frames, exit");
+  inter_cmd->add_option("--frames", inter.frames, "frames before --screenshot")
+      ->capture_default_str();
+#endif
+
   BenchOptions bench;
   std::string bench_assets;
   auto* bench_cmd =
@@ -195,6 +214,20 @@ int main(int argc, char** argv) {
                 expected.start, expected.start + expected.count - 1, merge_inputs.size());
     return 0;
   }
+#ifdef GAZEBANK_HAVE_INTERACTIVE
+  if (inter_cmd->parsed()) {
+    auto sz = ParseImageSize(inter_size, "--size");
+    if (!sz.ok()) return Fail(sz.message());
+    inter.size = *sz;
+    auto p = ParsePreset(inter_preset);
+    if (!p.ok()) return Fail(p.message());
+    inter.preset = *p;
+    inter.out_dir = inter_out;
+    inter.screenshot = inter_shot;
+    if (Status st = RunInteractive(inter); !st.ok()) return Fail(st.message());
+    return 0;
+  }
+#endif
   if (bench_cmd->parsed()) {
     auto result = RunBench(bench);
     if (!result.ok()) return Fail(result.message());

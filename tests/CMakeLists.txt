@@ -97,3 +97,14 @@ endif()
 gazebank_test(tracker_v4l2_test
   SOURCES tracker/v4l2_test.cpp
   LIBS gazebank_tracker)
+
+if(TARGET gazebank-synth AND GAZEBANK_HAVE_INTERACTIVE_BUILT)
+gazebank_test(synth_interactive_test
+  SOURCES synth/interactive_test.cpp
+  LIBS gazebank_synth)
+add_test(NAME window.synth_interactive
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/interactive_test.sh
+                 $<TARGET_FILE:gazebank-synth> $<TARGET_FILE:gazebank> ${GAZEBANK_SHARED_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/interactive_test)
+set_tests_properties(window.synth_interactive PROPERTIES SKIP_RETURN_CODE 77)
+endif()
