@@ -108,3 +108,7 @@ add_test(NAME window.synth_interactive
                  ${CMAKE_CURRENT_BINARY_DIR}/interactive_test)
 set_tests_properties(window.synth_interactive PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+
+gazebank_test(synth_golden_test
+  SOURCES synth/golden_test.cpp
+  LIBS gazebank_synth)
