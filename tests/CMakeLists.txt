@@ -112,3 +112,7 @@ endif()
 gazebank_test(synth_golden_test
   SOURCES synth/golden_test.cpp
   LIBS gazebank_synth)
+
+gazebank_test(tracker_live_source_test
+  SOURCES tracker/live_source_test.cpp
+  LIBS gazebank_tracker)

@@ -4,7 +4,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <cstdlib>
+#include <mutex>
+#include <thread>
 #include <vector>
 
 #include <fmt/format.h>
@@ -64,6 +69,82 @@ class VideoFileSource final : public FrameSource {
   std::optional<std::string> damage_;
 };
 
+// Wraps a source: a thread reads it continuously (paced by timestamps unless the source paces
+// itself) and Next() returns the newest frame not yet delivered.
+class LiveSource final : public FrameSource {
+ public:
+  LiveSource(std::unique_ptr<FrameSource> inner, bool pace) : inner_(std::move(inner)) {
+    reader_ = std::thread([this, pace] { Read(pace); });
+  }
+  ~LiveSource() override {
+    {
+      std::lock_guard<std::mutex> l(m_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    reader_.join();
+  }
+  StatusOr<bool> Next(Frame* frame) override {
+    std::unique_lock<std::mutex> l(m_);
+    cv_.wait(l, [&] { return fresh_ || ended_; });
+    if (fresh_) {
+      *frame = latest_;
+      fresh_ = false;
+      return true;
+    }
+    if (!error_.ok()) {
+      Status e = error_;
+      error_ = Status::Ok();
+      return e;
+    }
+    return false;
+  }
+  std::string Describe() const override { return "live " + inner_->Describe(); }
+  double nominal_fps() const override { return inner_->nominal_fps(); }
+  std::optional<std::string> damage() const override { return inner_->damage(); }
+  int64_t dropped() const override {
+    std::lock_guard<std::mutex> l(m_);
+    return dropped_;
+  }
+
+ private:
+  void Read(bool pace) {
+    const auto start = std::chrono::steady_clock::now();
+    std::optional<double> first_ts;
+    for (;;) {
+      Frame f;
+      auto more = inner_->Next(&f);
+      if (pace && more.ok() && *more) {
+        if (!first_ts) first_ts = f.timestamp_s;
+        std::this_thread::sleep_until(
+            start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                        std::chrono::duration<double>(f.timestamp_s - *first_ts)));
+      }
+      std::lock_guard<std::mutex> l(m_);
+      if (stop_) return;
+      if (!more.ok() || !*more) {
+        if (!more.ok()) error_ = more.status();
+        ended_ = true;
+        cv_.notify_all();
+        return;
+      }
+      if (fresh_) ++dropped_;  // the consumer never saw the previous one
+      latest_ = std::move(f);
+      fresh_ = true;
+      cv_.notify_all();
+    }
+  }
+
+  std::unique_ptr<FrameSource> inner_;
+  std::thread reader_;
+  mutable std::mutex m_;
+  std::condition_variable cv_;
+  Frame latest_;
+  bool fresh_ = false, ended_ = false, stop_ = false;
+  int64_t dropped_ = 0;
+  Status error_;
+};
+
 class ImageFolderSource final : public FrameSource {
  public:
   ImageFolderSource(fs::path dir, std::vector<fs::path> files)
@@ -100,13 +181,21 @@ StatusOr<std::unique_ptr<FrameSource>> OpenVideoFile(const fs::path& path,
                                                      const SourceOptions& options) {
   std::error_code ec;
   if (!fs::exists(path, ec)) return Status::Error(fmt::format("{}: no such file", path.string()));
-  (void)options;
+  const bool fifo = fs::is_fifo(path, ec);
+  if (fifo) {
+    // A live stream: probe as little as possible, or the first frame waits for seconds of input.
+    // OpenCV reads these FFmpeg options from the environment when it opens the capture.
+    ::setenv("OPENCV_FFMPEG_CAPTURE_OPTIONS", "probesize;32|analyzeduration;0|fflags;nobuffer", 1);
+  }
   cv::VideoCapture cap(path.string(), cv::CAP_FFMPEG);
   if (!cap.isOpened())
     return Status::Error(
         fmt::format("{}: cannot open as a video (not a video, corrupt, or a codec FFmpeg lacks)",
                     path.string()));
-  return std::unique_ptr<FrameSource>(new VideoFileSource(path, std::move(cap)));
+  std::unique_ptr<FrameSource> source(new VideoFileSource(path, std::move(cap)));
+  if (!options.live) return source;
+  // A FIFO's writer sets the pace; a file is paced by its timestamps.
+  return std::unique_ptr<FrameSource>(new LiveSource(std::move(source), /*pace=*/!fifo));
 }
 
 StatusOr<std::unique_ptr<FrameSource>> OpenImageFolder(const fs::path& dir) {

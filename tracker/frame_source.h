@@ -35,12 +35,19 @@ class FrameSource {
   virtual double nominal_fps() const { return 0; }
   // Set when a file ended before the frame count its header promised (damage or truncation).
   virtual std::optional<std::string> damage() const { return std::nullopt; }
+  virtual int64_t dropped() const { return 0; }  // frames skipped to stay live
 };
 
 struct SourceOptions {
   cv::Size camera_size{640, 480};  // requested camera mode (nearest offered is used)
   double camera_fps = 30;
   int reconnect_attempts = 0;  // cameras: reopen after an unplug this many times
+  // Files and FIFOs: deliver frames as a live source would. A reader thread decodes at the
+  // stream's pace (a FIFO's writer sets it; a plain file is paced by its timestamps) and keeps
+  // only the newest frame, so a slow consumer gets the latest frame instead of a growing backlog;
+  // Frame::index then skips the dropped frames. For FIFOs the FFmpeg probe is kept minimal so the
+  // first frame arrives without reading ahead.
+  bool live = false;
 };
 
 // A video file through OpenCV's FFmpeg backend. Timestamps are the stream's presentation times.
