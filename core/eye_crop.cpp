@@ -274,10 +274,16 @@ StatusOr<SampleCorners> AlignmentCorners(const EyeSample& sample) {
   if (sample.interior_margin.size() <= kLateralCornerMarginIndex)
     return Status::Error("the sample has no interior-margin landmarks to align by");
   SampleCorners c;
+  if (sample.extras) {
+    // Ours: the corners on the rendered (subdivided) surface.
+    c.medial = {sample.extras->medial_corner_px.x, sample.extras->medial_corner_px.y};
+    c.lateral = {sample.extras->lateral_corner_px.x, sample.extras->lateral_corner_px.y};
+    if (sample.extras->eye_side == "right") c.eye = Eye::kRight;
+    return c;
+  }
   c.medial = {sample.interior_margin[0].px.x, sample.interior_margin[0].px.y};
   const auto& l = sample.interior_margin[kLateralCornerMarginIndex].px;
   c.lateral = {l.x, l.y};
-  if (sample.extras && sample.extras->eye_side == "right") c.eye = Eye::kRight;
   return c;
 }
 

@@ -117,8 +117,9 @@ int DescriptorStride(const CropGeometry& geometry);
 void QuantiseDescriptor(const cv::Mat1f& normalised, uint8_t* out, int stride);
 cv::Mat1f DequantiseDescriptor(const uint8_t* q, cv::Size size);
 
-// The corners a rendered sample is aligned by: interior_margin[0] (medial) and [8] (lateral),
-// for our files and the original tool's alike, and the eye it shows (original files: left).
+// The corners a rendered sample is aligned by, and the eye it shows: for our files the corners
+// in the extras (on the rendered, subdivided surface); for the original tool's files
+// interior_margin[0] (medial) and [8] (lateral), its control-mesh vertices, and a left eye.
 struct SampleCorners {
   cv::Point2d medial, lateral;
   Eye eye = Eye::kLeft;

@@ -42,6 +42,9 @@ json BankJobMetadata(const BankJobOptions& o, const std::string& pack_name,
   m["preset"] = PresetName(o.preset);
   m["crop"] = o.crop.ToString();
   m["supersample"] = o.supersample;
+  // Crops are aligned by the corners on the rendered (subdivided) surface; banks made before
+  // this key existed used the control-mesh corners and must not be merged with these.
+  m["corners"] = "rendered-surface";
   m["environments"] = environment_names;
   m["indices"] = IndexSet{o.start, o.count, o.shard_index, o.shard_count}.ToJson();
   return m;

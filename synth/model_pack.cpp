@@ -69,6 +69,18 @@ StatusOr<Subdivision> ReadSubdivision(const fs::path& dir, const std::string& na
     s.indices.push_back(static_cast<uint32_t>(v));
   }
   s.weights = std::move(*w);
+  s.even_row.assign(control_count, -1);
+  for (size_t r = 0; r < rows; ++r) {
+    int best = -1;
+    double top = 0, second = 0;
+    for (int k = 0; k < s.max_terms; ++k) {
+      const double wk = s.weights[r * s.max_terms + k];
+      if (wk > top) second = top, top = wk, best = static_cast<int>(s.indices[r * s.max_terms + k]);
+      else if (wk > second) second = wk;
+    }
+    if (best >= 0 && top >= 0.4 && top > second + 1e-9 && s.even_row[best] < 0)
+      s.even_row[best] = static_cast<int>(r);
+  }
   if (tris->size() % 3 != 0)
     return Status::Error(
         fmt::format("{}: new_tris_{} is not a list of triangles", dir.string(), name));

@@ -31,8 +31,23 @@ struct Subdivision {
   std::vector<double> weights;                     // rows x max_terms
   std::vector<std::array<uint32_t, 3>> triangles;  // into the new vertices
   size_t control_count = 0;                        // highest index + 1 it expects
+  // For each control vertex, the subdivided vertex that is its moved copy (the "even" vertex of
+  // Loop subdivision: the row whose largest weight, unique and >= 0.4, is on it); -1 if none.
+  std::vector<int> even_row;
 
   size_t rows() const { return max_terms ? indices.size() / max_terms : 0; }
+  // Where control vertex v lies on the subdivided (rendered) surface.
+  template <typename T>
+  T PositionOf(const std::vector<T>& control, int v) const {
+    const int r = v >= 0 && v < static_cast<int>(even_row.size()) ? even_row[v] : -1;
+    if (r < 0) return control[v];
+    T out(0.0);
+    for (int k = 0; k < max_terms; ++k) {
+      const double w = weights[r * max_terms + k];
+      if (w != 0.0) out += w * control[indices[r * max_terms + k]];
+    }
+    return out;
+  }
   template <typename T>
   std::vector<T> Apply(const std::vector<T>& control) const {
     std::vector<T> out(rows(), T(0.0));

@@ -536,7 +536,7 @@ StatusOr<cv::Mat> Renderer::Render(const SceneParams& scene, const EyeGeometry& 
   m.region.Upload(MakeVertices(pos, nrm, &uvs));
   const auto eye_normals = VertexNormals(geo.eyeball, pack.eyeball.triangles, {}, true);
   m.eyeball.Upload(MakeVertices(geo.eyeball, eye_normals, &m.eyeball_uvs));
-  const bool draw_wetness = options_.wetness;
+  const bool draw_wetness = options_.wetness && !options_.segmentation;
   if (draw_wetness) {
     const auto wn = VertexNormals(geo.wetness, pack.wetness.triangles, {0, 0, 1});
     m.wetness.Upload(MakeVertices(pack.wetness_subdivision.Apply(geo.wetness),
@@ -612,6 +612,7 @@ StatusOr<cv::Mat> Renderer::Render(const SceneParams& scene, const EyeGeometry& 
   glUniform1f(glGetUniformLocation(m.eye_prog, "uRefractiveIndex"), 1.2f);
   glUniform1f(glGetUniformLocation(m.eye_prog, "uPupil"), float(scene.pupil));
   glUniform1f(glGetUniformLocation(m.eye_prog, "uIrisPlane"), float(pack.iris_plane_m * 100.0));
+  glUniform4f(glGetUniformLocation(m.eye_prog, "uMask"), 0, 1, 0, options_.segmentation ? 1 : 0);
   m.eyeball.Draw();
 
   // Skin.
@@ -629,6 +630,7 @@ StatusOr<cv::Mat> Renderer::Render(const SceneParams& scene, const EyeGeometry& 
                glm::value_ptr((*skin)->caruncle));
   glUniform1i(glGetUniformLocation(m.skin_prog, "uIndirectSpecular"),
               options_.indirect_specular ? 1 : 0);
+  glUniform4f(glGetUniformLocation(m.skin_prog, "uMask"), 1, 0, 0, options_.segmentation ? 1 : 0);
   m.region.Draw();
 
   // Transparent layers: no depth writes.
@@ -641,7 +643,7 @@ StatusOr<cv::Mat> Renderer::Render(const SceneParams& scene, const EyeGeometry& 
     m.wetness.Draw();
     ++stats_.wetness_draws;
   }
-  if (options_.lashes && !geo.lashes.empty()) {
+  if (options_.lashes && !options_.segmentation && !geo.lashes.empty()) {
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
     m.SetCommonUniforms(m.lash_prog, view_proj, light_vp, scene, cam, 0, options_.shadow_map_size);
     for (const LashStrip& strip : geo.lashes) {

@@ -37,6 +37,9 @@ struct RenderOptions {
   bool indirect_specular = true;  // skin reflections (the original dropped them)
   int max_texture_size = 1024;    // skin/iris textures are downscaled to at most this
   double background = 0.5;        // grey level of the background, as in the paper
+  // Label render instead of shading: skin pure red, eyeball pure green, background grey; no
+  // lashes or wetness. For analytic tests of the landmarks (and as a segmentation output).
+  bool segmentation = false;
   static RenderOptions FromPreset(Preset preset);
   std::string Check() const;  // empty when valid
 };

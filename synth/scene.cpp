@@ -190,8 +190,17 @@ EyeSample DescribeScene(const EyeModelPack& pack, const SceneParams& scene, cons
   };
   const int medial = topo.interior_margin[0],
             lateral = topo.interior_margin[kLateralCornerMarginIndex];
-  e.medial_corner_px = camera.Project(geo.region[medial]).px;
-  e.lateral_corner_px = camera.Project(geo.region[lateral]).px;
+  // interior_margin_2d keeps the original's control-mesh vertices (compatibility); the rendered
+  // skin is the subdivided surface, where those vertices moved by up to several pixels (SPEC.md
+  // section 11). The corners in our extras, and the rendered margin, come from that surface.
+  const Subdivision& sub = pack.eye_region_subdivision;
+  e.medial_corner_px = camera.Project(sub.PositionOf(geo.region, medial)).px;
+  e.lateral_corner_px = camera.Project(sub.PositionOf(geo.region, lateral)).px;
+  nlohmann::json rendered = nlohmann::json::array();
+  for (int v : topo.interior_margin) {
+    const glm::dvec2 p = camera.Project(sub.PositionOf(geo.region, v)).px;
+    rendered.push_back({p.x, p.y});
+  }
   e.medial_corner_in_camera_mm = to_cv_mm(geo.region[medial]);
   e.lateral_corner_in_camera_mm = to_cv_mm(geo.region[lateral]);
   e.eyeball_center_px = camera.Project(glm::dvec3(0.0)).px;
@@ -213,6 +222,7 @@ EyeSample DescribeScene(const EyeModelPack& pack, const SceneParams& scene, cons
   };
   const glm::dvec3 ld = camera.DirectionToOpenCv(l.light_dir_u);
   e.details["light_direction_in_camera"] = {ld.x, ld.y, ld.z};
+  e.details["interior_margin_rendered_px"] = rendered;
   s.extras = std::move(e);
   if (scene.right_eye) MirrorSample(&s);
   return s;
@@ -237,6 +247,8 @@ void MirrorSample(EyeSample* s) {
     if (e.details.contains("light_direction_in_camera"))
       e.details["light_direction_in_camera"][0] =
           -e.details["light_direction_in_camera"][0].get<double>();
+    if (e.details.contains("interior_margin_rendered_px"))
+      for (auto& p : e.details["interior_margin_rendered_px"]) p[0] = w - 1.0 - p[0].get<double>();
   }
 }
 

@@ -6,6 +6,7 @@ namespace gazebank::synth::shaders {
 #define GB_GLSL_COMMON                                                                             \
   "#version 330 core\n"                                                                            \
   "uniform vec3 uCamPos;       // world (cm, frame U)\n"                                           \
+  "uniform vec4 uMask;         // a > 0: flat label colour (segmentation renders)\n"              \
   "uniform vec3 uLightDir;     // towards the light\n"                                             \
   "uniform vec3 uLightColor;   // colour x intensity\n"                                            \
   "uniform sampler2DShadow uShadowMap;\n"                                                          \
@@ -115,7 +116,7 @@ void main() {
     float fr = s + (1.0 - s) * pow(1.0 - NV, 5.0);
     color += 0.25 * fr * envLookup(reflect(-V, N), uEnvMaxLod * sqrt(a)) * (1.0 - a);
   }
-  fragColor = vec4(color, 1.0);
+  fragColor = uMask.a > 0.0 ? vec4(uMask.rgb, 1.0) : vec4(color, 1.0);
 }
 )";
 
@@ -158,7 +159,7 @@ void main() {
   float grazing = clamp(smoothness + (1.0 - f0), 0.0, 1.0);
   float fe = mix(f0, grazing, pow(1.0 - NV, 5.0));
   color += fe * envLookup(reflect(-V, N), uEnvMaxLod * sqrt(a)) / (1.0 + a * a);
-  fragColor = vec4(color, 1.0);
+  fragColor = uMask.a > 0.0 ? vec4(uMask.rgb, 1.0) : vec4(color, 1.0);
 }
 )";
 

@@ -116,3 +116,7 @@ gazebank_test(synth_golden_test
 gazebank_test(tracker_live_source_test
   SOURCES tracker/live_source_test.cpp
   LIBS gazebank_tracker)
+
+gazebank_test(synth_landmark_test
+  SOURCES synth/landmark_test.cpp
+  LIBS gazebank_synth)
