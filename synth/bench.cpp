@@ -69,6 +69,24 @@ StatusOr<BenchResult> RunBench(const BenchOptions& o) {
       }
       result.rows.push_back(
           {PresetName(preset), size, Median(render_ms), Median(total_ms), o.samples});
+      // Passes that cannot show are skipped: the same scenes with the directional light off
+      // need no shadow pass. Measured where shadows exist (not in the fast preset).
+      if (renderer.options().shadow_map_size > 0) {
+        std::vector<double> off_ms;
+        for (int i = 0; i < o.samples; ++i) {
+          auto [s, g, c] = prepare(1000 + i);
+          s.lighting.light_intensity = 0;
+          const auto t0 = std::chrono::steady_clock::now();
+          auto img = renderer.Render(s, g, c);
+          if (!img.ok()) return img.status();
+          off_ms.push_back(
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                  .count());
+        }
+        result.rows.push_back(
+            {std::string(PresetName(preset)) + ", light off (shadow pass skipped)", size,
+             Median(off_ms), 0, o.samples});
+      }
     }
   }
   return result;

@@ -235,8 +235,11 @@ int main(int argc, char** argv) {
     fmt::print("| preset | size | render ms (median) | render + save ms (median) | n |\n");
     fmt::print("| --- | --- | --- | --- | --- |\n");
     for (const BenchRow& row : result->rows)
-      fmt::print("| {} | {}x{} | {:.1f} | {:.1f} | {} |\n", row.preset, row.size.width,
-                 row.size.height, row.render_ms_median, row.render_save_ms_median, row.samples);
+      fmt::print("| {} | {}x{} | {:.1f} | {} | {} |\n", row.preset, row.size.width, row.size.height,
+                 row.render_ms_median,
+                 row.render_save_ms_median > 0 ? fmt::format("{:.1f}", row.render_save_ms_median)
+                                               : std::string("-"),
+                 row.samples);
     return 0;
   }
   return 2;
