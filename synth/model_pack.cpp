@@ -3,6 +3,9 @@
 // ../shared/unityeyes/SPEC.md sections 2-3 and 8.
 #include "synth/model_pack.h"
 
+#include <cmath>
+#include <opencv2/imgcodecs.hpp>
+
 #include <charconv>
 #include <cstdlib>
 #include <sstream>
@@ -75,8 +78,10 @@ StatusOr<Subdivision> ReadSubdivision(const fs::path& dir, const std::string& na
     double top = 0, second = 0;
     for (int k = 0; k < s.max_terms; ++k) {
       const double wk = s.weights[r * s.max_terms + k];
-      if (wk > top) second = top, top = wk, best = static_cast<int>(s.indices[r * s.max_terms + k]);
-      else if (wk > second) second = wk;
+      if (wk > top)
+        second = top, top = wk, best = static_cast<int>(s.indices[r * s.max_terms + k]);
+      else if (wk > second)
+        second = wk;
     }
     if (best >= 0 && top >= 0.4 && top > second + 1e-9 && s.even_row[best] < 0)
       s.even_row[best] = static_cast<int>(r);
@@ -272,6 +277,7 @@ StatusOr<EyeModelPack> LoadUnityEyesPack(const fs::path& dir) {
        {"eyeball_amber", "eyeball_brown", "eyeball_green", "eyeball_grey", "eyeball_grey_1"}) {
     IrisTexture t{name, dir / "IrisTextures" / (std::string(name) + ".png")};
     GB_RETURN_IF_ERROR(RequireFile(t.path));
+    t.pupil_radius_uv = MeasurePupilRadiusUv(t.path);
     pack.irises.push_back(std::move(t));
   }
   pack.eyeball_gloss = dir / "Eyeball" / "eyeball_glossmap.png";
@@ -286,6 +292,34 @@ StatusOr<EyeModelPack> LoadUnityEyesPack(const fs::path& dir) {
     GB_RETURN_IF_ERROR(RequireFile(p));
   for (const auto& p : pack.lashes) GB_RETURN_IF_ERROR(RequireFile(p));
   return pack;
+}
+
+double MeasurePupilRadiusUv(const fs::path& path) {
+  const cv::Mat img = cv::imread(path.string(), cv::IMREAD_REDUCED_GRAYSCALE_4);
+  if (img.empty()) return 0;
+  const double cx = (img.cols - 1) / 2.0, cy = (img.rows - 1) / 2.0, n = img.cols;
+  auto at = [&](double r, double a) {
+    const int x = static_cast<int>(std::lround(cx + r * std::cos(a)));
+    const int y = static_cast<int>(std::lround(cy + r * std::sin(a)));
+    return (x < 0 || y < 0 || x >= img.cols || y >= img.rows)
+               ? 255.0
+               : static_cast<double>(img.at<uint8_t>(y, x));
+  };
+  // The pupil's edge is the steepest rise in brightness between 2% and 12% of the texture from
+  // its centre (the limbus, further out, falls to the sclera's white at about 13%).
+  std::vector<double> radii;
+  for (int k = 0; k < 64; ++k) {
+    const double a = 2 * M_PI * k / 64;
+    double best = 0, best_r = 0;
+    for (double r = 0.02 * n; r < 0.12 * n; r += 0.25) {
+      const double rise = at(r + 1.0, a) - at(r - 1.0, a);
+      if (rise > best) best = rise, best_r = r;
+    }
+    if (best > 0) radii.push_back(best_r / n);
+  }
+  if (radii.empty()) return 0;
+  std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
+  return radii[radii.size() / 2];
 }
 
 }  // namespace gazebank::synth

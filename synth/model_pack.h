@@ -99,7 +99,12 @@ struct SkinTextureSet {
 struct IrisTexture {
   std::string name;  // "eyeball_brown", ...
   std::filesystem::path path;
+  double pupil_radius_uv = 0;  // the dark pupil disc's radius in texture UV, measured at load
 };
+
+// The radius (UV units) of the dark disc at the centre of an iris texture: along 64 rays from
+// the centre, the steepest rise in brightness; the median over rays. 0 when unreadable.
+double MeasurePupilRadiusUv(const std::filesystem::path& iris_texture);
 
 struct EyeModelPack {
   std::string name;  // "unityeyes"

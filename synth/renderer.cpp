@@ -643,10 +643,31 @@ StatusOr<cv::Mat> Renderer::Render(const SceneParams& scene, const EyeGeometry& 
     m.wetness.Draw();
     ++stats_.wetness_draws;
   }
-  if (options_.lashes && !options_.segmentation && !geo.lashes.empty()) {
+  // Lash strips wholly outside the frame (a crop window away from the lids) are not drawn.
+  auto outside = [&](const LashStrip& strip) {
+    glm::vec2 lo(1e30f), hi(-1e30f);
+    for (const auto& p : strip.points) {
+      const glm::vec4 c = view_proj * glm::vec4(glm::vec3(p), 1.0f);
+      const glm::vec2 ndc = glm::vec2(c) / c.w;
+      lo = glm::min(lo, ndc), hi = glm::max(hi, ndc);
+    }
+    return hi.x < -1.0f || lo.x > 1.0f || hi.y < -1.0f || lo.y > 1.0f;
+  };
+  std::vector<const LashStrip*> visible;
+  if (options_.lashes && !options_.segmentation) {
+    for (const LashStrip& strip : geo.lashes) {
+      if (outside(strip)) {
+        ++stats_.lash_strips_culled;
+      } else {
+        visible.push_back(&strip);
+      }
+    }
+  }
+  if (!visible.empty()) {
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
     m.SetCommonUniforms(m.lash_prog, view_proj, light_vp, scene, cam, 0, options_.shadow_map_size);
-    for (const LashStrip& strip : geo.lashes) {
+    for (const LashStrip* strip_ptr : visible) {
+      const LashStrip& strip = *strip_ptr;
       std::vector<glm::dvec3> pts(strip.points.begin(), strip.points.end());
       const auto n = VertexNormals(pts, m.lash_tris, {0, 0, 1});
       m.lash.Upload(MakeVertices(pts, n, &m.lash_uvs));

@@ -5,7 +5,8 @@
 // eyeball with corneal refraction; a wet lid margin; alpha-blended eyelashes.
 //
 // Passes whose effect cannot show are skipped and counted (RenderStats): the shadow pass when the
-// light has no intensity, the lashes when the request turns them off.
+// light has no intensity, the lashes when the request turns them off, lash strips wholly outside
+// the frame (a crop window).
 #pragma once
 
 #include <opencv2/core/mat.hpp>
@@ -46,7 +47,8 @@ struct RenderOptions {
 
 struct RenderStats {
   int shadow_passes = 0, shadow_skipped = 0;
-  int lash_draws = 0, lash_skipped = 0;
+  int lash_draws = 0, lash_skipped = 0;  // skipped: off in the preset, or all strips culled
+  int lash_strips_culled = 0;             // strips wholly outside the frame
   int wetness_draws = 0;
 };
 

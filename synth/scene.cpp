@@ -212,6 +212,12 @@ EyeSample DescribeScene(const EyeModelPack& pack, const SceneParams& scene, cons
   double r = 0;
   for (int v : topo.iris) r += glm::length(geo.eyeball[v] - centroid);
   e.iris_radius_mm = 1000.0 * r / topo.iris.size();
+  // The pupil as seen head-on through the cornea: the texture's disc (24 UV per metre, SPEC.md
+  // section 2.3), magnified by the dilation at the cornea apex (height 0.21 above the iris plane,
+  // uv'' = uv' + 3 rho h (0.5 - uv'), section 6).
+  const double magnify = 1.0 - 3.0 * scene.pupil * 0.21;
+  e.pupil_radius_mm =
+      magnify > 0.05 ? 1000.0 * pack.irises[scene.iris].pupil_radius_uv / 24.0 / magnify : 0.0;
   e.pixels_per_mm = camera.pixels_per_cm() / 10.0;
   e.shape_coeffs_sigma = scene.shape_coeffs_sigma;
   e.details = {

@@ -200,6 +200,75 @@ TEST_F(RenderTest, PassesThatCannotShowAreSkipped) {
   EXPECT_EQ(renderer_->stats().shadow_passes, 0);
 }
 
+// The pupil radius written to the JSON is the pupil the image shows: head-on and zoomed in, the
+// dark disc's edge (steepest rise in brightness along rays from the eyeball centre, median of 64)
+// lies at pupil_radius_mm within 15%, for a contracted and a dilated pupil.
+TEST_F(RenderTest, WrittenPupilRadiusMatchesTheRenderedPupil) {
+  for (double rho : {-0.3, 0.0, 0.4}) {
+    SceneParams s = Scene(11, 0, 0);
+    s.pupil = rho;
+    s.iris = 1;  // brown: a dark pupil on a mid-dark iris
+    s.lighting.light_intensity = 0.3;
+    const EyeGeometry g = BuildEyeGeometry(
+        *pack_, {s.shape_coeffs, s.eye_euler_x_deg, s.eye_euler_y_deg, s.iris_scale, false});
+    const EyeCamera cam = MakeCamera(0, 0, {400, 300}, 1.0);  // 15 px per mm
+    auto img = renderer_->Render(s, g, cam);
+    ASSERT_TRUE(img.ok());
+    const EyeSample sample = DescribeScene(*pack_, s, g, cam);
+    const double expected_px = sample.extras->pupil_radius_mm * sample.extras->pixels_per_mm;
+    const double iris_px = sample.extras->iris_radius_mm * sample.extras->pixels_per_mm;
+    cv::Mat grey;
+    cv::cvtColor(*img, grey, cv::COLOR_BGR2GRAY);
+    cv::GaussianBlur(grey, grey, {5, 5}, 1.0);
+    const glm::dvec2 c = sample.extras->eyeball_center_px;
+    std::vector<double> radii;
+    for (int k = 0; k < 64; ++k) {
+      const double a = 2 * M_PI * k / 64;
+      auto at = [&](double r) {
+        return static_cast<double>(
+            grey.at<uint8_t>(static_cast<int>(std::lround(c.y + r * std::sin(a))),
+                             static_cast<int>(std::lround(c.x + r * std::cos(a)))));
+      };
+      double best = 0, best_r = 0;
+      for (double r = 0.2 * iris_px; r < 0.9 * iris_px; r += 0.5)
+        if (double rise = at(r + 2) - at(r - 2); rise > best) best = rise, best_r = r;
+      radii.push_back(best_r);
+    }
+    std::nth_element(radii.begin(), radii.begin() + 32, radii.end());
+    std::printf("rho %.1f: pupil %.1f px rendered, %.1f px written\n", rho, radii[32], expected_px);
+    EXPECT_NEAR(radii[32], expected_px, 0.15 * expected_px) << "rho " << rho;
+  }
+}
+
+// Lash strips outside a crop window are culled, and culling them changes no pixel: the window
+// on a corner of the image far from the lids comes out the same as with lashes off.
+TEST_F(RenderTest, LashesOutsideTheFrameAreNotDrawn) {
+  auto envs = LoadEnvironments(DefaultHdrDir(), 32);
+  ASSERT_TRUE(envs.ok());
+  RenderOptions with = RenderOptions::FromPreset(Preset::kBalanced), without = with;
+  with.max_texture_size = without.max_texture_size = 256;
+  without.lashes = false;
+  auto a = Renderer::Create(*pack_, *envs, with), b = Renderer::Create(*pack_, *envs, without);
+  ASSERT_TRUE(a.ok() && b.ok());
+  const SceneParams s = Scene(3, 0, 0);
+  const EyeGeometry g = BuildEyeGeometry(
+      *pack_, {s.shape_coeffs, s.eye_euler_x_deg, s.eye_euler_y_deg, s.iris_scale, true});
+  ASSERT_FALSE(g.lashes.empty());
+  EyeCamera cam = MakeCamera(s.camera_pitch_deg, s.camera_yaw_deg, {400, 300});
+  // Image pixels (0..60, 250..290) onto a 60x40 window: the lower-left corner, skin only.
+  cam.window_from_image = cv::Matx23d(1, 0, 0, 0, 1, -250);
+  cam.window_size = {60, 40};
+  auto ia = (*a)->Render(s, g, cam), ib = (*b)->Render(s, g, cam);
+  ASSERT_TRUE(ia.ok() && ib.ok());
+  EXPECT_EQ((*a)->stats().lash_strips_culled, static_cast<int>(g.lashes.size()));
+  EXPECT_EQ((*a)->stats().lash_draws, 0);
+  EXPECT_EQ(cv::norm(*ia, *ib, cv::NORM_INF), 0.0);
+  // The full frame draws them.
+  cam.window_from_image.reset();
+  ASSERT_TRUE((*a)->Render(s, g, cam).ok());
+  EXPECT_EQ((*a)->stats().lash_draws, 1);
+}
+
 // ---- the render job: shards, resume, bad input ------------------------------------------------
 
 class RenderJobTest : public RenderTest {
