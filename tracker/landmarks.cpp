@@ -15,7 +15,7 @@
 namespace gazebank::tracker {
 
 std::string LandmarkOptions::Check() const {
-  if (detect_max_side < 80) return "detect_max_side must be >= 80";
+  if (detect_short_side < 80) return "detect_short_side must be >= 80";
   if (redetect_every < 1) return "redetect_every must be >= 1";
   if (max_faces < 1) return "max_faces must be >= 1";
   return {};
@@ -118,7 +118,7 @@ std::vector<FaceLandmarks> LandmarkTracker::Process(const cv::Mat& frame, Landma
   if (detect) {
     const auto t0 = Clock::now();
     const double scale = std::min(
-        1.0, static_cast<double>(m.options.detect_max_side) / std::max(grey.cols, grey.rows));
+        1.0, static_cast<double>(m.options.detect_short_side) / std::min(grey.cols, grey.rows));
     cv::Mat small;
     if (scale < 1.0)
       cv::resize(grey, small, {}, scale, scale, cv::INTER_AREA);

@@ -25,8 +25,10 @@ inline constexpr const char* kDefaultShapePredictor =
 
 struct LandmarkOptions {
   std::string model_path = kDefaultShapePredictor;  // Debian libdlib-data
-  int detect_max_side = 320;  // the detector sees the frame scaled so its longer side is <= this
-  int redetect_every = 10;    // frames between detections while faces are tracked
+  // The detector sees the frame scaled so its shorter side is <= this (faces in a wide frame of
+  // several people stay as large as in a single-person one).
+  int detect_short_side = 240;
+  int redetect_every = 10;  // frames between detections while faces are tracked
   int max_faces = 4;
   double min_face_px = 40;  // smaller detections (full-frame pixels) are ignored
   std::string Check() const;

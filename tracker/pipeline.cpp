@@ -58,11 +58,19 @@ void Pipeline::Reset() {
 
 GazeResult Pipeline::Process(const Frame& frame) {
   const auto t0 = Clock::now();
+  LandmarkTimings lt;
+  const std::vector<FaceLandmarks> faces = landmarks_->Process(frame.bgr, &lt);
+  GazeResult out = ProcessFaces(frame, faces, lt);
+  out.timings.total_ms = Ms(t0, Clock::now());
+  return out;
+}
+
+GazeResult Pipeline::ProcessFaces(const Frame& frame, const std::vector<FaceLandmarks>& faces,
+                                  const LandmarkTimings& lt) {
+  const auto t0 = Clock::now();
   GazeResult out;
   out.frame = frame.index;
   out.timestamp_s = frame.timestamp_s;
-  LandmarkTimings lt;
-  const std::vector<FaceLandmarks> faces = landmarks_->Process(frame.bgr, &lt);
   out.timings.landmarks_detect_ms = lt.detect_ms;
   out.timings.landmarks_shape_ms = lt.shape_ms;
 
@@ -172,7 +180,7 @@ GazeResult Pipeline::Process(const Frame& frame) {
     it = seen.count(it->first) ? std::next(it) : eye_state_.erase(it);
   out.timings.align_ms = Ms(t1, t2);
   out.timings.knn_ms = Ms(t2, t3);
-  out.timings.total_ms = Ms(t0, Clock::now());
+  out.timings.total_ms = lt.detect_ms + lt.shape_ms + Ms(t0, Clock::now());
   return out;
 }
 

@@ -84,6 +84,9 @@ class Pipeline {
                                                     std::unique_ptr<KnnIndex> index,
                                                     const PipelineOptions& options);
   GazeResult Process(const Frame& frame);
+  // The same with the faces given (landmarks found elsewhere, or edited by a test).
+  GazeResult ProcessFaces(const Frame& frame, const std::vector<FaceLandmarks>& faces,
+                          const LandmarkTimings& landmark_timings = {});
   void Reset();
   const KnnIndex& index() const { return *index_; }
   const Bank& bank() const { return bank_; }

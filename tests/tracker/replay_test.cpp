@@ -9,11 +9,13 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <opencv2/core.hpp>
 #include "core/angles.h"
 #include "core/file_io.h"
 #include "tests/test_paths.h"
@@ -186,6 +188,80 @@ TEST_P(Replay, MatchesExpectedOutputsAndInvariants) {
   EXPECT_LE(worst_corner, tol["corner_px"].get<double>());
   EXPECT_LE(Percentile(gaze_diff, 0.5), tol["gaze_median_diff_deg"].get<double>());
   EXPECT_LE(Percentile(gaze_diff, 0.95), tol["gaze_p95_diff_deg"].get<double>());
+}
+
+class ReplayFrames : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    GB_REQUIRE_RECORDING("cap12.mp4");
+    GB_REQUIRE_TEST_BANK();
+    auto bank = Bank::Open(gazebank::testing::TestBankPath());
+    ASSERT_TRUE(bank.ok()) << bank.message();
+    bank_ = std::move(bank).value();
+    auto source = OpenVideoFile(gazebank::testing::RecordingsDir() / "cap12.mp4");
+    ASSERT_TRUE(source.ok());
+    ASSERT_TRUE((*source)->Next(&frame_).value());
+  }
+  std::unique_ptr<Pipeline> Make() {
+    auto p = Pipeline::Create(*bank_, std::make_unique<ExactIndex>(*bank_), {});
+    EXPECT_TRUE(p.ok()) << p.message();
+    return std::move(p).value();
+  }
+  std::unique_ptr<Bank> bank_;
+  Frame frame_;
+};
+
+TEST_F(ReplayFrames, TwoFacesInOneFrameAreBothTrackedWithTheirOwnIds) {
+  auto p = Make();
+  Frame two = frame_;
+  cv::hconcat(frame_.bgr, frame_.bgr, two.bgr);  // the person twice, side by side
+  std::set<int> ids;
+  for (int i = 0; i < 15; ++i) {  // detections and tracked frames
+    two.index = i;
+    two.timestamp_s = i / 25.0;
+    const GazeResult r = p->Process(two);
+    ASSERT_EQ(r.faces.size(), 2u) << "frame " << i;
+    for (const auto& f : r.faces) {
+      ids.insert(f.id);
+      EXPECT_TRUE(f.has_gaze);
+    }
+    // Same person, same pixels: the two faces agree, one image width apart.
+    const auto& a = r.faces[0].box.x < r.faces[1].box.x ? r.faces[0] : r.faces[1];
+    const auto& b = &a == &r.faces[0] ? r.faces[1] : r.faces[0];
+    EXPECT_NEAR(b.eyes[0].medial.x - a.eyes[0].medial.x, frame_.bgr.cols, 1.0);
+    EXPECT_LT(RadToDeg(AngularDistanceRad(a.gaze, b.gaze)), 1.0);
+  }
+  EXPECT_EQ(ids.size(), 2u);  // ids stay stable across detections
+}
+
+TEST_F(ReplayFrames, AClosedEyeHoldsItsGazeWithNoConfidenceThenReportsNone) {
+  auto p = Make();
+  const GazeResult open = p->Process(frame_);
+  ASSERT_EQ(open.faces.size(), 1u);
+  ASSERT_TRUE(open.faces[0].eyes[1].measured);
+  FaceLandmarks face;
+  face.id = open.faces[0].id;
+  face.box = open.faces[0].box;
+  face.points = open.faces[0].landmarks;
+  // Close eye 1 (landmarks 42-47): both lids onto the line between the corners.
+  for (int i : {43, 44, 46, 47}) face.points[i].y = 0.5f * (face.points[42].y + face.points[45].y);
+  for (int i = 1; i <= 20; ++i) {
+    Frame f = frame_;
+    f.index = i;
+    f.timestamp_s = frame_.timestamp_s + i / 25.0;
+    const GazeResult r = p->ProcessFaces(f, {face});
+    const EyeResult& closed = r.faces[0].eyes[1];
+    EXPECT_EQ(closed.status, "closed");
+    EXPECT_FALSE(closed.measured);
+    EXPECT_EQ(closed.confidence, 0.0f);
+    const bool within_hold = i / 25.0 <= PipelineOptions{}.hold_s + 1e-9;
+    EXPECT_EQ(closed.has_gaze, within_hold) << "frame " << i;
+    if (closed.has_gaze) {  // held, not a jump
+      EXPECT_LT(RadToDeg(AngularDistanceRad(closed.gaze, open.faces[0].eyes[1].gaze)), 1e-6);
+    }
+    EXPECT_TRUE(r.faces[0].eyes[0].measured);  // the open eye goes on
+    EXPECT_LE(r.faces[0].confidence, 0.5f);
+  }
 }
 
 TEST(DamagedVideo, IsReadUpToTheDamageAndReported) {
