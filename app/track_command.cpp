@@ -31,7 +31,7 @@ struct TrackFlags {
   std::string camera_size = "640x480";
   double camera_fps = 30;
   int reconnect = 0;
-  bool no_smooth = false;
+  bool no_smooth = false, live = false;
   IndexFlags index;
 };
 
@@ -46,6 +46,7 @@ int RunTrack(const TrackFlags& f) {
   so.camera_size = **cs;
   so.camera_fps = f.camera_fps;
   so.reconnect_attempts = f.reconnect;
+  so.live = f.live;
   auto source = tracker::OpenSource(f.input, so);
   if (!source.ok()) return GB_LOG_ERROR("{}", source.message()), 1;
   auto index = f.index.Build(**bank);
@@ -142,6 +143,8 @@ Runner RegisterTrack(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--max-frames", f->max_frames, "stop after this many frames (0 = all)");
   cmd->add_flag("--no-smooth", f->no_smooth, "report raw per-frame gaze (no One Euro filter)");
+  cmd->add_flag("--live", f->live,
+                "files and FIFOs: read in real time and drop stale frames, as from a camera");
   f->index.kind = "flann";
   f->index.flann.checks = 256;
   f->index.Add(cmd);
