@@ -49,10 +49,7 @@ void PrintHistogram(const tracker::RealismResult& r) {
 StatusOr<std::unique_ptr<Bank>> OpenLimited(const std::string& path, uint64_t limit) {
   auto bank = OpenBank(path);
   if (!bank.ok() || limit == 0 || limit >= (*bank)->size()) return bank;
-  // Prefix borrows the mapping: keep the parent alive for the process (commands are one-shot).
-  static std::vector<std::unique_ptr<Bank>> parents;
-  parents.push_back(std::move(bank).value());
-  return parents.back()->Prefix(limit);
+  return (*bank)->Prefix(limit);
 }
 
 int RunRealism(const RealismFlags& f) {

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "core/geometry.h"
 #include "core/log.h"
 
 namespace gazebank::app {
@@ -36,12 +37,9 @@ StatusOr<std::unique_ptr<tracker::KnnIndex>> IndexFlags::Build(const Bank& bank)
 
 StatusOr<std::optional<cv::Size>> ParseSizeFlag(const std::string& text, const char* flag) {
   if (text.empty()) return std::optional<cv::Size>();
-  int w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
-      w <= 0 || h <= 0)
-    return Status::Error(fmt::format("{} '{}': expected WIDTHxHEIGHT, e.g. 800x600", flag, text));
-  return std::optional<cv::Size>(cv::Size(w, h));
+  auto size = ParseImageSize(text, flag);
+  if (!size.ok()) return size.status();
+  return std::optional<cv::Size>(*size);
 }
 
 StatusOr<std::unique_ptr<Bank>> OpenBank(const std::string& path) {

@@ -197,17 +197,13 @@ Status BankWriter::Finish(const json& metadata) {
 // ---------------------------------------------------------------------------------------------
 // Reader
 
-Bank::~Bank() {
-  if (map_) ::munmap(map_, map_bytes_);
-}
-
 std::unique_ptr<Bank> Bank::Prefix(uint64_t count) const {
   std::unique_ptr<Bank> b(new Bank());
   b->path_ = path_;
   b->info_ = info_;
   b->info_.count = std::min(count, info_.count);
-  b->map_ = nullptr;  // borrowed
-  b->map_bytes_ = kBankHeaderBytes + b->info_.count * (info_.stride + sizeof(BankRecord));
+  b->mapping_ = mapping_;
+  b->file_bytes_ = kBankHeaderBytes + b->info_.count * (info_.stride + sizeof(BankRecord));
   b->descriptors_ = descriptors_;
   b->records_ = records_;
   return b;
@@ -235,8 +231,9 @@ StatusOr<std::unique_ptr<Bank>> Bank::Open(const fs::path& path, bool verify_pay
   if (map == MAP_FAILED) return fail(fmt::format("cannot map: {}", std::strerror(errno)));
   std::unique_ptr<Bank> bank(new Bank());
   bank->path_ = path;
-  bank->map_ = map;
-  bank->map_bytes_ = bytes;
+  bank->mapping_ = std::shared_ptr<const void>(
+      map, [bytes](const void* p) { ::munmap(const_cast<void*>(p), bytes); });
+  bank->file_bytes_ = bytes;
   const auto* base = static_cast<const uint8_t*>(map);
   HeaderV1 h;
   std::memcpy(&h, base, sizeof h);

@@ -88,7 +88,7 @@ class BankWriter {
 // A bank opened read-only and memory-mapped.
 class Bank {
  public:
-  ~Bank();
+  ~Bank() = default;
   Bank(const Bank&) = delete;
   Bank& operator=(const Bank&) = delete;
 
@@ -97,8 +97,8 @@ class Bank {
   static StatusOr<std::unique_ptr<Bank>> Open(const std::filesystem::path& path,
                                               bool verify_payload = true);
 
-  // The first `count` samples as a bank of their own, sharing this one's mapping (it must not
-  // outlive this bank): bank-size studies without copying.
+  // The first `count` samples as a bank of their own, sharing this one's mapping (which lives
+  // until the last bank using it goes): bank-size studies and limits without copying.
   std::unique_ptr<Bank> Prefix(uint64_t count) const;
 
   const BankInfo& info() const { return info_; }
@@ -109,14 +109,14 @@ class Bank {
   const uint8_t* descriptor(uint64_t i) const { return descriptors_ + i * info_.stride; }
   const BankRecord& record(uint64_t i) const { return records_[i]; }
   const std::filesystem::path& path() const { return path_; }
-  size_t file_bytes() const { return map_bytes_; }
+  size_t file_bytes() const { return file_bytes_; }  // of the part this bank covers
 
  private:
   Bank() = default;
   std::filesystem::path path_;
   BankInfo info_;
-  void* map_ = nullptr;
-  size_t map_bytes_ = 0;
+  std::shared_ptr<const void> mapping_;  // unmapped with the last bank sharing it
+  size_t file_bytes_ = 0;
   const uint8_t* descriptors_ = nullptr;
   const BankRecord* records_ = nullptr;
 };

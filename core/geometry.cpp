@@ -5,6 +5,7 @@
 #include <glm/matrix.hpp>
 
 #include <cmath>
+#include <cstdio>
 
 #include <fmt/format.h>
 
@@ -55,6 +56,16 @@ glm::dmat3 RotationFromAxisAngle(const glm::dvec3& axis, double angle_rad) {
   m[1] = {t * k.x * k.y - s * k.z, t * k.y * k.y + c, t * k.y * k.z + s * k.x};
   m[2] = {t * k.x * k.z + s * k.y, t * k.y * k.z - s * k.x, t * k.z * k.z + c};
   return m;
+}
+
+StatusOr<cv::Size> ParseImageSize(const std::string& text, const std::string& flag) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
+    return Status::Error(fmt::format("{} '{}': expected WIDTHxHEIGHT, e.g. 400x300", flag, text));
+  if (w <= 0 || h <= 0 || w > 8192 || h > 8192)
+    return Status::Error(fmt::format("{} '{}': width and height must be in 1..8192", flag, text));
+  return cv::Size(w, h);
 }
 
 }  // namespace gazebank

@@ -7,9 +7,12 @@
 #include <glm/mat3x3.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <opencv2/core/types.hpp>
 
 #include <optional>
 #include <string>
+
+#include "core/status.h"
 
 namespace gazebank {
 
@@ -68,5 +71,8 @@ struct RigidTransform {
 // Rotation matrix from an axis (need not be unit) and an angle, right-hand rule in the frame the
 // axis is expressed in. A zero axis gives the identity.
 glm::dmat3 RotationFromAxisAngle(const glm::dvec3& axis, double angle_rad);
+
+// Parses an image size flag, "WIDTHxHEIGHT" with both in 1..8192; errors name the flag.
+StatusOr<cv::Size> ParseImageSize(const std::string& text, const std::string& flag);
 
 }  // namespace gazebank

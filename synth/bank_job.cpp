@@ -11,6 +11,7 @@
 #include "core/file_io.h"
 #include "core/log.h"
 #include "core/progress.h"
+#include "synth/render_job.h"
 
 namespace gazebank::synth {
 namespace fs = std::filesystem;
@@ -56,9 +57,7 @@ StatusOr<BankSample> RenderBankSample(Renderer& renderer, const EyeModelPack& pa
   SceneOptions so = o.scene;
   so.eye = EyeSide::kLeft;
   const SceneParams scene = SampleScene(so, pack, o.seed, index, environment_names);
-  const EyeGeometry geo =
-      BuildEyeGeometry(pack, {scene.shape_coeffs, scene.eye_euler_x_deg, scene.eye_euler_y_deg,
-                              scene.iris_scale, renderer.options().lashes});
+  const EyeGeometry geo = BuildSceneGeometry(pack, scene, renderer.options().lashes);
   EyeCamera cam = MakeCamera(scene.camera_pitch_deg, scene.camera_yaw_deg, o.reference_size);
   BankSample out;
   out.sample = DescribeScene(pack, scene, geo, cam);
@@ -107,17 +106,12 @@ StatusOr<BankJobResult> RunBankJob(const BankJobOptions& o) {
         fmt::format("--out {} is a folder; give a bank file name", o.out.string()));
   const fs::path parent = o.out.parent_path().empty() ? fs::path(".") : o.out.parent_path();
   GB_RETURN_IF_ERROR(EnsureDirectory(parent));
-  auto pack_dir = FindUnityEyesPack(o.assets_dir);
-  if (!pack_dir.ok()) return pack_dir.status();
-  auto pack = LoadUnityEyesPack(*pack_dir);
-  if (!pack.ok()) return pack.status();
-  auto envs = LoadEnvironments(o.hdr_dir.empty() ? DefaultHdrDir() : o.hdr_dir);
-  if (!envs.ok()) return envs.status();
-  auto renderer = Renderer::Create(*pack, std::move(*envs), RenderOptions::FromPreset(o.preset));
-  if (!renderer.ok()) return renderer.status();
-  Renderer& r = **renderer;
+  auto setup = OpenRenderSetup(o.assets_dir, o.hdr_dir, o.preset);
+  if (!setup.ok()) return setup.status();
+  const EyeModelPack* pack = setup->pack.get();
+  Renderer& r = *setup->renderer;
   const std::vector<std::string> env_names = r.environment_names();
-  GB_LOG_INFO("eye model pack: {} ({})", pack->name, pack_dir->string());
+  GB_LOG_INFO("eye model pack: {} ({})", pack->name, setup->pack_dir.string());
   GB_LOG_INFO("renderer: {}; preset {}; crop {} x{} supersampled", r.gl_description(),
               PresetName(o.preset), o.crop.ToString(), o.supersample);
 

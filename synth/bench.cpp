@@ -41,9 +41,7 @@ StatusOr<BenchResult> RunBench(const BenchOptions& o) {
       const double half_height = size.height >= 200 ? 4.0 : 1.2;
       auto prepare = [&](uint64_t i) {
         SceneParams s = SampleScene(so, *pack, 99, i, names);
-        EyeGeometry g =
-            BuildEyeGeometry(*pack, {s.shape_coeffs, s.eye_euler_x_deg, s.eye_euler_y_deg,
-                                     s.iris_scale, renderer.options().lashes});
+        EyeGeometry g = BuildSceneGeometry(*pack, s, renderer.options().lashes);
         return std::make_tuple(s, g,
                                MakeCamera(s.camera_pitch_deg, s.camera_yaw_deg, size, half_height));
       };

@@ -55,15 +55,10 @@ double g_scroll = 0;
 }  // namespace
 
 Status RunInteractive(const InteractiveOptions& o) {
-  auto pack_dir = FindUnityEyesPack(o.assets_dir);
-  if (!pack_dir.ok()) return pack_dir.status();
-  auto pack = LoadUnityEyesPack(*pack_dir);
-  if (!pack.ok()) return pack.status();
-  auto envs = LoadEnvironments(o.hdr_dir.empty() ? DefaultHdrDir() : o.hdr_dir);
-  if (!envs.ok()) return envs.status();
-  auto renderer = Renderer::Create(*pack, std::move(*envs), RenderOptions::FromPreset(o.preset));
-  if (!renderer.ok()) return renderer.status();
-  Renderer& r = **renderer;
+  auto setup = OpenRenderSetup(o.assets_dir, o.hdr_dir, o.preset);
+  if (!setup.ok()) return setup.status();
+  const EyeModelPack* pack = setup->pack.get();
+  Renderer& r = *setup->renderer;
   const auto names = r.environment_names();
 
   r.ReleaseContext();
@@ -125,9 +120,7 @@ Status RunInteractive(const InteractiveOptions& o) {
       // The renderer has its own (EGL) context: release the window's while it draws.
       glfwMakeContextCurrent(nullptr);
       const SceneParams scene = ViewScene(view, *pack, names);
-      const EyeGeometry geo =
-          BuildEyeGeometry(*pack, {scene.shape_coeffs, scene.eye_euler_x_deg, scene.eye_euler_y_deg,
-                                   scene.iris_scale, r.options().lashes});
+      const EyeGeometry geo = BuildSceneGeometry(*pack, scene, r.options().lashes);
       const EyeCamera cam =
           MakeCamera(scene.camera_pitch_deg, scene.camera_yaw_deg, o.size, view.half_height_cm);
       auto img = r.Render(scene, geo, cam);

@@ -33,16 +33,6 @@ std::string RenderJobOptions::Check() const {
   return scene.Check();
 }
 
-StatusOr<cv::Size> ParseImageSize(const std::string& text, const std::string& flag) {
-  int w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
-    return Status::Error(fmt::format("{} '{}': expected WIDTHxHEIGHT, e.g. 400x300", flag, text));
-  if (w <= 0 || h <= 0 || w > 8192 || h > 8192)
-    return Status::Error(fmt::format("{} '{}': width and height must be in 1..8192", flag, text));
-  return cv::Size(w, h);
-}
-
 Status ParseShard(const std::string& text, int* index, int* count) {
   char slash = 0, extra = 0;
   if (std::sscanf(text.c_str(), "%d%c%d%c", index, &slash, count, &extra) != 3 || slash != '/' ||
@@ -79,20 +69,31 @@ Status WriteImageAtomic(const fs::path& path, const cv::Mat& image, int jpeg_qua
   return WriteFileAtomic(path, std::as_bytes(std::span(buf.data(), buf.size())));
 }
 
+StatusOr<RenderSetup> OpenRenderSetup(const std::string& assets_dir, const fs::path& hdr_dir,
+                                      Preset preset) {
+  RenderSetup s;
+  auto dir = FindUnityEyesPack(assets_dir);
+  if (!dir.ok()) return dir.status();
+  s.pack_dir = *dir;
+  auto pack = LoadUnityEyesPack(s.pack_dir);
+  if (!pack.ok()) return pack.status();
+  s.pack = std::make_unique<EyeModelPack>(std::move(pack).value());
+  auto envs = LoadEnvironments(hdr_dir.empty() ? DefaultHdrDir() : hdr_dir);
+  if (!envs.ok()) return envs.status();
+  auto renderer = Renderer::Create(*s.pack, std::move(*envs), RenderOptions::FromPreset(preset));
+  if (!renderer.ok()) return renderer.status();
+  s.renderer = std::move(renderer).value();
+  return s;
+}
+
 StatusOr<RenderJobResult> RunRenderJob(const RenderJobOptions& o) {
   if (const std::string e = o.Check(); !e.empty()) return Status::Error(e);
   GB_RETURN_IF_ERROR(EnsureDirectory(o.out_dir));
-  auto pack_dir = FindUnityEyesPack(o.assets_dir);
-  if (!pack_dir.ok()) return pack_dir.status();
-  auto pack = LoadUnityEyesPack(*pack_dir);
-  if (!pack.ok()) return pack.status();
-  const fs::path hdr_dir = o.hdr_dir.empty() ? DefaultHdrDir() : o.hdr_dir;
-  auto envs = LoadEnvironments(hdr_dir);
-  if (!envs.ok()) return envs.status();
-  auto renderer = Renderer::Create(*pack, std::move(*envs), RenderOptions::FromPreset(o.preset));
-  if (!renderer.ok()) return renderer.status();
-  Renderer& r = **renderer;
-  GB_LOG_INFO("eye model pack: {} ({})", pack->name, pack_dir->string());
+  auto setup = OpenRenderSetup(o.assets_dir, o.hdr_dir, o.preset);
+  if (!setup.ok()) return setup.status();
+  const EyeModelPack* pack = setup->pack.get();
+  Renderer& r = *setup->renderer;
+  GB_LOG_INFO("eye model pack: {} ({})", pack->name, setup->pack_dir.string());
   GB_LOG_INFO("renderer: {}; preset {}", r.gl_description(), PresetName(o.preset));
   const std::vector<std::string> env_names = r.environment_names();
 
@@ -141,9 +142,7 @@ StatusOr<RenderJobResult> RunRenderJob(const RenderJobOptions& o) {
       if (!sample.ok()) return sample.status();
       auto scene = SceneFromSample(*sample, *pack, env_names);
       if (!scene.ok()) return scene.status().WithContext(f.string());
-      const EyeGeometry geo =
-          BuildEyeGeometry(*pack, {scene->shape_coeffs, scene->eye_euler_x_deg,
-                                   scene->eye_euler_y_deg, scene->iris_scale, r.options().lashes});
+      const EyeGeometry geo = BuildSceneGeometry(*pack, *scene, r.options().lashes);
       const EyeCamera cam = MakeCamera(scene->camera_pitch_deg, scene->camera_yaw_deg, o.size);
       auto image = r.Render(*scene, geo, cam);
       if (!image.ok()) return image.status().WithContext(f.string());
@@ -177,9 +176,7 @@ StatusOr<RenderJobResult> RunRenderJob(const RenderJobOptions& o) {
       continue;
     }
     const SceneParams scene = SampleScene(o.scene, *pack, o.seed, i, env_names);
-    const EyeGeometry geo =
-        BuildEyeGeometry(*pack, {scene.shape_coeffs, scene.eye_euler_x_deg, scene.eye_euler_y_deg,
-                                 scene.iris_scale, r.options().lashes});
+    const EyeGeometry geo = BuildSceneGeometry(*pack, scene, r.options().lashes);
     const EyeCamera cam = MakeCamera(scene.camera_pitch_deg, scene.camera_yaw_deg, o.size);
     auto image = r.Render(scene, geo, cam);
     if (!image.ok()) return image.status().WithContext(fmt::format("sample {}", i));

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <string>
 
+#include "core/geometry.h"
 #include "core/status.h"
 #include "synth/renderer.h"
 #include "synth/scene.h"
@@ -46,8 +47,18 @@ struct RenderJobResult {
 
 StatusOr<RenderJobResult> RunRenderJob(const RenderJobOptions& options);
 
-// Parses "400x300", "0/4" and "P,Y,DP,DY" flag values; errors name the flag.
-StatusOr<cv::Size> ParseImageSize(const std::string& text, const std::string& flag);
+// What every rendering command opens first: the asset pack (found as FindUnityEyesPack says),
+// the HDR panoramas (Debian's blender-data when `hdr_dir` is empty) and a renderer for a preset.
+// The renderer refers to the pack, which is why both live here together.
+struct RenderSetup {
+  std::filesystem::path pack_dir;
+  std::unique_ptr<EyeModelPack> pack;
+  std::unique_ptr<Renderer> renderer;
+};
+StatusOr<RenderSetup> OpenRenderSetup(const std::string& assets_dir,
+                                      const std::filesystem::path& hdr_dir, Preset preset);
+
+// Parses "0/4" and "P,Y,DP,DY" flag values; errors name the flag. (Sizes: core/geometry.h.)
 Status ParseShard(const std::string& text, int* index, int* count);
 Status ParseRange4(const std::string& text, const std::string& flag, double* a, double* b,
                    double* c, double* d);

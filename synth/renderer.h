@@ -48,7 +48,7 @@ struct RenderOptions {
 struct RenderStats {
   int shadow_passes = 0, shadow_skipped = 0;
   int lash_draws = 0, lash_skipped = 0;  // skipped: off in the preset, or all strips culled
-  int lash_strips_culled = 0;             // strips wholly outside the frame
+  int lash_strips_culled = 0;            // strips wholly outside the frame
   int wetness_draws = 0;
 };
 

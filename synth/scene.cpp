@@ -141,6 +141,11 @@ glm::dvec3 EyeCamera::DirectionToOpenCv(const glm::dvec3& d_u) const {
   return {c.x, -c.y, c.z};
 }
 
+EyeGeometry BuildSceneGeometry(const EyeModelPack& pack, const SceneParams& scene, bool lashes) {
+  return BuildEyeGeometry(pack, {scene.shape_coeffs, scene.eye_euler_x_deg, scene.eye_euler_y_deg,
+                                 scene.iris_scale, lashes});
+}
+
 EyeCamera MakeCamera(double camera_pitch_deg, double camera_yaw_deg, cv::Size image_size,
                      double ortho_half_height_cm) {
   EyeCamera c;

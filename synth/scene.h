@@ -73,6 +73,9 @@ struct SceneParams {
 SceneParams SampleScene(const SceneOptions& options, const EyeModelPack& pack, uint64_t seed,
                         uint64_t index, const std::vector<std::string>& environment_names);
 
+// The deformed meshes of a scene (shape, eyelids following its eyeball, iris size, lashes).
+EyeGeometry BuildSceneGeometry(const EyeModelPack& pack, const SceneParams& scene, bool lashes);
+
 // Orthographic camera of UnityEyes: at distance 10 cm on a sphere around the eyeball, looking
 // at its centre; `ortho_half_height_cm` = 4 in the original.
 struct EyeCamera {

@@ -6,7 +6,7 @@ namespace gazebank::synth::shaders {
 #define GB_GLSL_COMMON                                                                             \
   "#version 330 core\n"                                                                            \
   "uniform vec3 uCamPos;       // world (cm, frame U)\n"                                           \
-  "uniform vec4 uMask;         // a > 0: flat label colour (segmentation renders)\n"              \
+  "uniform vec4 uMask;         // a > 0: flat label colour (segmentation renders)\n"               \
   "uniform vec3 uLightDir;     // towards the light\n"                                             \
   "uniform vec3 uLightColor;   // colour x intensity\n"                                            \
   "uniform sampler2DShadow uShadowMap;\n"                                                          \

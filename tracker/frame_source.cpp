@@ -182,12 +182,24 @@ StatusOr<std::unique_ptr<FrameSource>> OpenVideoFile(const fs::path& path,
   std::error_code ec;
   if (!fs::exists(path, ec)) return Status::Error(fmt::format("{}: no such file", path.string()));
   const bool fifo = fs::is_fifo(path, ec);
+  cv::VideoCapture cap;
   if (fifo) {
     // A live stream: probe as little as possible, or the first frame waits for seconds of input.
-    // OpenCV reads these FFmpeg options from the environment when it opens the capture.
-    ::setenv("OPENCV_FFMPEG_CAPTURE_OPTIONS", "probesize;32|analyzeduration;0|fflags;nobuffer", 1);
+    // OpenCV reads these FFmpeg options from the environment when it opens a capture; they are
+    // set for this open only, so later opens of ordinary files probe as usual.
+    constexpr const char* kVar = "OPENCV_FFMPEG_CAPTURE_OPTIONS";
+    const char* before = std::getenv(kVar);
+    const std::optional<std::string> saved =
+        before ? std::optional<std::string>(before) : std::nullopt;
+    ::setenv(kVar, "probesize;32|analyzeduration;0|fflags;nobuffer", 1);
+    cap.open(path.string(), cv::CAP_FFMPEG);
+    if (saved)
+      ::setenv(kVar, saved->c_str(), 1);
+    else
+      ::unsetenv(kVar);
+  } else {
+    cap.open(path.string(), cv::CAP_FFMPEG);
   }
-  cv::VideoCapture cap(path.string(), cv::CAP_FFMPEG);
   if (!cap.isOpened())
     return Status::Error(
         fmt::format("{}: cannot open as a video (not a video, corrupt, or a codec FFmpeg lacks)",

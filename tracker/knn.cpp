@@ -157,35 +157,29 @@ FlannIndex::FlannIndex(const Bank& bank, const FlannOptions& options)
 FlannIndex::~FlannIndex() = default;
 
 namespace {
-// Rows [begin, end) 2x2 block-averaged (a quarter of the dimensions: the kd-trees only need the
-// coarse structure, the exact re-ranking sees every pixel), as float in u8 units.
-cv::Mat1f ReducedRows(const Bank& bank, uint64_t begin, uint64_t end) {
-  const cv::Size s = bank.crop().size, h(s.width / 2, s.height / 2);
-  cv::Mat1f m(static_cast<int>(end - begin), h.area());
-  for (uint64_t i = begin; i < end; ++i) {
-    const uint8_t* src = bank.descriptor(i);
-    float* dst = m.ptr<float>(static_cast<int>(i - begin));
-    for (int y = 0; y < h.height; ++y) {
-      const uint8_t* r0 = src + 2 * y * s.width;
-      const uint8_t* r1 = r0 + s.width;
-      for (int x = 0; x < h.width; ++x)
-        dst[y * h.width + x] = 0.25f * (r0[2 * x] + r0[2 * x + 1] + r1[2 * x] + r1[2 * x + 1]);
-    }
+// A descriptor's 2x2 block means (a quarter of the dimensions: the kd-trees only need the coarse
+// structure, the exact re-ranking sees every pixel), as float in u8 units.
+void BlockMeans(const uint8_t* src, cv::Size s, float* dst) {
+  const cv::Size h(s.width / 2, s.height / 2);
+  for (int y = 0; y < h.height; ++y) {
+    const uint8_t* r0 = src + 2 * y * s.width;
+    const uint8_t* r1 = r0 + s.width;
+    for (int x = 0; x < h.width; ++x)
+      dst[y * h.width + x] = 0.25f * (r0[2 * x] + r0[2 * x + 1] + r1[2 * x] + r1[2 * x + 1]);
   }
+}
+int BlockMeanCount(cv::Size s) { return (s.width / 2) * (s.height / 2); }
+
+cv::Mat1f ReducedRows(const Bank& bank, uint64_t begin, uint64_t end) {
+  cv::Mat1f m(static_cast<int>(end - begin), BlockMeanCount(bank.crop().size));
+  for (uint64_t i = begin; i < end; ++i)
+    BlockMeans(bank.descriptor(i), bank.crop().size, m.ptr<float>(static_cast<int>(i - begin)));
   return m;
 }
 cv::Mat1f ReducedQueries(QueryBatch queries, cv::Size s) {
-  const cv::Size h(s.width / 2, s.height / 2);
-  cv::Mat1f m(static_cast<int>(queries.size()), h.area());
-  for (size_t i = 0; i < queries.size(); ++i) {
-    float* dst = m.ptr<float>(static_cast<int>(i));
-    for (int y = 0; y < h.height; ++y) {
-      const uint8_t* r0 = queries[i] + 2 * y * s.width;
-      const uint8_t* r1 = r0 + s.width;
-      for (int x = 0; x < h.width; ++x)
-        dst[y * h.width + x] = 0.25f * (r0[2 * x] + r0[2 * x + 1] + r1[2 * x] + r1[2 * x + 1]);
-    }
-  }
+  cv::Mat1f m(static_cast<int>(queries.size()), BlockMeanCount(s));
+  for (size_t i = 0; i < queries.size(); ++i)
+    BlockMeans(queries[i], s, m.ptr<float>(static_cast<int>(i)));
   return m;
 }
 }  // namespace
@@ -197,8 +191,7 @@ StatusOr<std::unique_ptr<FlannIndex>> FlannIndex::Build(const Bank& bank,
   const auto t0 = std::chrono::steady_clock::now();
   std::unique_ptr<FlannIndex> self(new FlannIndex(bank, options));
   Impl& m = *self->impl_;
-  const cv::Size s = bank.crop().size;
-  const int d = (s.width / 2) * (s.height / 2);
+  const int d = BlockMeanCount(bank.crop().size);
   const uint64_t n = bank.size();
   const int dims = std::min<int>(
       {options.pca_dims, d, static_cast<int>(std::min<uint64_t>(n, options.pca_sample))});

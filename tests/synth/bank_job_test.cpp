@@ -47,9 +47,7 @@ TEST(BankCrops, EqualCropsCutFromFullSizeRendersOfTheSameSamples) {
     // The same scene as a full 800x600 image, cut the way the tracker cuts real eyes.
     SceneOptions so = o.scene;
     const SceneParams scene = SampleScene(so, pack, o.seed, index, names);
-    const EyeGeometry geo =
-        BuildEyeGeometry(pack, {scene.shape_coeffs, scene.eye_euler_x_deg, scene.eye_euler_y_deg,
-                                scene.iris_scale, renderer.options().lashes});
+    const EyeGeometry geo = BuildSceneGeometry(pack, scene, renderer.options().lashes);
     const EyeCamera cam = MakeCamera(scene.camera_pitch_deg, scene.camera_yaw_deg, {800, 600});
     auto full = renderer.Render(scene, geo, cam);
     ASSERT_TRUE(full.ok()) << full.message();

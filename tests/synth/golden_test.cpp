@@ -40,8 +40,7 @@ TEST_P(GoldenTest, MatchesTheCommittedImage) {
   SceneParams s = SampleScene({}, pack, 7, g.index, renderer->environment_names());
   s.eye_euler_x_deg = -g.gaze_pitch_deg;
   s.eye_euler_y_deg = g.gaze_yaw_deg;
-  const EyeGeometry geo = BuildEyeGeometry(
-      pack, {s.shape_coeffs, s.eye_euler_x_deg, s.eye_euler_y_deg, s.iris_scale, true});
+  const EyeGeometry geo = BuildSceneGeometry(pack, s, true);
   auto img = renderer->Render(s, geo, MakeCamera(s.camera_pitch_deg, s.camera_yaw_deg, {200, 150}));
   ASSERT_TRUE(img.ok()) << img.message();
   const auto path =

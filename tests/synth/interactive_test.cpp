@@ -43,8 +43,7 @@ TEST(InteractiveControls, TheViewsGazeIsTheSceneGaze) {
   v.gaze_pitch_deg = 12;
   v.gaze_yaw_deg = -25;
   const SceneParams s = ViewScene(v, pack, {});
-  const EyeGeometry g = BuildEyeGeometry(
-      pack, {s.shape_coeffs, s.eye_euler_x_deg, s.eye_euler_y_deg, s.iris_scale, false});
+  const EyeGeometry g = BuildSceneGeometry(pack, s, false);
   const EyeSample sample = DescribeScene(pack, s, g, MakeCamera(0, 0, {400, 300}));
   const PitchYaw py = PitchYawFromVector(sample.gaze_in_camera);
   EXPECT_NEAR(RadToDeg(py.pitch_rad), 12, 0.5);

@@ -61,8 +61,7 @@ TEST(Landmarks, MarginAndCornersLieOnTheRenderedLidEdge) {
           s.camera_yaw_deg = cam_yaw;
           s.eye_euler_x_deg = -pitch;
           s.eye_euler_y_deg = yaw;
-          const EyeGeometry g = BuildEyeGeometry(
-              pack, {s.shape_coeffs, s.eye_euler_x_deg, s.eye_euler_y_deg, s.iris_scale, false});
+          const EyeGeometry g = BuildSceneGeometry(pack, s, false);
           const EyeCamera cam = MakeCamera(cam_pitch, cam_yaw, {400, 300});
           auto img =
               (*r)->Render(s, g, MakeCamera(cam_pitch, cam_yaw, {400 * kSuper, 300 * kSuper}));

@@ -45,8 +45,7 @@ class RenderTest : public ::testing::Test {
     EyeSample sample;
   };
   static Shot Render(SceneParams s, cv::Size size = {400, 300}) {
-    const EyeGeometry g = BuildEyeGeometry(
-        *pack_, {s.shape_coeffs, s.eye_euler_x_deg, s.eye_euler_y_deg, s.iris_scale, false});
+    const EyeGeometry g = BuildSceneGeometry(*pack_, s, false);
     const EyeCamera cam = MakeCamera(s.camera_pitch_deg, s.camera_yaw_deg, size);
     auto img = renderer_->Render(s, g, cam);
     EXPECT_TRUE(img.ok()) << img.message();
@@ -209,8 +208,7 @@ TEST_F(RenderTest, WrittenPupilRadiusMatchesTheRenderedPupil) {
     s.pupil = rho;
     s.iris = 1;  // brown: a dark pupil on a mid-dark iris
     s.lighting.light_intensity = 0.3;
-    const EyeGeometry g = BuildEyeGeometry(
-        *pack_, {s.shape_coeffs, s.eye_euler_x_deg, s.eye_euler_y_deg, s.iris_scale, false});
+    const EyeGeometry g = BuildSceneGeometry(*pack_, s, false);
     const EyeCamera cam = MakeCamera(0, 0, {400, 300}, 1.0);  // 15 px per mm
     auto img = renderer_->Render(s, g, cam);
     ASSERT_TRUE(img.ok());
@@ -251,8 +249,7 @@ TEST_F(RenderTest, LashesOutsideTheFrameAreNotDrawn) {
   auto a = Renderer::Create(*pack_, *envs, with), b = Renderer::Create(*pack_, *envs, without);
   ASSERT_TRUE(a.ok() && b.ok());
   const SceneParams s = Scene(3, 0, 0);
-  const EyeGeometry g = BuildEyeGeometry(
-      *pack_, {s.shape_coeffs, s.eye_euler_x_deg, s.eye_euler_y_deg, s.iris_scale, true});
+  const EyeGeometry g = BuildSceneGeometry(*pack_, s, true);
   ASSERT_FALSE(g.lashes.empty());
   EyeCamera cam = MakeCamera(s.camera_pitch_deg, s.camera_yaw_deg, {400, 300});
   // Image pixels (0..60, 250..290) onto a 60x40 window: the lower-left corner, skin only.
