@@ -111,7 +111,7 @@ StatusOr<BankJobResult> RunBankJob(const BankJobOptions& o) {
   const EyeModelPack* pack = setup->pack.get();
   Renderer& r = *setup->renderer;
   const std::vector<std::string> env_names = r.environment_names();
-  GB_LOG_INFO("eye model pack: {} ({})", pack->name, setup->pack_dir.string());
+  GB_LOG_INFO("eye model pack: {} ({}): {}", pack->name, setup->pack_dir.string(), setup->pack_why);
   GB_LOG_INFO("renderer: {}; preset {}; crop {} x{} supersampled", r.gl_description(),
               PresetName(o.preset), o.crop.ToString(), o.supersample);
 

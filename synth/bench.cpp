@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/file_io.h"
+#include "core/log.h"
 #include "synth/render_job.h"
 
 namespace gazebank::synth {
@@ -21,9 +22,10 @@ double Median(std::vector<double> v) {
 }  // namespace
 
 StatusOr<BenchResult> RunBench(const BenchOptions& o) {
-  auto dir = FindUnityEyesPack(o.assets_dir);
-  if (!dir.ok()) return dir.status();
-  auto pack = LoadUnityEyesPack(*dir);
+  auto choice = FindEyeModelPack(o.assets_dir);
+  if (!choice.ok()) return choice.status();
+  GB_LOG_INFO("eye model pack: {}: {}", choice->dir.string(), choice->why);
+  auto pack = LoadEyeModelPack(choice->dir);
   if (!pack.ok()) return pack.status();
   auto envs = LoadEnvironments(DefaultHdrDir());
   if (!envs.ok()) return envs.status();

@@ -12,6 +12,8 @@
 
 #include <fmt/format.h>
 
+#include <nlohmann/json.hpp>
+
 #include "core/file_io.h"
 
 #ifndef GAZEBANK_SOURCE_DIR
@@ -155,6 +157,11 @@ std::vector<glm::dvec3> ShapeModel::Shape(const std::vector<double>& coeffs) con
   return out;
 }
 
+bool UnityEyesHidden() {
+  const char* env = std::getenv("GAZEBANK_HIDE_UNITYEYES");
+  return env && *env && std::string(env) != "0";
+}
+
 StatusOr<fs::path> FindUnityEyesPack(const std::string& explicit_dir) {
   std::vector<fs::path> tried;
   auto usable = [](const fs::path& p) {
@@ -164,8 +171,10 @@ StatusOr<fs::path> FindUnityEyesPack(const std::string& explicit_dir) {
   if (!explicit_dir.empty()) {
     if (usable(explicit_dir)) return fs::path(explicit_dir);
     return Status::Error(fmt::format(
-        "--assets {}: not a UnityEyes asset pack (no ShapePCA/mesh_mean.txt there)", explicit_dir));
+        "--assets {}: not an eye model pack (no ShapePCA/mesh_mean.txt there)", explicit_dir));
   }
+  if (UnityEyesHidden())
+    return Status::Error("the UnityEyes asset pack is hidden (GAZEBANK_HIDE_UNITYEYES is set)");
   if (const char* env = std::getenv("GAZEBANK_ASSETS")) {
     if (usable(env)) return fs::path(env);
     tried.push_back(fmt::format("$GAZEBANK_ASSETS={}", env));
@@ -187,11 +196,142 @@ StatusOr<fs::path> FindUnityEyesPack(const std::string& explicit_dir) {
       "SkinTextures/, Eyeball/ ...).");
 }
 
-StatusOr<EyeModelPack> LoadUnityEyesPack(const fs::path& dir) {
+fs::path BuiltinPackDir() {
+  if (const char* env = std::getenv("GAZEBANK_BUILTIN_PACK")) return env;
+  return GAZEBANK_BUILTIN_PACK_DIR;
+}
+
+StatusOr<PackChoice> FindEyeModelPack(const std::string& assets) {
+  auto builtin = [](const std::string& why) -> StatusOr<PackChoice> {
+    const fs::path dir = BuiltinPackDir();
+    std::error_code ec;
+    if (!fs::is_regular_file(dir / "pack.json", ec))
+      return Status::Error(
+          fmt::format("the built-in eye model pack is missing at {} (the build generates it: run "
+                      "`cmake --build build`, or `gazebank-make-pack --out DIR` and set "
+                      "GAZEBANK_BUILTIN_PACK=DIR)",
+                      dir.string()));
+    return PackChoice{dir, why};
+  };
+  if (assets == "builtin") return builtin("asked for with --assets builtin");
+  if (assets == "unityeyes") {
+    auto dir = FindUnityEyesPack();
+    if (!dir.ok()) return dir.status();
+    return PackChoice{*dir, "asked for with --assets unityeyes"};
+  }
+  if (assets.empty() || assets == "auto") {
+    auto dir = FindUnityEyesPack();
+    if (dir.ok()) return PackChoice{*dir, "found beside the project (the default prefers it)"};
+    return builtin(UnityEyesHidden() ? "the UnityEyes pack is hidden (GAZEBANK_HIDE_UNITYEYES)"
+                                     : "no UnityEyes pack found (--assets DIR points at one)");
+  }
+  auto dir = FindUnityEyesPack(assets);
+  if (!dir.ok()) return dir.status();
+  return PackChoice{*dir, "given with --assets"};
+}
+
+namespace {
+
+// What differs between packs that share the folder layout: the UnityEyes pack hard-codes it
+// (SPEC.md), other packs describe it in pack.json.
+struct PackDescription {
+  std::string name = "unityeyes";
+  EyeTopology topology = UnityEyesTopology();
+  std::vector<std::pair<std::string, double>> skins;  // id, height-map bumpiness
+  std::vector<std::string> irises = {"eyeball_amber", "eyeball_brown", "eyeball_green",
+                                     "eyeball_grey", "eyeball_grey_1"};
+  std::string scatter_lut = "Skin_Shading/DiffuseScatteringOnRing.png";
+  std::string detail_height = "Skin_Shading/bukkit_skindetail.jpg";
+  std::string margin_mask = "Skin_Shading/margin_mask_color_2.png";
+  double detail_bumpiness = 0.08, eyeball_bumpiness = 0.01;
+};
+
+PackDescription UnityEyesDescription() {
+  PackDescription d;
+  for (const char* id : {"f01", "f02", "f03", "f04", "f05", "m01", "m02", "m03", "m04", "m05",
+                         "m06", "m07", "m08", "m09", "m10", "m11", "m12", "m13", "m14", "m15"}) {
+    const std::string sid = id;
+    d.skins.push_back({sid, (sid == "f04" || sid == "m02" || sid == "m05") ? 0.10
+                            : (sid == "f05" || sid == "m03")               ? 0.12
+                                                                           : 0.15});
+  }
+  return d;
+}
+
+template <size_t N>
+Status ReadIndexList(const nlohmann::json& j, const char* key, std::array<int, N>* out) {
+  if (!j.contains(key) || !j[key].is_array() || j[key].size() != N)
+    return Status::Error(fmt::format("pack.json: topology.{} must list {} indices", key, N));
+  for (size_t i = 0; i < N; ++i) {
+    if (!j[key][i].is_number_integer())
+      return Status::Error(fmt::format("pack.json: topology.{}[{}] is not an index", key, i));
+    (*out)[i] = j[key][i].get<int>();
+  }
+  return Status::Ok();
+}
+
+StatusOr<PackDescription> ReadPackJson(const fs::path& path) {
+  auto text = ReadFile(path);
+  if (!text.ok()) return text.status();
+  PackDescription d;
+  try {
+    const auto j = nlohmann::json::parse(*text);
+    if (j.value("format", "") != "gazebank-eye-model-pack")
+      return Status::Error(path.string() + ": not a gazebank eye model pack description");
+    d.name = fmt::format("{}-v{}", j.at("name").get<std::string>(), j.at("version").get<int>());
+    const auto& t = j.at("topology");
+    GB_RETURN_IF_ERROR(ReadIndexList(t, "interior_margin", &d.topology.interior_margin));
+    GB_RETURN_IF_ERROR(ReadIndexList(t, "anterior_margin", &d.topology.anterior_margin));
+    GB_RETURN_IF_ERROR(ReadIndexList(t, "caruncle", &d.topology.caruncle));
+    GB_RETURN_IF_ERROR(ReadIndexList(t, "iris", &d.topology.iris));
+    GB_RETURN_IF_ERROR(ReadIndexList(t, "wetness_eyeball_ring", &d.topology.wetness_eyeball_ring));
+    GB_RETURN_IF_ERROR(ReadIndexList(t, "wetness_middle_ring", &d.topology.wetness_middle_ring));
+    GB_RETURN_IF_ERROR(
+        ReadIndexList(t, "wetness_anterior_ring", &d.topology.wetness_anterior_ring));
+    if (!t.at("loops").is_array() || t.at("loops").size() != 6)
+      return Status::Error("pack.json: topology.loops must hold 6 rings of 20");
+    for (int i = 0; i < 6; ++i) {
+      nlohmann::json ring = {{"ring", t["loops"][i]}};
+      GB_RETURN_IF_ERROR(ReadIndexList(ring, "ring", &d.topology.loops[i]));
+    }
+    d.topology.pivot_vertex = t.at("pivot_vertex").get<int>();
+    d.topology.upper_lid_apex_vertex = t.at("upper_lid_apex_vertex").get<int>();
+    d.skins.clear();
+    for (const auto& s : j.at("skins"))
+      d.skins.push_back({s.at("id").get<std::string>(), s.value("bumpiness", 0.15)});
+    d.irises = j.at("irises").get<std::vector<std::string>>();
+    const auto& f = j.at("files");
+    d.scatter_lut = f.at("skin_scatter_lut").get<std::string>();
+    d.detail_height = f.at("skin_detail_height").get<std::string>();
+    d.margin_mask = f.at("margin_mask").get<std::string>();
+    d.detail_bumpiness = j.value("skin_detail_bumpiness", 0.08);
+    d.eyeball_bumpiness = j.value("eyeball_bumpiness", 0.01);
+  } catch (const std::exception& e) {
+    return Status::Error(fmt::format("{}: {}", path.string(), e.what()));
+  }
+  if (d.skins.empty() || d.irises.empty())
+    return Status::Error(path.string() + ": a pack needs at least one skin and one iris");
+  return d;
+}
+
+}  // namespace
+
+StatusOr<EyeModelPack> LoadEyeModelPack(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    return Status::Error(fmt::format("eye model pack {}: no such folder", dir.string()));
+  PackDescription desc;
+  if (fs::exists(dir / "pack.json", ec)) {
+    auto d = ReadPackJson(dir / "pack.json");
+    if (!d.ok()) return d.status();
+    desc = std::move(*d);
+  } else {
+    desc = UnityEyesDescription();
+  }
   EyeModelPack pack;
-  pack.name = "unityeyes";
+  pack.name = desc.name;
   pack.root = dir;
-  pack.topology = UnityEyesTopology();
+  pack.topology = desc.topology;
   const fs::path pca = dir / "ShapePCA";
 
   // Shape model.
@@ -247,35 +387,40 @@ StatusOr<EyeModelPack> LoadUnityEyesPack(const fs::path& dir) {
   pack.wetness_subdivision = std::move(*wsub);
 
   // Validate topology indices against the meshes.
-  for (const auto& loop : pack.topology.loops)
-    for (int i : loop)
-      if (i < 0 || static_cast<size_t>(i) >= v)
-        return Status::Error("eye-region topology index out of range for this pack");
+  const EyeTopology& topo = pack.topology;
+  std::vector<int> region_indices = {topo.pivot_vertex, topo.upper_lid_apex_vertex};
+  for (const auto& loop : topo.loops)
+    region_indices.insert(region_indices.end(), loop.begin(), loop.end());
+  for (const auto* list : {&topo.interior_margin, &topo.anterior_margin})
+    region_indices.insert(region_indices.end(), list->begin(), list->end());
+  region_indices.insert(region_indices.end(), topo.caruncle.begin(), topo.caruncle.end());
+  for (int i : region_indices)
+    if (i < 0 || static_cast<size_t>(i) >= v)
+      return Status::Error(fmt::format(
+          "{}: eye-region topology index {} out of range ({} vertices)", dir.string(), i, v));
+  for (const auto* list :
+       {&topo.wetness_eyeball_ring, &topo.wetness_middle_ring, &topo.wetness_anterior_ring})
+    for (int i : *list)
+      if (i < 0 || static_cast<size_t>(i) >= pack.wetness.positions.size())
+        return Status::Error(fmt::format("{}: wetness index {} out of range", dir.string(), i));
   for (int i : pack.topology.iris)
-    if (static_cast<size_t>(i) >= pack.eyeball.positions.size())
+    if (i < 0 || static_cast<size_t>(i) >= pack.eyeball.positions.size())
       return Status::Error("iris index out of range for this pack's eyeball mesh");
 
   // Textures (located and checked, loaded on demand by the renderer).
-  static const char* kSkins[] = {"f01", "f02", "f03", "f04", "f05", "m01", "m02",
-                                 "m03", "m04", "m05", "m06", "m07", "m08", "m09",
-                                 "m10", "m11", "m12", "m13", "m14", "m15"};
   const fs::path skin_dir = dir / "SkinTextures";
-  for (const char* id : kSkins) {
+  for (const auto& [id, bump] : desc.skins) {
     SkinTextureSet s;
     s.id = id;
     s.color = skin_dir / fmt::format("{}_color.png", id);
     s.color_look_down = skin_dir / fmt::format("{}_color_look_down.png", id);
     s.height = skin_dir / fmt::format("{}_disp.png", id);
-    const std::string sid = id;
-    s.bumpiness = (sid == "f04" || sid == "m02" || sid == "m05") ? 0.10
-                  : (sid == "f05" || sid == "m03")               ? 0.12
-                                                                 : 0.15;
+    s.bumpiness = bump;
     for (const auto& p : {s.color, s.color_look_down, s.height}) GB_RETURN_IF_ERROR(RequireFile(p));
     pack.skins.push_back(std::move(s));
   }
-  for (const char* name :
-       {"eyeball_amber", "eyeball_brown", "eyeball_green", "eyeball_grey", "eyeball_grey_1"}) {
-    IrisTexture t{name, dir / "IrisTextures" / (std::string(name) + ".png")};
+  for (const std::string& name : desc.irises) {
+    IrisTexture t{name, dir / "IrisTextures" / (name + ".png")};
     GB_RETURN_IF_ERROR(RequireFile(t.path));
     t.pupil_radius_uv = MeasurePupilRadiusUv(t.path);
     pack.irises.push_back(std::move(t));
@@ -284,9 +429,11 @@ StatusOr<EyeModelPack> LoadUnityEyesPack(const fs::path& dir) {
   pack.eyeball_height = dir / "Eyeball" / "eyeball_heightmap.png";
   pack.lashes = {dir / "Lashes" / "lashes_top_1.png", dir / "Lashes" / "lashes_top_2.png",
                  dir / "Lashes" / "lashes_bottom_1.png", dir / "Lashes" / "lashes_bottom_2.png"};
-  pack.skin_scatter_lut = dir / "Skin_Shading" / "DiffuseScatteringOnRing.png";
-  pack.skin_detail_height = dir / "Skin_Shading" / "bukkit_skindetail.jpg";
-  pack.margin_mask = dir / "Skin_Shading" / "margin_mask_color_2.png";
+  pack.skin_scatter_lut = dir / desc.scatter_lut;
+  pack.skin_detail_height = dir / desc.detail_height;
+  pack.margin_mask = dir / desc.margin_mask;
+  pack.skin_detail_bumpiness = desc.detail_bumpiness;
+  pack.eyeball_bumpiness = desc.eyeball_bumpiness;
   for (const auto& p : {pack.eyeball_gloss, pack.eyeball_height, pack.skin_scatter_lut,
                         pack.skin_detail_height, pack.margin_mask})
     GB_RETURN_IF_ERROR(RequireFile(p));

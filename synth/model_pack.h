@@ -107,7 +107,7 @@ struct IrisTexture {
 double MeasurePupilRadiusUv(const std::filesystem::path& iris_texture);
 
 struct EyeModelPack {
-  std::string name;  // "unityeyes"
+  std::string name;  // "unityeyes", or "builtin-v1" (name-version from pack.json)
   std::filesystem::path root;
 
   Mesh eye_region;  // faces + UVs; positions come from `shape`
@@ -133,13 +133,33 @@ struct EyeModelPack {
   double skin_detail_bumpiness = 0.08;
 };
 
-// Where the UnityEyes pack is looked for: `explicit_dir` if given, else $GAZEBANK_ASSETS, else
-// $GAZEBANK_SHARED/unityeyes, else ../shared/unityeyes beside the source tree. Returns the first
-// that exists, or an error listing what was tried and how to point at the pack.
+// Where the UnityEyes pack is looked for: `explicit_dir` if given (any pack folder), else
+// $GAZEBANK_ASSETS, else $GAZEBANK_SHARED/unityeyes, else ../shared/unityeyes beside the source
+// tree. Returns the first that exists, or an error listing what was tried and how to point at
+// the pack. With GAZEBANK_HIDE_UNITYEYES=1 the search finds nothing (CI runs the suite so, to
+// prove the project works from its own pack alone).
 StatusOr<std::filesystem::path> FindUnityEyesPack(const std::string& explicit_dir = {});
+bool UnityEyesHidden();
 
-// Loads and validates the original UnityEyes asset pack (../shared/unityeyes, MIT). A missing or
-// malformed file gives an error naming it. Textures are only located here, loaded on demand.
-StatusOr<EyeModelPack> LoadUnityEyesPack(const std::filesystem::path& dir);
+// The built-in pack the build generates (build/packs/builtin; GAZEBANK_BUILTIN_PACK overrides).
+std::filesystem::path BuiltinPackDir();
+
+// Which pack a command uses, from its --assets value:
+//   "" or "auto": the UnityEyes pack when it is found (it is the more realistic, see README),
+//                 else the built-in pack;
+//   "builtin", "unityeyes": that pack (an error when it is missing);
+//   anything else: a pack folder.
+// `why` says in words why this pack was chosen; every command prints it.
+struct PackChoice {
+  std::filesystem::path dir;
+  std::string why;
+};
+StatusOr<PackChoice> FindEyeModelPack(const std::string& assets);
+
+// Loads and validates a pack folder: the original UnityEyes assets (../shared/unityeyes, MIT;
+// layout and topology of SPEC.md) or a folder with a pack.json describing its topology and
+// textures (the built-in pack). A missing or malformed file gives an error naming it. Textures
+// are only located here, loaded on demand.
+StatusOr<EyeModelPack> LoadEyeModelPack(const std::filesystem::path& dir);
 
 }  // namespace gazebank::synth

@@ -72,10 +72,11 @@ Status WriteImageAtomic(const fs::path& path, const cv::Mat& image, int jpeg_qua
 StatusOr<RenderSetup> OpenRenderSetup(const std::string& assets_dir, const fs::path& hdr_dir,
                                       Preset preset) {
   RenderSetup s;
-  auto dir = FindUnityEyesPack(assets_dir);
-  if (!dir.ok()) return dir.status();
-  s.pack_dir = *dir;
-  auto pack = LoadUnityEyesPack(s.pack_dir);
+  auto choice = FindEyeModelPack(assets_dir);
+  if (!choice.ok()) return choice.status();
+  s.pack_dir = choice->dir;
+  s.pack_why = choice->why;
+  auto pack = LoadEyeModelPack(s.pack_dir);
   if (!pack.ok()) return pack.status();
   s.pack = std::make_unique<EyeModelPack>(std::move(pack).value());
   auto envs = LoadEnvironments(hdr_dir.empty() ? DefaultHdrDir() : hdr_dir);
@@ -93,7 +94,7 @@ StatusOr<RenderJobResult> RunRenderJob(const RenderJobOptions& o) {
   if (!setup.ok()) return setup.status();
   const EyeModelPack* pack = setup->pack.get();
   Renderer& r = *setup->renderer;
-  GB_LOG_INFO("eye model pack: {} ({})", pack->name, setup->pack_dir.string());
+  GB_LOG_INFO("eye model pack: {} ({}): {}", pack->name, setup->pack_dir.string(), setup->pack_why);
   GB_LOG_INFO("renderer: {}; preset {}", r.gl_description(), PresetName(o.preset));
   const std::vector<std::string> env_names = r.environment_names();
 

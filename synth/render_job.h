@@ -25,7 +25,7 @@ struct RenderJobOptions {
   cv::Size size{400, 300};
   uint64_t seed = 1;
   SceneOptions scene;
-  std::string assets_dir;         // empty: search (see FindUnityEyesPack)
+  std::string assets_dir;         // auto|builtin|unityeyes|DIR (see FindEyeModelPack)
   std::filesystem::path hdr_dir;  // empty: Debian's blender-data panoramas
   std::string format = "jpg";     // jpg or png
   int jpeg_quality = 95;
@@ -47,11 +47,12 @@ struct RenderJobResult {
 
 StatusOr<RenderJobResult> RunRenderJob(const RenderJobOptions& options);
 
-// What every rendering command opens first: the asset pack (found as FindUnityEyesPack says),
+// What every rendering command opens first: the eye model pack (chosen as FindEyeModelPack says),
 // the HDR panoramas (Debian's blender-data when `hdr_dir` is empty) and a renderer for a preset.
 // The renderer refers to the pack, which is why both live here together.
 struct RenderSetup {
   std::filesystem::path pack_dir;
+  std::string pack_why;  // why this pack (printed by every command)
   std::unique_ptr<EyeModelPack> pack;
   std::unique_ptr<Renderer> renderer;
 };

@@ -3,6 +3,7 @@
 // only; the work is in render_job.cpp and the library.
 #include <CLI/CLI.hpp>
 
+#include <cstdio>
 #include <string>
 
 #include "core/bank.h"
@@ -16,6 +17,10 @@ namespace {
 
 using namespace gazebank;
 using namespace gazebank::synth;
+
+constexpr const char* kAssetsHelp =
+    "eye model pack: auto (UnityEyes when found, else built-in), builtin, unityeyes, or a pack "
+    "folder";
 
 int Fail(const std::string& message) {
   GB_LOG_ERROR("{}", message);
@@ -41,7 +46,7 @@ struct DistributionFlags {
         ->capture_default_str();
     cmd->add_option("--pca-scale", pca_scale, "shape coefficient scale")->capture_default_str();
     cmd->add_option("--hdr", hdr, "folder of .exr/.hdr panoramas (default: Debian blender-data)");
-    cmd->add_option("--assets", assets, "UnityEyes asset pack (default: search)");
+    cmd->add_option("--assets", assets, kAssetsHelp);
     cmd->add_option("--preset", preset, "fast, balanced or full")->capture_default_str();
   }
   Status Parse(SceneOptions* so, int* shard_index, int* shard_count, Preset* p) const {
@@ -116,7 +121,7 @@ int main(int argc, char** argv) {
   auto* inter_cmd = app.add_subcommand(
       "interactive",
       "a window: left drag = camera, middle drag = gaze, wheel = zoom, R new, S save");
-  inter_cmd->add_option("--assets", inter.assets_dir, "UnityEyes asset pack (default: search)");
+  inter_cmd->add_option("--assets", inter.assets_dir, kAssetsHelp);
   inter_cmd->add_option("--size", inter_size, "window size WxH")->capture_default_str();
   inter_cmd->add_option("--preset", inter_preset, "fast, balanced or full")->capture_default_str();
   inter_cmd->add_option("--seed", inter.seed, "random seed")->capture_default_str();
@@ -133,10 +138,34 @@ int main(int argc, char** argv) {
       app.add_subcommand("bench", "median ms/image per preset at 400x300 and crop size");
   bench_cmd->add_option("--samples", bench.samples, "timed images per setting")
       ->capture_default_str();
-  bench_cmd->add_option("--assets", bench.assets_dir, "UnityEyes asset pack (default: search)");
+  bench_cmd->add_option("--assets", bench.assets_dir, kAssetsHelp);
+
+  std::string pack_assets;
+  bool pack_name_only = false;
+  auto* pack_cmd = app.add_subcommand(
+      "pack", "which eye model pack a command would use, and why (--name-only for scripts)");
+  pack_cmd->add_option("--assets", pack_assets, kAssetsHelp);
+  pack_cmd->add_flag("--name-only", pack_name_only, "print only the pack's name");
 
   CLI11_PARSE(app, argc, argv);
   InitLogging(verbose ? LogLevel::kVerbose : LogLevel::kNormal);
+
+  if (pack_cmd->parsed()) {
+    auto choice = FindEyeModelPack(pack_assets);
+    if (!choice.ok()) return Fail(choice.message());
+    auto pack = LoadEyeModelPack(choice->dir);
+    if (!pack.ok()) return Fail(pack.message());
+    if (pack_name_only) {
+      std::printf("%s\n", pack->name.c_str());
+    } else {
+      std::printf(
+          "pack: %s\nfolder: %s\nwhy: %s\nshape: %zu vertices, %zu components\n"
+          "textures: %zu skins, %zu irises\n",
+          pack->name.c_str(), choice->dir.c_str(), choice->why.c_str(), pack->shape.mean.size(),
+          pack->shape.num_components(), pack->skins.size(), pack->irises.size());
+    }
+    return 0;
+  }
 
   if (render->parsed()) {
     job.out_dir = out;

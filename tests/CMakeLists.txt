@@ -6,7 +6,8 @@ include(GoogleTest)
 set(GAZEBANK_SHARED_DIR "${GAZEBANK_ROOT}/../shared" CACHE PATH "The shared data folder")
 
 # The bank the replay and eval tests share, rendered once per build tree by a CTest fixture.
-set(GAZEBANK_TEST_BANK ${CMAKE_BINARY_DIR}/test_cache/paper_fast_3000.bank)
+# One per pack: <stem>_unityeyes.bank or <stem>_builtin.bank (see tests/test_paths.h).
+set(GAZEBANK_TEST_BANK ${CMAKE_BINARY_DIR}/test_cache/paper_fast_3000)
 if(TARGET gazebank-synth)
   add_test(NAME fixture.test_bank
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_test_bank.sh $<TARGET_FILE:gazebank-synth>
@@ -41,6 +42,11 @@ gazebank_test(core_test
 gazebank_test(synth_geometry_test
   SOURCES synth/geometry_test.cpp
   LIBS gazebank_synth)
+
+gazebank_test(synth_builtin_pack_test
+  SOURCES synth/builtin_pack_test.cpp
+  LIBS gazebank_synth gazebank_builtin_pack)
+add_dependencies(synth_builtin_pack_test builtin_pack)
 
 gazebank_test(synth_render_test
   SOURCES synth/render_test.cpp

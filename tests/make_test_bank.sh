@@ -1,15 +1,17 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# make_test_bank.sh SYNTH_EXE SHARED_DIR OUT: renders the bank the replay and eval tests share
-# (3000 samples, paper crop, fast preset, seed 1) once per build tree; a CTest fixture runs it
-# before them. Without the UnityEyes pack it does nothing, and those tests report themselves
-# skipped.
+# make_test_bank.sh SYNTH_EXE SHARED_DIR STEM: renders the bank the replay and eval tests share
+# (3000 samples, paper crop, fast preset, seed 1) once per build tree and pack; a CTest fixture
+# runs it before them. The pack is the one tests/test_paths.h TestBankPath() expects: UnityEyes
+# when it is beside the project and not hidden (GAZEBANK_HIDE_UNITYEYES), else the built-in one.
 set -euo pipefail
-synth=$1 shared=$2 out=$3
-if [ ! -f "$shared/unityeyes/SPEC.md" ]; then
-  echo "no UnityEyes pack under $shared: the tests that need a bank will be skipped"
-  exit 0
+synth=$1 shared=$2 stem=$3
+if [ -f "$shared/unityeyes/ShapePCA/mesh_mean.txt" ] &&
+  { [ -z "${GAZEBANK_HIDE_UNITYEYES:-}" ] || [ "${GAZEBANK_HIDE_UNITYEYES}" = 0 ]; }; then
+  pack=unityeyes assets=$shared/unityeyes
+else
+  pack=builtin assets=builtin
 fi
+out=${stem}_$pack.bank
 mkdir -p "$(dirname "$out")"
-exec "$synth" bank --out "$out" --count 3000 --seed 1 --preset fast --crop paper \
-  --assets "$shared/unityeyes"
+exec "$synth" bank --out "$out" --count 3000 --seed 1 --preset fast --crop paper --assets "$assets"

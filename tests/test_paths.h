@@ -33,30 +33,42 @@ inline std::filesystem::path RecordingsDir() {
   return SourceDir() / ".cache" / "recordings";
 }
 
-// The bank the CTest fixture `fixture.test_bank` renders (3000 samples, paper crop, fast).
+// Whether the UnityEyes pack is beside the project and not hidden (GAZEBANK_HIDE_UNITYEYES=1 hides
+// it, to run the suite as a user without it would).
+inline bool UnityEyesAvailable() {
+  const char* hide = std::getenv("GAZEBANK_HIDE_UNITYEYES");
+  if (hide && *hide && std::string(hide) != "0") return false;
+  return std::filesystem::exists(SharedDir() / "unityeyes" / "ShapePCA" / "mesh_mean.txt");
+}
+
+// The pack the default run uses, as tests name it: "unityeyes" or "builtin".
+inline std::string DefaultPackName() { return UnityEyesAvailable() ? "unityeyes" : "builtin"; }
+
+// The bank the CTest fixture `fixture.test_bank` renders (3000 samples, paper crop, fast) with
+// the default pack: <stem>_unityeyes.bank or <stem>_builtin.bank.
 inline std::filesystem::path TestBankPath() {
   if (const char* env = std::getenv("GAZEBANK_TEST_BANK")) return env;
 #ifdef GB_TEST_BANK_PATH
-  return GB_TEST_BANK_PATH;
+  const std::string stem = GB_TEST_BANK_PATH;
 #else
-  return "test_cache/paper_fast_3000.bank";
+  const std::string stem = "test_cache/paper_fast_3000";
 #endif
+  return stem + "_" + DefaultPackName() + ".bank";
 }
 
 }  // namespace gazebank::testing
 
-#define GB_REQUIRE_TEST_BANK()                                                           \
-  do {                                                                                   \
-    if (!std::filesystem::exists(::gazebank::testing::TestBankPath()))                   \
-      GTEST_SKIP() << "needs the test bank (rendered by the fixture.test_bank CTest test, " \
-                      "which needs the UnityEyes pack beside the project)";              \
+#define GB_REQUIRE_TEST_BANK()                                                              \
+  do {                                                                                      \
+    if (!std::filesystem::exists(::gazebank::testing::TestBankPath()))                      \
+      GTEST_SKIP() << "needs the test bank (rendered by the fixture.test_bank CTest test)"; \
   } while (false)
 
-#define GB_REQUIRE_RECORDING(name)                                                         \
-  do {                                                                                     \
-    if (!std::filesystem::exists(::gazebank::testing::RecordingsDir() / (name)))           \
-      GTEST_SKIP() << "needs the replay recording " << (name)                              \
-                   << " (run scripts/fetch-recordings; scripts/test does it)";             \
+#define GB_REQUIRE_RECORDING(name)                                               \
+  do {                                                                           \
+    if (!std::filesystem::exists(::gazebank::testing::RecordingsDir() / (name))) \
+      GTEST_SKIP() << "needs the replay recording " << (name)                    \
+                   << " (run scripts/fetch-recordings; scripts/test does it)";   \
   } while (false)
 
 // Skips (visibly: ctest reports it as skipped) when a shared file is missing.

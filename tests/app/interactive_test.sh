@@ -3,17 +3,16 @@
 # interactive_test.sh SYNTH GAZEBANK SHARED OUTDIR: runs `gazebank-synth interactive` in a real
 # window under Xvfb, presses R (new scene) and S (save) through --keys, screenshots the window,
 # and checks: the window shows a rendered eye on the paper's grey background, the saved PNG is
-# what the window showed, and the saved JSON reads back. Exit 77 (skipped) without Xvfb or the
-# UnityEyes pack.
+# what the window showed, and the saved JSON reads back. Exit 77 (skipped) without Xvfb. It uses
+# the default pack (UnityEyes when present and not hidden, else the built-in one).
 set -uo pipefail
 synth=$1 gazebank=$2 shared=$3 out=$4
 for need in xvfb-run convert compare; do
   command -v "$need" >/dev/null || { echo "skipped: needs $need"; exit 77; }
 done
-[ -f "$shared/unityeyes/SPEC.md" ] || { echo "skipped: needs the UnityEyes pack"; exit 77; }
 rm -rf "$out"
 mkdir -p "$out"
-xvfb-run -a -s "-screen 0 1024x768x24" "$synth" interactive --assets "$shared/unityeyes" \
+xvfb-run -a -s "-screen 0 1024x768x24" "$synth" interactive \
   --size 640x480 --preset fast --keys RS --screenshot "$out/window.png" --frames 2 \
   --out "$out/saved" || { echo "interactive failed"; exit 1; }
 [ -f "$out/window.png" ] && [ -f "$out/saved/1.png" ] && [ -f "$out/saved/1.json" ] ||

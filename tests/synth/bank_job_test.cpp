@@ -27,8 +27,8 @@ fs::path TempDir(const std::string& name) {
 }
 
 TEST(BankCrops, EqualCropsCutFromFullSizeRendersOfTheSameSamples) {
-  GB_REQUIRE_SHARED_PACK();
-  const EyeModelPack& pack = *testing_support::SharedPack();
+  GB_REQUIRE_TEST_PACK();
+  const EyeModelPack& pack = *testing_support::TestPack();
   auto envs = LoadEnvironments(DefaultHdrDir(), 64);
   ASSERT_TRUE(envs.ok()) << envs.message();
   auto r = Renderer::Create(pack, std::move(*envs), RenderOptions::FromPreset(Preset::kFast));
@@ -78,9 +78,9 @@ TEST(BankCrops, EqualCropsCutFromFullSizeRendersOfTheSameSamples) {
 class BankJobTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    GB_REQUIRE_SHARED_PACK();
+    GB_REQUIRE_TEST_PACK();
     dir_ = TempDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
-    o_.assets_dir = (gazebank::testing::SharedDir() / "unityeyes").string();
+    o_.assets_dir = testing_support::TestPackAssets();
     o_.count = 10;
     o_.start = 3;
     o_.seed = 5;

@@ -37,8 +37,8 @@ TEST(InteractiveControls, ZoomStaysInItsBounds) {
 }
 
 TEST(InteractiveControls, TheViewsGazeIsTheSceneGaze) {
-  GB_REQUIRE_SHARED_PACK();
-  const EyeModelPack& pack = *testing_support::SharedPack();
+  GB_REQUIRE_TEST_PACK();
+  const EyeModelPack& pack = *testing_support::TestPack();
   ViewState v;
   v.gaze_pitch_deg = 12;
   v.gaze_yaw_deg = -25;

@@ -24,7 +24,7 @@ namespace fs = std::filesystem;
 class RenderTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    pack_ = testing_support::SharedPack();
+    pack_ = testing_support::TestPack();
     if (!pack_) return;
     auto envs = LoadEnvironments(DefaultHdrDir(), 64);
     ASSERT_TRUE(envs.ok()) << envs.message();
@@ -36,8 +36,7 @@ class RenderTest : public ::testing::Test {
   }
   static void TearDownTestSuite() { delete renderer_; }
   void SetUp() override {
-    if (!pack_)
-      GTEST_SKIP() << "needs the UnityEyes asset pack (../shared/unityeyes, GAZEBANK_SHARED)";
+    if (!pack_) GTEST_SKIP() << "needs an eye model pack (the build generates build/packs/builtin)";
   }
 
   struct Shot {
@@ -83,7 +82,12 @@ TEST_F(RenderTest, IrisLandmarksLieOnTheRenderedIris) {
       const Shot shot = Render(Scene(index++, pitch, yaw));
       cv::Mat gray;
       cv::cvtColor(shot.image, gray, cv::COLOR_BGR2GRAY);
-      const cv::Mat opening = Mask(shot.sample.interior_margin, gray.size());
+      // The opening as rendered (our extras): the control-mesh interior_margin_2d is off the
+      // drawn lid edge by a few pixels (see landmark_test.cpp) and would take in lid skin.
+      std::vector<ImageLandmark> rendered_margin;
+      for (const auto& p : shot.sample.extras->details.at("interior_margin_rendered_px"))
+        rendered_margin.push_back({glm::dvec2(p[0].get<double>(), p[1].get<double>())});
+      const cv::Mat opening = Mask(rendered_margin, gray.size());
       const cv::Mat iris = Mask(shot.sample.iris, gray.size());
       cv::Mat iris_in, iris_grown, sclera;
       cv::erode(iris, iris_in, cv::Mat(), {-1, -1}, 2);
@@ -94,9 +98,17 @@ TEST_F(RenderTest, IrisLandmarksLieOnTheRenderedIris) {
       cv::erode(opening, opening_in, cv::Mat(), {-1, -1}, 2);
       cv::bitwise_and(sclera, opening_in, sclera);
       if (cv::countNonZero(iris_in) < 30 || cv::countNonZero(sclera) < 30) continue;
-      const double iris_mean = cv::mean(gray, iris_in)[0];
-      const double sclera_mean = cv::mean(gray, sclera)[0];
-      EXPECT_LT(iris_mean + 15, sclera_mean) << "pitch " << pitch << " yaw " << yaw;
+      // Medians: a corneal reflection of the environment can cover much of a sliver of iris.
+      auto median = [&](const cv::Mat& mask) {
+        std::vector<uchar> v;
+        for (int y = 0; y < gray.rows; ++y)
+          for (int x = 0; x < gray.cols; ++x)
+            if (mask.at<uchar>(y, x)) v.push_back(gray.at<uchar>(y, x));
+        std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+        return static_cast<double>(v[v.size() / 2]);
+      };
+      const double iris_median = median(iris_in), sclera_median = median(sclera);
+      EXPECT_LT(iris_median + 15, sclera_median) << "pitch " << pitch << " yaw " << yaw;
     }
 }
 

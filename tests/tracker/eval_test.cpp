@@ -25,11 +25,11 @@ namespace fs = std::filesystem;
 class RenderedEval : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    if (!synth::testing_support::SharedPack()) return;
+    if (!synth::testing_support::TestPack()) return;
     dir_ = fs::temp_directory_path() / ("gazebank_eval_test_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
-    const std::string assets = (gazebank::testing::SharedDir() / "unityeyes").string();
+    const std::string assets = synth::testing_support::TestPackAssets();
     if (!fs::exists(gazebank::testing::TestBankPath())) return;
     auto bank = Bank::Open(gazebank::testing::TestBankPath());
     ASSERT_TRUE(bank.ok()) << bank.message();
@@ -52,7 +52,7 @@ class RenderedEval : public ::testing::Test {
     delete full_bank_;
   }
   void SetUp() override {
-    GB_REQUIRE_SHARED_PACK();
+    GB_REQUIRE_TEST_PACK();
     GB_REQUIRE_TEST_BANK();
   }
   static inline fs::path dir_;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Replay: the whole pipeline on the recorded clips of recordings/manifest, against committed
-// expected outputs (recordings/expected/<clip>.csv, tolerances in tolerances.json beside them),
+// expected outputs (recordings/expected/<pack>/<clip>.csv, one set per eye model pack, since the
+// test bank is rendered with the default pack; tolerances in recordings/expected/tolerances.json),
 // plus invariants that need no labels. GAZEBANK_UPDATE_EXPECTED=1 rewrites the expected files.
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
@@ -38,10 +39,11 @@ struct FrameRow {
 
 std::string ToCsv(const std::vector<FrameRow>& rows, const std::string& clip) {
   std::string s = fmt::format(
-      "# expected replay of {}: test bank (3000 samples, paper crop, fast, seed 1), exact index, "
+      "# expected replay of {}: test bank ({} pack, 3000 samples, paper crop, fast, seed 1), exact "
+      "index, "
       "k=5, One Euro on\nframe,faces,e0_mx,e0_my,e0_lx,e0_ly,e1_mx,e1_my,e1_lx,e1_ly,has_gaze,"
       "gaze_x_deg,gaze_y_deg\n",
-      clip);
+      clip, gazebank::testing::DefaultPackName());
   for (size_t i = 0; i < rows.size(); ++i) {
     const FrameRow& r = rows[i];
     s += fmt::format("{},{}", i, r.faces);
@@ -151,8 +153,8 @@ TEST_P(Replay, MatchesExpectedOutputsAndInvariants) {
   EXPECT_LE(disagree, tol["max_eye_disagreement_median_deg"].get<double>());
   EXPECT_LE(jit, tol["max_jitter_median_deg"].get<double>());
 
-  const fs::path expected_path =
-      gazebank::testing::SourceDir() / "recordings/expected" / (clip + ".csv");
+  const fs::path expected_path = gazebank::testing::SourceDir() / "recordings/expected" /
+                                 gazebank::testing::DefaultPackName() / (clip + ".csv");
   if (const char* u = std::getenv("GAZEBANK_UPDATE_EXPECTED"); u && std::string(u) == "1") {
     ASSERT_TRUE(WriteFileAtomic(expected_path, ToCsv(rows, clip)).ok());
     std::printf("updated %s\n", expected_path.c_str());
