@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Replay: the whole pipeline on the recorded clips of recordings/manifest, against committed
 // expected outputs (recordings/expected/<pack>/<clip>.csv, one set per eye model pack, since the
-// test bank is rendered with the default pack; tolerances in recordings/expected/tolerances.json),
+// test bank is rendered with the default pack; tolerances in tolerances.json beside them),
 // plus invariants that need no labels. GAZEBANK_UPDATE_EXPECTED=1 rewrites the expected files.
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
@@ -36,6 +36,14 @@ struct FrameRow {
   glm::dvec3 eye_gaze[2];
   bool eye_measured[2] = {false, false};
 };
+
+// recordings/expected/<pack>/tolerances.json; null (and a test failure) when unreadable.
+nlohmann::json Tolerances() {
+  auto text = ReadFile(gazebank::testing::SourceDir() / "recordings/expected" /
+                       gazebank::testing::DefaultPackName() / "tolerances.json");
+  EXPECT_TRUE(text.ok()) << text.message();
+  return text.ok() ? nlohmann::json::parse(*text) : nlohmann::json();
+}
 
 std::string ToCsv(const std::vector<FrameRow>& rows, const std::string& clip) {
   std::string s = fmt::format(
@@ -127,9 +135,8 @@ TEST_P(Replay, MatchesExpectedOutputsAndInvariants) {
     rows.push_back(row);
   }
   ASSERT_FALSE(rows.empty());
-  auto tol_text = ReadFile(gazebank::testing::SourceDir() / "recordings/expected/tolerances.json");
-  ASSERT_TRUE(tol_text.ok()) << tol_text.message();
-  const nlohmann::json tol = nlohmann::json::parse(*tol_text);
+  const nlohmann::json tol = Tolerances();
+  ASSERT_FALSE(tol.is_null());
 
   // Invariants.
   int with_face = 0;
@@ -231,7 +238,8 @@ TEST_F(ReplayFrames, TwoFacesInOneFrameAreBothTrackedWithTheirOwnIds) {
     const auto& a = r.faces[0].box.x < r.faces[1].box.x ? r.faces[0] : r.faces[1];
     const auto& b = &a == &r.faces[0] ? r.faces[1] : r.faces[0];
     EXPECT_NEAR(b.eyes[0].medial.x - a.eyes[0].medial.x, frame_.bgr.cols, 1.0);
-    EXPECT_LT(RadToDeg(AngularDistanceRad(a.gaze, b.gaze)), 1.0);
+    EXPECT_LT(RadToDeg(AngularDistanceRad(a.gaze, b.gaze)),
+              Tolerances()["same_pixels_gaze_agreement_deg"].get<double>());
   }
   EXPECT_EQ(ids.size(), 2u);  // ids stay stable across detections
 }
