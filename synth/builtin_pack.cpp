@@ -115,11 +115,11 @@ std::vector<V2> Layout(const Anatomy& a) {
   std::vector<V2> p(kRegionVertices);
   const double tilt = a[kCanthalTilt] * M_PI / 180.0, pfl = a[kFissureLength];
   const double yc = -0.8;  // the fissure's centre line sits a little below the visual axis
-  const V2 lateral(-0.48 * pfl, yc + 0.5 * pfl * std::tan(tilt));
-  const V2 medial_end(0.52 * pfl, yc - 0.5 * pfl * std::tan(tilt));
+  const V2 lateral(-0.5 * pfl, yc + 0.5 * pfl * std::tan(tilt));
+  const V2 medial_end(0.5 * pfl, yc - 0.5 * pfl * std::tan(tilt));
   const V2 ax = glm::normalize(medial_end - lateral), up(-ax.y, ax.x);
   // The caruncle's visible length shrinks under an epicanthic fold.
-  const double cl = 0.15 * pfl * (1.0 - 0.35 * a[kEpicanthus]), ch = 1.8 * pfl / 28.0;
+  const double cl = 0.09 * pfl * (1.0 - 0.35 * a[kEpicanthus]), ch = 1.6 * pfl / 28.0;
   const V2 m0 = medial_end - ax * cl;
   const double gu = std::log(0.5) / std::log(0.42);  // upper lid apex a little nasal of centre
   auto base = [&](double s) { return m0 + (lateral - m0) * s; };
@@ -178,7 +178,7 @@ std::vector<V2> Layout(const Anatomy& a) {
     for (int j : {0, 1, 2, 3, 17, 18, 19}) p[Id(i, j)] -= ax * (a[kEpicanthus] * 0.5 * (4 - i));
 
   // Rings 6-9: towards a rounded box (superellipse) reaching brow, cheek, temple and nose side.
-  const V2 box_c(-0.5, -1.5), box_h(32.5, 28.5);
+  const V2 box_c(-1.0, -1.5), box_h(36.0, 31.0);
   auto box_value = [&](V2 q) {
     const V2 d = (q - box_c) / box_h;
     return std::pow(std::abs(d.x), 4) + std::pow(std::abs(d.y), 4);
@@ -206,16 +206,16 @@ double FaceDepth(V2 q, const Anatomy& a) {
   double z = 13.5 + push;
   z += (rim - z) * Smoothstep(-6, -24, x);
   if (x < -24) z -= 0.6 * (-24 - x);
-  z -= 3.5 * Smoothstep(9, 15, x) * (1 - Smoothstep(15, 24, x));
-  z += 26.0 * std::pow(Smoothstep(16, 34, x), 1.3);
+  z -= 3.0 * Smoothstep(9, 15, x) * (1 - Smoothstep(17, 25, x));
+  z += 16.0 * std::pow(Smoothstep(21, 38, x), 1.3);
   // Above: the upper sulcus under the orbital rim (filled by hooding), the brow ridge.
   const double eye_window = std::exp(-std::pow((x + 2) / 14.0, 2));
-  z -= (1.0 - a[kHooding]) * 2.5 * std::exp(-std::pow((y - 9) / 3.5, 2)) * eye_window;
+  z -= (1.0 - a[kHooding]) * 1.3 * std::exp(-std::pow((y - 10) / 3.5, 2)) * eye_window;
   z +=
       a[kBrowRidge] * std::exp(-std::pow((y - 17) / 5.5, 2)) * std::exp(-std::pow((x + 3) / 20, 2));
   z += 0.6 * a[kBrowRidge] * Smoothstep(17, 27, y);
   // Below: the tear trough, then the cheek.
-  z -= 1.5 * std::exp(-std::pow((y + 9.5) / 3.0, 2)) * eye_window;
+  z -= 0.3 * std::exp(-std::pow((y + 10) / 3.0, 2)) * eye_window;
   z += a[kCheek] * std::exp(-std::pow((y + 21) / 7.0, 2)) * std::exp(-std::pow((x + 4) / 14, 2));
   return z;
 }
@@ -224,7 +224,10 @@ double FaceDepth(V2 q, const Anatomy& a) {
 std::vector<V3> RegionShape(const Anatomy& a) {
   const std::vector<V2> p = Layout(a);
   std::vector<V3> out(p.size());
-  static constexpr std::array<double, 6> lid_thickness = {0.3, 1.0, 1.9, 2.4, 2.6, 3.2};
+  // Rest distance of each ring from the eyeball surface (mm). The margin's snap onto the eyeball
+  // (SPEC.md section 5, S1) is propagated unchanged to ring 1, so ring 1 keeps its lead over the
+  // margin: the lid's thickness at its edge.
+  static constexpr std::array<double, 6> lid_thickness = {0.5, 1.5, 2.4, 2.8, 3.3, 4.8};
   auto lid_depth = [&](V2 q, double over) {
     const double r = 12.05 + over, s = r * r - glm::dot(q, q);
     return s > 0 ? std::sqrt(s) : 0.0;
@@ -234,12 +237,21 @@ std::vector<V3> RegionShape(const Anatomy& a) {
     const int col = v < size_t(kMedialCorner) ? int(v) % kCols : 0;
     const double face = FaceDepth(p[v], a);
     double z;
-    if (ring <= 4)
-      z = std::max(lid_depth(p[v], lid_thickness[ring]), face - 2.0);
-    else if (ring == 5)
-      z = std::max(lid_depth(p[v], lid_thickness[5]), face - 1.0);
-    else
+    // Rings 0-4 lie on a shell around the eyeball; where the shell has turned away (the
+    // canthi), on the face surface behind the lids.
+    if (ring <= 5) {
+      const double shell = lid_depth(p[v], lid_thickness[ring]);
+      const double r = 12.05 + lid_thickness[ring];
+      const double off = glm::dot(p[v], p[v]) / (r * r);  // 1 where the shell is edge-on
+      const double w = Smoothstep(0.75, 0.98, off);
+      z = (1 - w) * shell + w * std::max(shell, face - 2.0);
+      if (ring == 5) z = std::max(z, face - 1.0);
+      // Below the eye the skin flattens into the cheek instead of following the globe.
+      const bool lower = col >= 11 && col <= 17;
+      if (lower && ring >= 3) z = std::max(z, face - (ring == 3 ? 1.6 : 1.0));
+    } else {
       z = face;
+    }
     // Hooding: the fold above the crease comes forward.
     if ((ring == 5 || ring == 6) && col >= 3 && col <= 9)
       z += a[kHooding] * (ring == 5 ? 1.2 : 0.6);
@@ -463,7 +475,7 @@ double Fbm(double x, double y, uint32_t seed, int octaves, int period = 0) {
 // ---------------------------------------------------------------------------------------------
 // Skin textures. UV (u, v) <-> front-plane mm: u = 0.5 + x / kUvSpanMm, v = 0.5 + y / kUvSpanMm.
 // PNG row 0 is v = 1 (the loader flips, SPEC.md section 2.4).
-constexpr double kUvSpanMm = 72.0;
+constexpr double kUvSpanMm = 80.0;
 V2 UvOf(V2 mm) { return {0.5 + mm.x / kUvSpanMm, 0.5 + mm.y / kUvSpanMm}; }
 
 struct SkinStyle {
@@ -635,9 +647,9 @@ SkinMaps MakeSkin(const SkinStyle& s, const SkinFields& f, uint64_t seed, int in
       const double hair = std::min(1.0, brow.at<double>(r, c));
       cv::Vec3d rgb = s.tone * (1.0 + 0.07 * mottle);
       rgb[1] *= 1.0 - 0.05 * redness, rgb[2] *= 1.0 - 0.04 * redness;
-      rgb *= 1.0 - s.pigment * near_lid;
+      rgb *= 1.0 - s.pigment * near_lid * (above ? 1.0 : 0.4);
       rgb[1] *= 1.0 - 0.05 * near_lid, rgb[2] *= 1.0 - 0.03 * near_lid;  // pinker
-      rgb *= 1.0 - 0.10 * below;
+      rgb *= 1.0 - 0.03 * below;
       rgb[2] *= 1.0 + 0.04 * below;  // a bluish cast
       rgb *= 1.0 - s.pores * pore - 0.02 * fine;
       rgb *= 1.0 - s.wrinkles * wrinkle.at<double>(r, c);
@@ -647,15 +659,16 @@ SkinMaps MakeSkin(const SkinStyle& s, const SkinFields& f, uint64_t seed, int in
       down *= 1.0 - 0.05 * crease - 0.1 * s.pigment * lid_band;
       for (cv::Vec3d* out : {&rgb, &down}) *out = *out * (1.0 - hair) + s.brow * hair;
       // Far outside the mesh: the plain tone (the renderer's caruncle tint reads uv (0, 0)).
-      if (std::abs(q.x) > 34.5 || std::abs(q.y) > 33.0) rgb = down = s.tone;
+      if (std::abs(q.x) > 38.5 || std::abs(q.y) > 38.5) rgb = down = s.tone;
       m.color.at<cv::Vec3b>(r, c) =
           cv::Vec3b(cv::saturate_cast<uchar>(255 * rgb[2]), cv::saturate_cast<uchar>(255 * rgb[1]),
                     cv::saturate_cast<uchar>(255 * rgb[0]));
       m.look_down.at<cv::Vec3b>(r, c) = cv::Vec3b(cv::saturate_cast<uchar>(255 * down[2]),
                                                   cv::saturate_cast<uchar>(255 * down[1]),
                                                   cv::saturate_cast<uchar>(255 * down[0]));
-      const double h = 0.5 + 0.08 * mottle - 0.25 * pore - 0.3 * wrinkle.at<double>(r, c) -
-                       0.2 * crease + 0.2 * hair + 0.04 * fine;
+      // Relief amplitudes like the scanned height maps' (grey sd of a few levels).
+      const double h = 0.5 + 0.02 * mottle - 0.06 * pore - 0.08 * wrinkle.at<double>(r, c) -
+                       0.05 * crease + 0.05 * hair + 0.01 * fine;
       m.height.at<uchar>(r, c) = cv::saturate_cast<uchar>(255 * h);
       (void)tex_mm;
     }
@@ -851,7 +864,7 @@ cv::Mat EyeballHeight(int n, uint32_t seed) {
       const double u = (c + 0.5) / n - 0.5, v = 0.5 - (r + 0.5) / n;
       const double w = Smoothstep(LimbusUv(), LimbusUv() + 0.03, std::hypot(u, v));
       m.at<uchar>(r, c) =
-          cv::saturate_cast<uchar>(255 * (0.5 + 0.3 * w * Fbm(u * 60, v * 60, seed, 3)));
+          cv::saturate_cast<uchar>(255 * (0.5 + 0.08 * w * Fbm(u * 60, v * 60, seed, 3)));
     }
   return m;
 }
@@ -875,6 +888,14 @@ cv::Mat LashTexture(int n, bool top, uint64_t seed, int index) {
                cv::LINE_AA);
       x = nx, y = ny;
     }
+  }
+  // The roots crowd into a dark line along the lid margin.
+  for (int k = 0; k < (top ? 400 : 150); ++k) {
+    const double x = rng.Uniform(0.0, 1.0) * n, y = n / 2.0 + rng.Uniform(0, 3);
+    const double len = rng.Uniform(0.04, 0.1) * n / 2.0;
+    cv::line(alpha, cv::Point(int(x), int(y)),
+             cv::Point(int(x + 0.05 * len * rng.Normal()), int(y + len)), cv::Scalar(240),
+             top ? 3 : 2, cv::LINE_AA);
   }
   cv::Mat out(n, n, CV_8UC4, cv::Scalar(14, 16, 20, 0));
   cv::Mat ch[4];
@@ -938,9 +959,9 @@ const std::vector<AnatomyParameter>& AnatomyParameters() {
   static const std::vector<AnatomyParameter> params = {
       {"palpebral_fissure_length", "mm", 30.0, 1.7, 25.0, 35.0,
        "Farkas, Anthropometry of the Head and Face (1994): adult en-ex about 27-33 mm"},
-      {"upper_margin_reflex_distance", "mm", 4.6, 0.9, 2.0, 7.0,
+      {"upper_margin_reflex_distance", "mm", 3.8, 0.9, 1.5, 6.5,
        "MRD1 of oculoplastic practice: 4-5 mm normal, below 2 mm ptosis"},
-      {"lower_margin_reflex_distance", "mm", 5.6, 0.7, 3.5, 7.5,
+      {"lower_margin_reflex_distance", "mm", 4.8, 0.7, 3.0, 7.0,
        "MRD2 about 5-6 mm; with MRD1 a fissure height of 8-12 mm (Farkas ps-pi)"},
       {"canthal_tilt", "deg", 4.0, 3.0, -4.0, 12.0,
        "Rhee et al., Aesthetic Plast Surg 2012: intercanthal axis tilt about 4-8 deg, "

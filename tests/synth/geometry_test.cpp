@@ -83,15 +83,9 @@ TEST_F(GeometryTest, ReproducesTheOriginalSampleLandmarks) {
   EXPECT_LT(AngularDistanceRad(ours.gaze_in_camera, sample->gaze_in_camera), DegToRad(0.05));
 }
 
-// At the extremes of the gaze and shape ranges no lid vertex may end up inside the eyeball. For
-// the UnityEyes pack over +-45 deg and +-4 sd. The built-in pack's anterior lid margin (ring 1,
-// which only follows the margin's snap) dips into the cornea looking up and sideways (measured:
-// about 0.1 mm even within the default gaze range; README "Built-in eye model", a known defect):
-// for it the depth is measured and printed and the test reports itself skipped, not passed.
+// At the extremes of the gaze and shape ranges no lid vertex may end up inside the eyeball.
 TEST_F(GeometryTest, NoLidVertexInsideTheEyeballAtTheExtremes) {
   const double sclera = pack_->sclera_radius_m, cornea = pack_->cornea_radius_m;
-  const bool original = pack_->name == "unityeyes";
-  double worst = 0;
   for (double pitch : {-45.0, -30.0, 0.0, 30.0, 45.0})
     for (double yaw : {-45.0, 0.0, 45.0})
       for (double sigma : {-4.0, -2.0, 0.0, 2.0, 4.0})
@@ -104,21 +98,15 @@ TEST_F(GeometryTest, NoLidVertexInsideTheEyeballAtTheExtremes) {
             const glm::dvec3 p = g.region[v];
             ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
             const double depth = std::max(sclera - glm::length(p), cornea - glm::length(p - cc));
-            if (glm::length(p) > 1e-9) worst = std::max(worst, depth);
             // 1e-6 m slack: margin vertices are placed exactly on the surface.
-            if (original && depth > 1e-6 && glm::length(p) > 1e-9) {
-              ADD_FAILURE() << "vertex " << v << " " << depth * 1e3 << " mm inside the eyeball at "
-                            << "pitch " << pitch << " yaw " << yaw << " comp " << comp << " sigma "
-                            << sigma;
+            if (depth > 1e-6 && glm::length(p) > 1e-9) {
+              ADD_FAILURE() << pack_->name << ": vertex " << v << " " << depth * 1e3
+                            << " mm inside the eyeball at pitch " << pitch << " yaw " << yaw
+                            << " comp " << comp << " sigma " << sigma;
               return;
             }
           }
         }
-  std::printf("%s: deepest lid vertex inside the eyeball over the whole grid: %.3f mm\n",
-              pack_->name.c_str(), worst * 1e3);
-  if (!original && worst > 1e-6)
-    GTEST_SKIP() << "known defect of " << pack_->name << ": its anterior lid margin dips "
-                 << worst * 1e3 << " mm into the eyeball at the extremes (README)";
 }
 
 // Looking down lowers the upper lid (paper eq. 6): the upper margin apex moves down in y_U.

@@ -49,11 +49,6 @@ TEST(Landmarks, MarginAndCornersLieOnTheRenderedLidEdge) {
   ASSERT_TRUE(envs.ok()) << envs.message();
   auto r = Renderer::Create(pack, std::move(*envs), ro);
   ASSERT_TRUE(r.ok()) << r.message();
-  // The margin bounds hold for the UnityEyes pack. The built-in pack's lids hide more of the
-  // margin (measured: worst 9.5 px, view medians up to 4.3 px, looking down or at +-45 deg of
-  // yaw; README "Built-in eye model"): for it the margin is measured and printed, and the corners,
-  // which alignment uses, are asserted as for every pack.
-  const bool margin_bounds = pack.name == "unityeyes";
   float worst_margin = 0, worst_corner = 0, worst_control = 0, worst_median = 0;
   int cases = 0;
   for (double cam_pitch : {0.0, 15.0})
@@ -89,18 +84,14 @@ TEST(Landmarks, MarginAndCornersLieOnTheRenderedLidEdge) {
             const float d = std::max(At(to_eye, p), At(to_skin, p));
             worst_margin = std::max(worst_margin, d);
             margin.push_back(d);
-            if (margin_bounds) {
-              EXPECT_LE(d, kLidThickness) << where << " margin " << i;
-            }
+            EXPECT_LE(d, kLidThickness) << where << " margin " << i;
           }
           // Most of the margin is on the edge; a few points may hide behind the lid's thickness.
           std::nth_element(margin.begin(), margin.begin() + 8, margin.end());
           // (Looking down, the upper half of the margin can be hidden: no median bound there.)
           if (pitch >= 0) {
             worst_median = std::max(worst_median, margin[8]);
-            if (margin_bounds) {
-              EXPECT_LE(margin[8], 1.0f) << where << ": median margin landmark off the edge";
-            }
+            EXPECT_LE(margin[8], 1.0f) << where << ": median margin landmark off the edge";
           }
           // The corners the JSON's extras give (what alignment uses) within 2 px of the eyeball.
           for (const glm::dvec2& p :
