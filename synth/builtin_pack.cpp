@@ -115,11 +115,11 @@ std::vector<V2> Layout(const Anatomy& a) {
   std::vector<V2> p(kRegionVertices);
   const double tilt = a[kCanthalTilt] * M_PI / 180.0, pfl = a[kFissureLength];
   const double yc = -0.8;  // the fissure's centre line sits a little below the visual axis
-  const V2 lateral(-0.5 * pfl, yc + 0.5 * pfl * std::tan(tilt));
-  const V2 medial_end(0.5 * pfl, yc - 0.5 * pfl * std::tan(tilt));
+  const V2 lateral(-0.48 * pfl, yc + 0.5 * pfl * std::tan(tilt));
+  const V2 medial_end(0.52 * pfl, yc - 0.5 * pfl * std::tan(tilt));
   const V2 ax = glm::normalize(medial_end - lateral), up(-ax.y, ax.x);
   // The caruncle's visible length shrinks under an epicanthic fold.
-  const double cl = 0.09 * pfl * (1.0 - 0.35 * a[kEpicanthus]), ch = 1.6 * pfl / 28.0;
+  const double cl = 0.11 * pfl * (1.0 - 0.35 * a[kEpicanthus]), ch = 1.6 * pfl / 28.0;
   const V2 m0 = medial_end - ax * cl;
   const double gu = std::log(0.5) / std::log(0.42);  // upper lid apex a little nasal of centre
   auto base = [&](double s) { return m0 + (lateral - m0) * s; };
