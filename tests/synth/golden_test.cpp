@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// Golden images: a few fixed samples rendered and compared with committed PNGs
-// (tests/golden/). Tolerance, per image: mean absolute difference <= 1.0 grey level and at most
-// 1% of pixels off by more than 24 levels (room for another llvmpipe build or CPU; a change to
-// the model or shaders moves far more). GAZEBANK_UPDATE_GOLDEN=1 rewrites them; say why in the
-// commit.
+// Golden images: a few fixed samples rendered with the default pack and compared with committed
+// PNGs (tests/golden/<pack>/: unityeyes, or builtin when the UnityEyes pack is absent or hidden).
+// Tolerance, per image: mean absolute difference <= 1.0 grey level and at most 1% of pixels off by
+// more than 24 levels (room for another llvmpipe build or CPU; a change to the model or shaders
+// moves far more). GAZEBANK_UPDATE_GOLDEN=1 rewrites them; say why in the commit.
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -26,8 +26,8 @@ struct Golden {
 class GoldenTest : public ::testing::TestWithParam<Golden> {};
 
 TEST_P(GoldenTest, MatchesTheCommittedImage) {
-  GB_REQUIRE_SHARED_PACK();
-  const EyeModelPack& pack = *testing_support::SharedPack();
+  GB_REQUIRE_TEST_PACK();
+  const EyeModelPack& pack = *testing_support::TestPack();
   static Renderer* renderer = [&] {
     auto envs = LoadEnvironments(DefaultHdrDir(), 64);
     EXPECT_TRUE(envs.ok()) << envs.message();
@@ -43,8 +43,8 @@ TEST_P(GoldenTest, MatchesTheCommittedImage) {
   const EyeGeometry geo = BuildSceneGeometry(pack, s, true);
   auto img = renderer->Render(s, geo, MakeCamera(s.camera_pitch_deg, s.camera_yaw_deg, {200, 150}));
   ASSERT_TRUE(img.ok()) << img.message();
-  const auto path =
-      gazebank::testing::SourceDir() / "tests/golden" / (std::string(g.name) + ".png");
+  const auto path = gazebank::testing::SourceDir() / "tests/golden" /
+                    gazebank::testing::DefaultPackName() / (std::string(g.name) + ".png");
   if (const char* u = std::getenv("GAZEBANK_UPDATE_GOLDEN"); u && std::string(u) == "1") {
     ASSERT_TRUE(cv::imwrite(path.string(), *img));
     std::printf("updated %s\n", path.c_str());
