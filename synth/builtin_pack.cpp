@@ -514,16 +514,20 @@ std::vector<SkinStyle> SkinStyles() {
   return out;
 }
 
+cv::Point MmToTexel(V2 mm, int size) {
+  const V2 uv = UvOf(mm);
+  return {int(std::lround(uv.x * size - 0.5)), int(std::lround((1 - uv.y) * size - 0.5))};
+}
+std::vector<cv::Point> MmToTexels(const std::vector<V2>& mm, int size) {
+  std::vector<cv::Point> pts;
+  for (const V2& q : mm) pts.push_back(MmToTexel(q, size));
+  return pts;
+}
+
 // Distance (mm) from every texel to a polyline drawn in UV space.
 cv::Mat DistanceToCurve(const std::vector<V2>& mm_points, bool closed, int size) {
   cv::Mat mask(size, size, CV_8U, cv::Scalar(255));
-  std::vector<cv::Point> pts;
-  for (const V2& q : mm_points) {
-    const V2 uv = UvOf(q);
-    pts.emplace_back(int(std::lround(uv.x * size - 0.5)),
-                     int(std::lround((1 - uv.y) * size - 0.5)));
-  }
-  cv::polylines(mask, pts, closed, cv::Scalar(0), 1);
+  cv::polylines(mask, MmToTexels(mm_points, size), closed, cv::Scalar(0), 1);
   cv::Mat dist;
   cv::distanceTransform(mask, dist, cv::DIST_L2, 5);
   dist.convertTo(dist, CV_64F, kUvSpanMm / size);
@@ -548,13 +552,7 @@ SkinFields MakeSkinFields(int size) {
   f.d_crease = DistanceToCurve(crease, false, size);
   auto fill = [&](const std::vector<V2>& poly) {
     cv::Mat m(size, size, CV_8U, cv::Scalar(0));
-    std::vector<cv::Point> pts;
-    for (const V2& q : poly) {
-      const V2 uv = UvOf(q);
-      pts.emplace_back(int(std::lround(uv.x * size - 0.5)),
-                       int(std::lround((1 - uv.y) * size - 0.5)));
-    }
-    cv::fillPoly(m, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(1));
+    cv::fillPoly(m, std::vector<std::vector<cv::Point>>{MmToTexels(poly, size)}, cv::Scalar(1));
     return m;
   };
   f.inside = fill(margin);
@@ -565,10 +563,6 @@ SkinFields MakeSkinFields(int size) {
 
 V2 TexelMm(int c, int r, int size) {
   return {((c + 0.5) / size - 0.5) * kUvSpanMm, (0.5 - (r + 0.5) / size) * kUvSpanMm};
-}
-cv::Point MmToTexel(V2 mm, int size) {
-  const V2 uv = UvOf(mm);
-  return {int(std::lround(uv.x * size - 0.5)), int(std::lround((1 - uv.y) * size - 0.5))};
 }
 
 // Lines (wrinkles, brow hairs) drawn into a float mask, deterministic.
