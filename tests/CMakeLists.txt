@@ -94,7 +94,8 @@ gazebank_test(tracker_pipeline_test
 if(TARGET gazebank AND GAZEBANK_HAVE_WINDOW)
   add_test(NAME window.live_screenshot
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/window_test.sh $<TARGET_FILE:gazebank>
-                   ${GAZEBANK_TEST_BANK} ${GAZEBANK_ROOT}/.cache/recordings/cap12.mp4
+                   ${GAZEBANK_TEST_BANK} ${GAZEBANK_SHARED_DIR}
+                   ${GAZEBANK_ROOT}/.cache/recordings/cap12.mp4
                    ${CMAKE_CURRENT_BINARY_DIR}/window_test)
   set_tests_properties(window.live_screenshot PROPERTIES SKIP_RETURN_CODE 77
                        FIXTURES_REQUIRED test_bank)

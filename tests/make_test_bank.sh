@@ -6,12 +6,9 @@
 # when it is beside the project and not hidden (GAZEBANK_HIDE_UNITYEYES), else the built-in one.
 set -euo pipefail
 synth=$1 shared=$2 stem=$3
-if [ -f "$shared/unityeyes/ShapePCA/mesh_mean.txt" ] &&
-  { [ -z "${GAZEBANK_HIDE_UNITYEYES:-}" ] || [ "${GAZEBANK_HIDE_UNITYEYES}" = 0 ]; }; then
-  pack=unityeyes assets=$shared/unityeyes
-else
-  pack=builtin assets=builtin
-fi
+pack=$("$(dirname "${BASH_SOURCE[0]}")/default_pack.sh" "$shared")
+assets=builtin
+[ "$pack" = unityeyes ] && assets=$shared/unityeyes
 out=${stem}_$pack.bank
 mkdir -p "$(dirname "$out")"
 exec "$synth" bank --out "$out" --count 3000 --seed 1 --preset fast --crop paper --assets "$assets"

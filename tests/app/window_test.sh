@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# window_test.sh GAZEBANK BANK CLIP OUTDIR: runs `gazebank live` in a real window under Xvfb,
+# window_test.sh GAZEBANK BANK_STEM SHARED CLIP OUTDIR (the test bank of the default pack,
+# <stem>_<pack>.bank, see tests/default_pack.sh): runs `gazebank live` in a real window under Xvfb,
 # takes the window's screenshot after 40 frames, and checks what it shows: the clip's frame on
 # the left (normalised cross-correlation with the frame itself, overlay and all), the dark
 # Dear ImGui panel with text on the right. Exit 77 (skipped) when Xvfb, the bank or the clip
 # is missing.
 set -uo pipefail
-gazebank=$1 bank=$2 clip=$3 out=$4
+gazebank=$1 stem=$2 shared=$3 clip=$4 out=$5
+bank=${stem}_$("$(dirname "${BASH_SOURCE[0]}")/../default_pack.sh" "$shared").bank
 for need in xvfb-run convert compare ffmpeg; do
   command -v "$need" >/dev/null || { echo "skipped: needs $need"; exit 77; }
 done
