@@ -114,7 +114,9 @@ Anatomy DrawAnatomy(RandomStream& rng) {
 std::vector<V2> Layout(const Anatomy& a) {
   std::vector<V2> p(kRegionVertices);
   const double tilt = a[kCanthalTilt] * M_PI / 180.0, pfl = a[kFissureLength];
-  const double yc = -0.8;  // the fissure's centre line sits a little below the visual axis
+  // The canthal line runs below the visual axis: the iris centre sits above the corners, as in
+  // MPIIGaze's crops (calibrated with 5k banks: realism 0.582 at -0.8 mm, 0.569 at -2.8 mm).
+  const double yc = -2.8;
   const V2 lateral(-0.48 * pfl, yc + 0.5 * pfl * std::tan(tilt));
   const V2 medial_end(0.52 * pfl, yc - 0.5 * pfl * std::tan(tilt));
   const V2 ax = glm::normalize(medial_end - lateral), up(-ax.y, ax.x);
@@ -227,7 +229,7 @@ std::vector<V3> RegionShape(const Anatomy& a) {
   // Rest distance of each ring from the eyeball surface (mm). The margin's snap onto the eyeball
   // (SPEC.md section 5, S1) is propagated unchanged to ring 1, so ring 1 keeps its lead over the
   // margin: the lid's thickness at its edge.
-  static constexpr std::array<double, 6> lid_thickness = {0.5, 1.5, 2.4, 2.8, 3.3, 4.8};
+  static constexpr std::array<double, 6> lid_thickness = {0.5, 1.5, 2.4, 2.8, 3.3, 5.4};
   auto lid_depth = [&](V2 q, double over) {
     const double r = 12.05 + over, s = r * r - glm::dot(q, q);
     return s > 0 ? std::sqrt(s) : 0.0;
