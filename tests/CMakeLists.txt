@@ -80,6 +80,9 @@ gazebank_cli_failure(bench_bad_list "--checks.*comma-separated" $<TARGET_FILE:ga
 gazebank_cli_failure(synth_bank_bad_crop "crop geometry" $<TARGET_FILE:gazebank-synth> bank --out ${tmp}/x.bank --crop 60x38:50,19,10,19)
 gazebank_cli_failure(synth_bank_out_is_folder "is a folder" $<TARGET_FILE:gazebank-synth> bank --out ${tmp} --assets ${tmp})
 gazebank_cli_failure(synth_merge_missing "bank .*missing.bank" $<TARGET_FILE:gazebank-synth> bank-merge ${tmp}/missing.bank --out ${tmp}/m.bank)
+gazebank_cli_failure(synth_pack_not_a_pack "not an eye model pack" $<TARGET_FILE:gazebank-synth> pack --assets ${tmp})
+gazebank_cli_failure(synth_render_bad_pack "not an eye model pack" $<TARGET_FILE:gazebank-synth> render --out ${tmp}/r --assets ${tmp}/nowhere)
+gazebank_cli_failure(make_pack_bad_size "skin-size" $<TARGET_FILE:gazebank-make-pack> --out ${tmp}/p --skin-size 3)
 gazebank_cli_failure(bank_build_empty "no UnityEyes .json samples" $<TARGET_FILE:gazebank> bank-build --images ${tmp} --out ${tmp}/b.bank)
 
 gazebank_test(tracker_replay_test NEEDS_BANK
