@@ -45,6 +45,8 @@ using Tri = std::array<uint32_t, 3>;
 // -> medial.
 constexpr int kCols = 20, kRings = 10;
 constexpr int Id(int ring, int col) { return ring * kCols + col; }
+// Eyeball (mm): sclera sphere, corneal apex, limbus ring (SPEC.md section 2.3).
+constexpr double kScleraMm = 12.05, kApexMm = 13.03, kLimbusZMm = 10.75, kLimbusRMm = 5.87;
 constexpr int kMedialCorner = kRings * kCols;  // interior margin element 0
 constexpr int kCaruncleNear = kMedialCorner + 1;
 constexpr int kCaruncleFar = kMedialCorner + 2;
@@ -231,7 +233,7 @@ std::vector<V3> RegionShape(const Anatomy& a) {
   // margin: the lid's thickness at its edge.
   static constexpr std::array<double, 6> lid_thickness = {0.5, 1.5, 2.4, 2.8, 3.3, 5.4};
   auto lid_depth = [&](V2 q, double over) {
-    const double r = 12.05 + over, s = r * r - glm::dot(q, q);
+    const double r = kScleraMm + over, s = r * r - glm::dot(q, q);
     return s > 0 ? std::sqrt(s) : 0.0;
   };
   for (size_t v = 0; v < p.size(); ++v) {
@@ -239,11 +241,11 @@ std::vector<V3> RegionShape(const Anatomy& a) {
     const int col = v < size_t(kMedialCorner) ? int(v) % kCols : 0;
     const double face = FaceDepth(p[v], a);
     double z;
-    // Rings 0-4 lie on a shell around the eyeball; where the shell has turned away (the
-    // canthi), on the face surface behind the lids.
+    // Rings 0-5 lie on shells around the eyeball; where a shell has turned away (the canthi),
+    // on the face surface behind the lids.
     if (ring <= 5) {
       const double shell = lid_depth(p[v], lid_thickness[ring]);
-      const double r = 12.05 + lid_thickness[ring];
+      const double r = kScleraMm + lid_thickness[ring];
       const double off = glm::dot(p[v], p[v]) / (r * r);  // 1 where the shell is edge-on
       const double w = Smoothstep(0.75, 0.98, off);
       z = (1 - w) * shell + w * std::max(shell, face - 2.0);
@@ -261,7 +263,7 @@ std::vector<V3> RegionShape(const Anatomy& a) {
     // Skin starts outside the eyeball: the shrink-wrap casts ignore a sphere that encloses their
     // origin, so a vertex left inside would stay there.
     if (ring >= 1 && ring <= 5) {
-      const double min_r = 12.05 + lid_thickness[ring];
+      const double min_r = kScleraMm + lid_thickness[ring];
       if (glm::length(q) < min_r) q *= min_r / glm::length(q);
     }
     out[v] = q;
@@ -269,13 +271,19 @@ std::vector<V3> RegionShape(const Anatomy& a) {
   return out;
 }
 
+// Triangle (a, b, c) wound counter-clockwise in the front-plane layout, so its right-hand normal
+// points towards the viewer (+z).
+Tri FacingViewer(const std::vector<V2>& layout, uint32_t a, uint32_t b, uint32_t c) {
+  const V2 e1 = layout[b] - layout[a], e2 = layout[c] - layout[a];
+  if (e1.x * e2.y - e1.y * e2.x < 0) std::swap(b, c);
+  return {a, b, c};
+}
+
 // Triangles of the region, counter-clockwise seen from +z (right-hand normal towards the viewer).
 std::vector<Tri> RegionTriangles(const std::vector<V2>& layout) {
   std::vector<Tri> tris;
   auto add = [&](uint32_t a, uint32_t b, uint32_t c) {
-    const V2 e1 = layout[b] - layout[a], e2 = layout[c] - layout[a];
-    if (e1.x * e2.y - e1.y * e2.x < 0) std::swap(b, c);
-    tris.push_back({a, b, c});
+    tris.push_back(FacingViewer(layout, a, b, c));
   };
   for (int i = 0; i + 1 < kRings; ++i)
     for (int j = 0; j < kCols; ++j) {
@@ -382,7 +390,9 @@ class PackWriter {
   std::unique_ptr<XXH3_state_t, FreeState> hash_;
 };
 
+// Frame U <-> the files' frame F (SPEC.md section 0): (x_U, y_U, z_U) = (-X, Z, -Y).
 V3 UnityToFile(const V3& u) { return {-u.x, -u.z, u.y}; }
+V3 FileToUnity(const V3& f) { return {-f.x, f.z, -f.y}; }
 
 std::string Chunk(uint16_t id, const std::string& body) {
   std::string s(6, '\0');
@@ -479,6 +489,12 @@ double Fbm(double x, double y, uint32_t seed, int octaves, int period = 0) {
 // PNG row 0 is v = 1 (the loader flips, SPEC.md section 2.4).
 constexpr double kUvSpanMm = 80.0;
 V2 UvOf(V2 mm) { return {0.5 + mm.x / kUvSpanMm, 0.5 + mm.y / kUvSpanMm}; }
+
+// An RGB colour in 0..1 as an 8-bit OpenCV (BGR) pixel.
+cv::Vec3b Bgr8(const cv::Vec3d& rgb) {
+  return {cv::saturate_cast<uchar>(255 * rgb[2]), cv::saturate_cast<uchar>(255 * rgb[1]),
+          cv::saturate_cast<uchar>(255 * rgb[0])};
+}
 
 struct SkinStyle {
   std::string id;
@@ -624,7 +640,6 @@ SkinMaps MakeSkin(const SkinStyle& s, const SkinFields& f, uint64_t seed, int in
   cv::GaussianBlur(wrinkle, wrinkle, cv::Size(0, 0), 0.6);
   SkinMaps m;
   m.color.create(n, n, CV_8UC3), m.look_down.create(n, n, CV_8UC3), m.height.create(n, n, CV_8U);
-  const double tex_mm = kUvSpanMm / n;
   for (int r = 0; r < n; ++r)
     for (int c = 0; c < n; ++c) {
       const V2 q = TexelMm(c, r, n);
@@ -635,7 +650,7 @@ SkinMaps MakeSkin(const SkinStyle& s, const SkinFields& f, uint64_t seed, int in
       const double pore_n = Noise(q.x / 0.22, q.y / 0.22, ns + 13);
       const double pore = std::max(0.0, pore_n - 0.55) / 0.45;
       const double fine = Fbm(q.x / 0.6, q.y / 0.6, ns + 29, 2);
-      // Periorbital darkening and pinkness near the lids; darker circles below the eye.
+      // Periorbital darkening and pinkness near the lids; a trace of shadow below the eye.
       const double near_lid = std::exp(-dm / 6.0);
       const double below = (!above && dm > 1.0) ? std::exp(-std::pow((dm - 4.5) / 3.0, 2)) : 0.0;
       const double crease = std::exp(-std::pow(dc / 0.7, 2)) * (above ? 1.0 : 0.0);
@@ -656,17 +671,12 @@ SkinMaps MakeSkin(const SkinStyle& s, const SkinFields& f, uint64_t seed, int in
       for (cv::Vec3d* out : {&rgb, &down}) *out = *out * (1.0 - hair) + s.brow * hair;
       // Far outside the mesh: the plain tone (the renderer's caruncle tint reads uv (0, 0)).
       if (std::abs(q.x) > 38.5 || std::abs(q.y) > 38.5) rgb = down = s.tone;
-      m.color.at<cv::Vec3b>(r, c) =
-          cv::Vec3b(cv::saturate_cast<uchar>(255 * rgb[2]), cv::saturate_cast<uchar>(255 * rgb[1]),
-                    cv::saturate_cast<uchar>(255 * rgb[0]));
-      m.look_down.at<cv::Vec3b>(r, c) = cv::Vec3b(cv::saturate_cast<uchar>(255 * down[2]),
-                                                  cv::saturate_cast<uchar>(255 * down[1]),
-                                                  cv::saturate_cast<uchar>(255 * down[0]));
+      m.color.at<cv::Vec3b>(r, c) = Bgr8(rgb);
+      m.look_down.at<cv::Vec3b>(r, c) = Bgr8(down);
       // Relief amplitudes like the scanned height maps' (grey sd of a few levels).
       const double h = 0.5 + 0.02 * mottle - 0.06 * pore - 0.08 * wrinkle.at<double>(r, c) -
                        0.05 * crease + 0.05 * hair + 0.01 * fine;
       m.height.at<uchar>(r, c) = cv::saturate_cast<uchar>(255 * h);
-      (void)tex_mm;
     }
   return m;
 }
@@ -700,7 +710,6 @@ cv::Mat SkinDetail(int size, uint32_t seed) {
 
 // ---------------------------------------------------------------------------------------------
 // Eyeball: sclera sphere, a corneal cap through the apex and the limbus ring, planar front UVs.
-constexpr double kScleraMm = 12.05, kApexMm = 13.03, kLimbusZMm = 10.75, kLimbusRMm = 5.87;
 constexpr double kEyeUvPerMetre = 24.0;
 constexpr int kEyeSegments = 32;
 constexpr double kPupilUv = 0.042;  // a 3.5 mm pupil at rest
@@ -727,24 +736,24 @@ EyeballMesh MakeEyeball() {
     return int(e.positions.size() - 1);
   };
   const int apex = vertex({0, 0, kApexMm});
-  auto ring = [&](double r, double z, double phase) {
+  auto ring = [&](double r, double z) {
     std::vector<int> idx;
     for (int k = 0; k < kEyeSegments; ++k) {
       // Element 0 on the nasal side (+x) at eye level, then over the top (SPEC.md section 3).
-      const double a = 2 * M_PI * k / kEyeSegments + phase;
+      const double a = 2 * M_PI * k / kEyeSegments;
       idx.push_back(vertex({r * std::cos(a), r * std::sin(a), z}));
     }
     rings.push_back(idx);
   };
   for (int k = 1; k <= 5; ++k) {
     const double phi = phi_l * k / 6.0;
-    ring(rc * std::sin(phi), zc + rc * std::cos(phi), 0);
+    ring(rc * std::sin(phi), zc + rc * std::cos(phi));
   }
-  ring(kLimbusRMm, kLimbusZMm, 0);
+  ring(kLimbusRMm, kLimbusZMm);
   for (int k = 0; k < 32; ++k) e.limbus[k] = rings.back()[k];
   for (int k = 1; k <= 15; ++k) {
     const double th = theta_l + (M_PI - theta_l) * k / 16.0;
-    ring(kScleraMm * std::sin(th), kScleraMm * std::cos(th), 0);
+    ring(kScleraMm * std::sin(th), kScleraMm * std::cos(th));
   }
   const int pole = vertex({0, 0, -kScleraMm});
   // Outward right-hand normals.
@@ -839,9 +848,7 @@ cv::Mat MakeIris(const IrisStyle& st, int n, uint64_t seed, int index) {
         const double vein = std::min(1.0, veins.at<double>(r, c));
         rgb = rgb * (1 - 0.6 * vein) + cv::Vec3d(0.65, 0.18, 0.15) * (0.6 * vein);
       }
-      img.at<cv::Vec3b>(r, c) =
-          cv::Vec3b(cv::saturate_cast<uchar>(255 * rgb[2]), cv::saturate_cast<uchar>(255 * rgb[1]),
-                    cv::saturate_cast<uchar>(255 * rgb[0]));
+      img.at<cv::Vec3b>(r, c) = Bgr8(rgb);
     }
   return img;
 }
@@ -1032,7 +1039,7 @@ StatusOr<BuiltinPackSummary> WriteBuiltinPack(const fs::path& dir, const Builtin
   std::vector<V3> mean_u(nv);
   for (int v = 0; v < nv; ++v) {
     const V3 f(mean_rows.at<double>(v, 0), mean_rows.at<double>(v, 1), mean_rows.at<double>(v, 2));
-    mean_u[v] = V3(-f.x, f.z, -f.y) + skin_offset;
+    mean_u[v] = FileToUnity(f) + skin_offset;
   }
   std::vector<V2> uvs;
   for (const V2& q : canonical) uvs.push_back(UvOf(q));
@@ -1053,9 +1060,7 @@ StatusOr<BuiltinPackSummary> WriteBuiltinPack(const fs::path& dir, const Builtin
   }
   std::vector<Tri> wet_tris;
   auto wet_add = [&](uint32_t a, uint32_t b, uint32_t c) {
-    const V2 e1 = wet2[b] - wet2[a], e2 = wet2[c] - wet2[a];
-    if (e1.x * e2.y - e1.y * e2.x < 0) std::swap(b, c);
-    wet_tris.push_back({a, b, c});
+    wet_tris.push_back(FacingViewer(wet2, a, b, c));
   };
   for (uint32_t i = 0; i < 16; ++i) {
     const uint32_t k = (i + 1) % 16;

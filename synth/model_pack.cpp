@@ -258,16 +258,21 @@ PackDescription UnityEyesDescription() {
   return d;
 }
 
+// `list` is the JSON value of topology.<name>, which must hold exactly N integers.
 template <size_t N>
-Status ReadIndexList(const nlohmann::json& j, const char* key, std::array<int, N>* out) {
-  if (!j.contains(key) || !j[key].is_array() || j[key].size() != N)
-    return Status::Error(fmt::format("pack.json: topology.{} must list {} indices", key, N));
+Status ReadIndexList(const nlohmann::json* list, const std::string& name, std::array<int, N>* out) {
+  if (!list || !list->is_array() || list->size() != N)
+    return Status::Error(fmt::format("pack.json: topology.{} must list {} indices", name, N));
   for (size_t i = 0; i < N; ++i) {
-    if (!j[key][i].is_number_integer())
-      return Status::Error(fmt::format("pack.json: topology.{}[{}] is not an index", key, i));
-    (*out)[i] = j[key][i].get<int>();
+    if (!(*list)[i].is_number_integer())
+      return Status::Error(fmt::format("pack.json: topology.{}[{}] is not an index", name, i));
+    (*out)[i] = (*list)[i].get<int>();
   }
   return Status::Ok();
+}
+template <size_t N>
+Status ReadIndexList(const nlohmann::json& topology, const char* key, std::array<int, N>* out) {
+  return ReadIndexList(topology.contains(key) ? &topology[key] : nullptr, key, out);
 }
 
 StatusOr<PackDescription> ReadPackJson(const fs::path& path) {
@@ -290,10 +295,9 @@ StatusOr<PackDescription> ReadPackJson(const fs::path& path) {
         ReadIndexList(t, "wetness_anterior_ring", &d.topology.wetness_anterior_ring));
     if (!t.at("loops").is_array() || t.at("loops").size() != 6)
       return Status::Error("pack.json: topology.loops must hold 6 rings of 20");
-    for (int i = 0; i < 6; ++i) {
-      nlohmann::json ring = {{"ring", t["loops"][i]}};
-      GB_RETURN_IF_ERROR(ReadIndexList(ring, "ring", &d.topology.loops[i]));
-    }
+    for (int i = 0; i < 6; ++i)
+      GB_RETURN_IF_ERROR(
+          ReadIndexList(&t["loops"][i], fmt::format("loops[{}]", i), &d.topology.loops[i]));
     d.topology.pivot_vertex = t.at("pivot_vertex").get<int>();
     d.topology.upper_lid_apex_vertex = t.at("upper_lid_apex_vertex").get<int>();
     d.skins.clear();

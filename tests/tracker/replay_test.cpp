@@ -222,6 +222,7 @@ class ReplayFrames : public ::testing::Test {
 
 TEST_F(ReplayFrames, TwoFacesInOneFrameAreBothTrackedWithTheirOwnIds) {
   auto p = Make();
+  const double agreement_deg = Tolerances()["same_pixels_gaze_agreement_deg"].get<double>();
   Frame two = frame_;
   cv::hconcat(frame_.bgr, frame_.bgr, two.bgr);  // the person twice, side by side
   std::set<int> ids;
@@ -238,8 +239,7 @@ TEST_F(ReplayFrames, TwoFacesInOneFrameAreBothTrackedWithTheirOwnIds) {
     const auto& a = r.faces[0].box.x < r.faces[1].box.x ? r.faces[0] : r.faces[1];
     const auto& b = &a == &r.faces[0] ? r.faces[1] : r.faces[0];
     EXPECT_NEAR(b.eyes[0].medial.x - a.eyes[0].medial.x, frame_.bgr.cols, 1.0);
-    EXPECT_LT(RadToDeg(AngularDistanceRad(a.gaze, b.gaze)),
-              Tolerances()["same_pixels_gaze_agreement_deg"].get<double>());
+    EXPECT_LT(RadToDeg(AngularDistanceRad(a.gaze, b.gaze)), agreement_deg);
   }
   EXPECT_EQ(ids.size(), 2u);  // ids stay stable across detections
 }
