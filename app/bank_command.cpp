@@ -11,6 +11,7 @@
 #include "app/commands.h"
 #include "app/index_flags.h"
 #include "core/angles.h"
+#include "core/exit_code.h"
 #include "core/log.h"
 #include "tracker/bank_build.h"
 #include "tracker/eval.h"
@@ -22,30 +23,20 @@ struct BuildFlags {
   std::string images, out, crop = "paper", size;
 };
 
-int RunBuild(const BuildFlags& f) {
+StatusOr<ExitCode> RunBuild(const BuildFlags& f) {
   tracker::BankBuildOptions o;
   o.images_dir = f.images;
   o.out = f.out;
   auto crop = CropGeometry::Parse(f.crop);
-  if (!crop.ok()) {
-    GB_LOG_ERROR("--crop: {}", crop.message());
-    return 2;
-  }
+  if (!crop.ok()) return UsageError(Status::Error(fmt::format("--crop: {}", crop.message())));
   o.crop = *crop;
   auto size = ParseSizeFlag(f.size, "--size");
-  if (!size.ok()) {
-    GB_LOG_ERROR("{}", size.message());
-    return 2;
-  }
+  if (!size.ok()) return UsageError(size.status());
   o.image_size = *size;
-  auto r = tracker::BuildBankFromImages(o);
-  if (!r.ok()) {
-    GB_LOG_ERROR("{}", r.message());
-    return 1;
-  }
-  for (const auto& [file, why] : r->skipped) GB_LOG_WARN("skipped {}: {}", file.string(), why);
-  GB_LOG_INFO("{}: {} samples, {} skipped", f.out, r->added, r->skipped.size());
-  return 0;
+  GB_ASSIGN_OR_RETURN(auto r, tracker::BuildBankFromImages(o));
+  for (const auto& [file, why] : r.skipped) GB_LOG_WARN("skipped {}: {}", file.string(), why);
+  GB_LOG_INFO("{}: {} samples, {} skipped", f.out, r.added, r.skipped.size());
+  return kExitOk;
 }
 
 struct InfoFlags {
@@ -53,13 +44,9 @@ struct InfoFlags {
   int count = 48;
 };
 
-int RunInfo(const InfoFlags& f) {
-  auto bank = OpenBank(f.bank);
-  if (!bank.ok()) {
-    GB_LOG_ERROR("{}", bank.message());
-    return 1;
-  }
-  const Bank& b = **bank;
+StatusOr<ExitCode> RunInfo(const InfoFlags& f) {
+  GB_ASSIGN_OR_RETURN(auto bank, OpenBank(f.bank));
+  const Bank& b = *bank;
   double pmin = 1e9, pmax = -1e9, ymin = 1e9, ymax = -1e9;
   for (uint64_t i = 0; i < b.size(); ++i) {
     pmin = std::min<double>(pmin, b.record(i).gaze_pitch_rad);
@@ -85,13 +72,10 @@ int RunInfo(const InfoFlags& f) {
       big.copyTo(sheet(cv::Rect(4 + (i % cols) * (2 * c.width + 4),
                                 4 + (i / cols) * (2 * c.height + 4), 2 * c.width, 2 * c.height)));
     }
-    if (!cv::imwrite(f.sheet, sheet)) {
-      GB_LOG_ERROR("cannot write {}", f.sheet);
-      return 1;
-    }
+    if (!cv::imwrite(f.sheet, sheet)) return Status::Error(fmt::format("cannot write {}", f.sheet));
     GB_LOG_INFO("wrote {}", f.sheet);
   }
-  return 0;
+  return kExitOk;
 }
 
 }  // namespace
@@ -105,7 +89,7 @@ Runner RegisterBankBuild(CLI::App& app) {
   cmd->add_option("--crop", f->crop, "crop geometry: paper, mpiigaze or WxH:mx,my,lx,ly")
       ->capture_default_str();
   cmd->add_option("--size", f->size, "image size WxH of original UnityEyes files");
-  return [f] { return RunBuild(*f); };
+  return [f] { return ExitCodeOf(RunBuild(*f)); };
 }
 
 Runner RegisterBankInfo(CLI::App& app) {
@@ -114,7 +98,7 @@ Runner RegisterBankInfo(CLI::App& app) {
   cmd->add_option("bank", f->bank, "bank file")->required();
   cmd->add_option("--sheet", f->sheet, "write a contact sheet of evenly spaced crops (PNG)");
   cmd->add_option("--count", f->count, "crops on the sheet")->capture_default_str();
-  return [f] { return RunInfo(*f); };
+  return [f] { return ExitCodeOf(RunInfo(*f)); };
 }
 
 }  // namespace gazebank::app

@@ -6,12 +6,14 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <thread>
 
 #include <opencv2/imgproc.hpp>
 #include "app/commands.h"
 #include "app/index_flags.h"
+#include "core/exit_code.h"
 #include "core/file_io.h"
 #include "core/log.h"
 #include "tracker/frame_source.h"
@@ -22,29 +24,10 @@
 namespace gazebank::app {
 namespace {
 
-template <typename T>
-StatusOr<std::vector<T>> ParseList(const std::string& text, const char* flag) {
-  std::vector<T> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    try {
-      size_t used = 0;
-      const long long v = std::stoll(item, &used);
-      if (used != item.size() || v < (std::is_signed_v<T> ? -1 : 1))
-        throw std::invalid_argument("");
-      out.push_back(static_cast<T>(v));
-    } catch (const std::exception&) {
-      return Status::Error(
-          fmt::format("{} '{}': expected a comma-separated list of numbers", flag, text));
-    }
-  }
-  if (out.empty()) return Status::Error(fmt::format("{} is empty", flag));
-  return out;
-}
-
 struct KnnBenchFlags {
-  std::string bank, dataset, sizes, ks = "1,2,3,5,10", pca_dims = "32,64", checks = "16,64,256";
+  std::string bank, dataset;
+  std::vector<uint64_t> sizes;  // empty: the sizes in the study's default list up to the bank's
+  std::vector<int> ks = {1, 2, 3, 5, 10}, pca_dims = {32, 64}, checks = {16, 64, 256};
   std::string csv = "out/bench/knn.csv", plot = "out/bench/knn.png", size;
   int trees = 4, rerank = 32, threads = 0, timed = 60;
   uint64_t tile_to = 0;
@@ -81,68 +64,59 @@ std::string Table(const std::vector<tracker::KnnStudyRow>& rows) {
   return t;
 }
 
-int RunKnnBench(const KnnBenchFlags& f) {
+StatusOr<ExitCode> RunKnnBench(const KnnBenchFlags& f) {
   tracker::KnnStudyOptions o;
   o.trees = f.trees;
   o.rerank = f.rerank;
   o.threads = f.threads;
   o.timed_queries = f.timed;
-  if (!f.sizes.empty()) {
-    auto s = ParseList<uint64_t>(f.sizes, "--sizes");
-    if (!s.ok()) return GB_LOG_ERROR("{}", s.message()), 2;
-    o.sizes = *s;
-  }
-  auto ks = ParseList<int>(f.ks, "--k");
-  auto dims = ParseList<int>(f.pca_dims, "--pca-dims");
-  auto checks = ParseList<int>(f.checks, "--checks");
-  for (const Status& st : {ks.status(), dims.status(), checks.status()})
-    if (!st.ok()) return GB_LOG_ERROR("{}", st.message()), 2;
-  o.ks = *ks;
-  o.pca_dims = *dims;
-  o.checks = *checks;
+  if (!f.sizes.empty()) o.sizes = f.sizes;
+  o.ks = f.ks;
+  o.pca_dims = f.pca_dims;
+  o.checks = f.checks;
   tracker::GazeEvalOptions go;
   auto size = ParseSizeFlag(f.size, "--size");
-  if (!size.ok()) return GB_LOG_ERROR("{}", size.message()), 2;
+  if (!size.ok()) return UsageError(size.status());
   go.image_size = *size;
-  auto bank = OpenBank(f.bank);
-  if (!bank.ok()) return GB_LOG_ERROR("{}", bank.message()), 1;
-  auto queries = tracker::LoadGazeQueries(f.dataset, (*bank)->crop(), go);
-  if (!queries.ok()) return GB_LOG_ERROR("{}", queries.message()), 1;
-  if (queries->eyes.empty()) return GB_LOG_ERROR("{}: no usable held-out sample", f.dataset), 1;
+  GB_ASSIGN_OR_RETURN(auto bank, OpenBank(f.bank));
+  GB_ASSIGN_OR_RETURN(auto queries, tracker::LoadGazeQueries(f.dataset, bank->crop(), go));
+  if (queries.eyes.empty())
+    return Status::Error(fmt::format("{}: no usable held-out sample", f.dataset));
   const std::string machine = fmt::format("{} threads, {} SAD", std::thread::hardware_concurrency(),
                                           tracker::SadKernelName());
-  GB_LOG_INFO("{} held-out queries; {}", queries->eyes.size(), machine);
-  auto rows = tracker::RunKnnStudy(**bank, *queries, o);
-  if (f.tile_to > (*bank)->size()) {
+  GB_LOG_INFO("{} held-out queries; {}", queries.eyes.size(), machine);
+  auto rows = tracker::RunKnnStudy(*bank, queries, o);
+  if (f.tile_to > bank->size()) {
     // Past the rendered bank: timing only, on repeated rows.
     const std::filesystem::path tiled =
         std::filesystem::temp_directory_path() / fmt::format("gazebank-tiled-{}.bank", ::getpid());
     GB_LOG_INFO("writing a {}-row tiled bank for timing at {}", f.tile_to, tiled.string());
-    if (Status st = tracker::WriteTiledBank(**bank, f.tile_to, tiled); !st.ok())
-      return GB_LOG_ERROR("{}", st.message()), 1;
-    auto big = Bank::Open(tiled, false);
-    if (!big.ok()) return GB_LOG_ERROR("{}", big.message()), 1;
+    GB_RETURN_IF_ERROR(tracker::WriteTiledBank(*bank, f.tile_to, tiled));
+    GB_ASSIGN_OR_RETURN(auto big, Bank::Open(tiled, false));
     tracker::KnnStudyOptions to = o;
     to.sizes = {f.tile_to};
-    auto more = tracker::RunKnnStudy(**big, *queries, to, /*timing_only=*/true);
+    auto more = tracker::RunKnnStudy(*big, queries, to, /*timing_only=*/true);
     rows.insert(rows.end(), more.begin(), more.end());
-    big->reset();
+    big.reset();
     std::filesystem::remove(tiled);
   }
   for (const std::string& path : {f.csv, f.plot}) {
     const auto parent = std::filesystem::path(path).parent_path();
-    if (!parent.empty())
-      if (Status st = EnsureDirectory(parent); !st.ok()) return GB_LOG_ERROR("{}", st.message()), 1;
+    if (!parent.empty()) GB_RETURN_IF_ERROR(EnsureDirectory(parent));
   }
-  if (Status st = WriteFileAtomic(f.csv, tracker::KnnStudyCsv(rows)); !st.ok())
-    return GB_LOG_ERROR("{}", st.message()), 1;
+  GB_RETURN_IF_ERROR(WriteFileAtomic(f.csv, tracker::KnnStudyCsv(rows)));
   const cv::Mat plot = tracker::KnnStudyPlot(
-      rows, fmt::format("{} held-out eyes; {}", queries->eyes.size(), machine));
-  if (!cv::imwrite(f.plot, plot)) return GB_LOG_ERROR("cannot write {}", f.plot), 1;
+      rows, fmt::format("{} held-out eyes; {}", queries.eyes.size(), machine));
+  if (!cv::imwrite(f.plot, plot)) return Status::Error(fmt::format("cannot write {}", f.plot));
   fmt::print("{}", Table(rows));
   GB_LOG_INFO("wrote {} and {}", f.csv, f.plot);
-  return 0;
+  return kExitOk;
 }
+
+// `bench track` stamps frames as a 30 FPS camera would (the One Euro filter sees real rates) and
+// leaves the first frames untimed (the landmark model's and the index's first touches).
+constexpr double kBenchFps = 30.0;
+constexpr int kBenchWarmupFrames = 10;
 
 struct TrackBenchFlags {
   std::string input, bank, size = "640x480";
@@ -151,51 +125,47 @@ struct TrackBenchFlags {
   IndexFlags index;
 };
 
-int RunTrackBench(const TrackBenchFlags& f) {
+StatusOr<ExitCode> RunTrackBench(const TrackBenchFlags& f) {
   auto size = ParseSizeFlag(f.size, "--size");
-  if (!size.ok() || !*size) return GB_LOG_ERROR("--size: expected WIDTHxHEIGHT"), 2;
-  auto opened = OpenBank(f.bank);
-  if (!opened.ok()) return GB_LOG_ERROR("{}", opened.message()), 1;
-  std::unique_ptr<Bank> bank = std::move(opened).value();
+  if (!size.ok() || !*size) return UsageError(Status::Error("--size: expected WIDTHxHEIGHT"));
+  GB_ASSIGN_OR_RETURN(auto opened, OpenBank(f.bank));
+  std::unique_ptr<Bank> bank = std::move(opened);
   std::filesystem::path tiled;
   if (f.tile_to > bank->size()) {
     tiled = std::filesystem::temp_directory_path() /
             fmt::format("gazebank-tiled-track-{}.bank", ::getpid());
     GB_LOG_INFO("timing with a {}-row bank made by repeating {} rows (timing only)", f.tile_to,
                 bank->size());
-    if (Status st = tracker::WriteTiledBank(*bank, f.tile_to, tiled); !st.ok())
-      return GB_LOG_ERROR("{}", st.message()), 1;
-    auto big = Bank::Open(tiled, false);
-    if (!big.ok()) return GB_LOG_ERROR("{}", big.message()), 1;
-    bank = std::move(big).value();
+    GB_RETURN_IF_ERROR(tracker::WriteTiledBank(*bank, f.tile_to, tiled));
+    GB_ASSIGN_OR_RETURN(auto big, Bank::Open(tiled, false));
+    bank = std::move(big);
   }
-  auto index = f.index.Build(*bank);
-  if (!index.ok()) return GB_LOG_ERROR("{}", index.message()), 1;
+  GB_ASSIGN_OR_RETURN(auto index, f.index.Build(*bank));
   tracker::PipelineOptions po;
   po.k = f.k;
-  auto pipeline = tracker::Pipeline::Create(*bank, std::move(index).value(), po);
-  if (!pipeline.ok()) return GB_LOG_ERROR("{}", pipeline.message()), 1;
-  auto source = tracker::OpenSource(f.input);
-  if (!source.ok()) return GB_LOG_ERROR("{}", source.message()), 1;
+  GB_ASSIGN_OR_RETURN(auto pipeline, tracker::Pipeline::Create(*bank, std::move(index), po));
+  GB_ASSIGN_OR_RETURN(auto source, tracker::OpenSource(f.input));
   std::vector<double> decode, detect, shape, align, knn, total, wall;
   tracker::Frame frame;
   int n = 0, detections = 0;
   const auto t_start = std::chrono::steady_clock::now();
   while (n < f.frames) {
     const auto t0 = std::chrono::steady_clock::now();
-    auto more = (*source)->Next(&frame);
-    if (!more.ok()) return GB_LOG_ERROR("{}", more.message()), 1;
-    if (!*more) {  // loop the clip
-      source = tracker::OpenSource(f.input);
-      if (!source.ok() || !(*source)->Next(&frame).value()) break;
+    GB_ASSIGN_OR_RETURN(auto more, source->Next(&frame));
+    if (!more) {  // loop the clip
+      auto reopened = tracker::OpenSource(f.input);
+      if (!reopened.ok()) break;
+      source = std::move(reopened).value();
+      auto again = source->Next(&frame);
+      if (!again.ok() || !*again) break;
     }
     cv::resize(frame.bgr, frame.bgr, **size, 0, 0, cv::INTER_LINEAR);
     frame.index = n;
-    frame.timestamp_s = n / 30.0;
+    frame.timestamp_s = n / kBenchFps;
     const auto t1 = std::chrono::steady_clock::now();
-    const tracker::GazeResult r = (*pipeline)->Process(frame);
+    const tracker::GazeResult r = pipeline->Process(frame);
     const auto t2 = std::chrono::steady_clock::now();
-    if (n >= 10) {  // warm-up excluded
+    if (n >= kBenchWarmupFrames) {
       decode.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
       detect.push_back(r.timings.landmarks_detect_ms);
       shape.push_back(r.timings.landmarks_shape_ms);
@@ -224,7 +194,7 @@ int RunTrackBench(const TrackBenchFlags& f) {
     if (d > 0) detect_frames.push_back(d);
   fmt::print("input {} resized to {}x{}, {} frames timed, bank {} crops, {}, {} threads\n", f.input,
              size->value().width, size->value().height, wall.size(), bank->size(),
-             (*pipeline)->index().Describe(), std::thread::hardware_concurrency());
+             pipeline->index().Describe(), std::thread::hardware_concurrency());
   fmt::print("| stage | median ms | p95 ms |\n| --- | --- | --- |\n");
   fmt::print("| decode + resize | {:.2f} | {:.2f} |\n", med(decode), p95(decode));
   fmt::print("| face detection (on {} of {} frames) | {:.2f} | {:.2f} |\n", detect_frames.size(),
@@ -239,11 +209,11 @@ int RunTrackBench(const TrackBenchFlags& f) {
   fmt::print("end_to_end_fps={:.1f} median_frame_ms={:.2f} frames={} seconds={:.1f}\n",
              wall.empty() ? 0 : 1000.0 * wall.size() / sum, med(wall), n, secs);
   if (!tiled.empty()) {
-    pipeline->reset();
+    pipeline.reset();
     bank.reset();
     std::filesystem::remove(tiled);
   }
-  return 0;
+  return kExitOk;
 }
 
 }  // namespace
@@ -258,10 +228,21 @@ Runner RegisterBench(CLI::App& app) {
   knn->add_option("--dataset", f->dataset, "held-out labelled folder (UnityEyes layout)")
       ->required();
   knn->add_option("--sizes", f->sizes,
-                  "bank sizes, e.g. 10000,30000,100000 (default: those <= bank)");
-  knn->add_option("--k", f->ks, "neighbour counts")->capture_default_str();
-  knn->add_option("--pca-dims", f->pca_dims, "FLANN PCA sizes")->capture_default_str();
-  knn->add_option("--checks", f->checks, "FLANN checks")->capture_default_str();
+                  "bank sizes, e.g. 10000,30000,100000 (default: those <= bank)")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  knn->add_option("--k", f->ks, "neighbour counts")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  knn->add_option("--pca-dims", f->pca_dims, "FLANN PCA sizes")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  knn->add_option("--checks", f->checks, "FLANN checks (-1 = unlimited)")
+      ->delimiter(',')
+      ->check(CLI::Range(-1, std::numeric_limits<int>::max()))
+      ->capture_default_str();
   knn->add_option("--trees", f->trees, "FLANN kd-trees")->capture_default_str();
   knn->add_option("--rerank", f->rerank, "FLANN candidates re-ranked")->capture_default_str();
   knn->add_option("--threads", f->threads, "search threads (0 = all)")->capture_default_str();
@@ -277,15 +258,16 @@ Runner RegisterBench(CLI::App& app) {
   track->add_option("--input", t->input, "video file (looped as needed)")->required();
   track->add_option("--bank", t->bank, "bank file")->required();
   track->add_option("--size", t->size, "frames are resized to this")->capture_default_str();
-  track->add_option("--frames", t->frames, "frames to run (10 warm-up frames not timed)")
+  track
+      ->add_option("--frames", t->frames,
+                   fmt::format("frames to run ({} warm-up frames not timed)", kBenchWarmupFrames))
       ->capture_default_str();
   track->add_option("--k", t->k, "neighbours blended per eye")->capture_default_str();
   track->add_option("--tile-to", t->tile_to,
                     "time with a bank of this many rows made by repeating the bank");
-  t->index.kind = "flann";
-  t->index.flann.checks = 256;
+  t->index = IndexFlags::ForTracking();
   t->index.Add(track);
-  return [f, t, knn] { return knn->parsed() ? RunKnnBench(*f) : RunTrackBench(*t); };
+  return [f, t, knn] { return ExitCodeOf(knn->parsed() ? RunKnnBench(*f) : RunTrackBench(*t)); };
 }
 
 }  // namespace gazebank::app

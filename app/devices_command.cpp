@@ -8,13 +8,14 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "core/exit_code.h"
 #include "core/log.h"
 #include "tracker/v4l2_source.h"
 
 namespace gazebank::app {
 namespace {
 
-int RunDevices() {
+StatusOr<ExitCode> RunDevices() {
   std::vector<std::string> paths;
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator("/dev", ec))
@@ -24,7 +25,7 @@ int RunDevices() {
     fmt::print(
         "no V4L2 cameras (/dev/video* absent); gazebank track and live take video files and "
         "image folders too\n");
-    return 0;
+    return kExitOk;
   }
   for (const std::string& p : paths) {
     auto device = tracker::MakeKernelV4l2Device();
@@ -41,14 +42,14 @@ int RunDevices() {
       fmt::print("  {} {}x{} fps:{}\n", m.format, m.size.width, m.size.height, rates);
     }
   }
-  return 0;
+  return kExitOk;
 }
 
 }  // namespace
 
 Runner RegisterDevices(CLI::App& app) {
   app.add_subcommand("devices", "list V4L2 cameras and their modes");
-  return [] { return RunDevices(); };
+  return [] { return ExitCodeOf(RunDevices()); };
 }
 
 }  // namespace gazebank::app

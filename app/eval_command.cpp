@@ -11,6 +11,7 @@
 
 #include "app/commands.h"
 #include "app/index_flags.h"
+#include "core/exit_code.h"
 #include "core/log.h"
 #include "tracker/dataset.h"
 #include "tracker/eval.h"
@@ -52,51 +53,47 @@ StatusOr<std::unique_ptr<Bank>> OpenLimited(const std::string& path, uint64_t li
   return (*bank)->Prefix(limit);
 }
 
-int RunRealism(const RealismFlags& f) {
-  auto bank = OpenLimited(f.bank, f.limit);
-  if (!bank.ok()) return GB_LOG_ERROR("{}", bank.message()), 1;
-  auto images = tracker::ListImages(f.images);
-  if (!images.ok()) return GB_LOG_ERROR("{}", images.message()), 1;
-  if (images->empty()) return GB_LOG_ERROR("{}: no .jpg or .png images in it", f.images), 1;
-  auto index = f.index.Build(**bank);
-  if (!index.ok()) return GB_LOG_ERROR("{}", index.message()), 1;
+StatusOr<ExitCode> RunRealism(const RealismFlags& f) {
+  GB_ASSIGN_OR_RETURN(auto bank, OpenLimited(f.bank, f.limit));
+  GB_ASSIGN_OR_RETURN(auto images, tracker::ListImages(f.images));
+  if (images.empty())
+    return Status::Error(fmt::format("{}: no .jpg or .png images in it", f.images));
+  GB_ASSIGN_OR_RETURN(auto index, f.index.Build(*bank));
   tracker::RealismOptions o;
   o.match_mirrored = !f.no_mirror;
   o.progress = !f.json;
   const auto t0 = std::chrono::steady_clock::now();
-  auto r = tracker::EvaluateRealism(**bank, **index, *images, o);
-  if (!r.ok()) return GB_LOG_ERROR("{}", r.message()), 1;
+  GB_ASSIGN_OR_RETURN(auto r, tracker::EvaluateRealism(*bank, *index, images, o));
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  for (const auto& [file, why] : r->invalid) GB_LOG_WARN("{}: {}", file.string(), why);
+  for (const auto& [file, why] : r.invalid) GB_LOG_WARN("{}: {}", file.string(), why);
   if (!f.sheet.empty()) {
-    if (!cv::imwrite(f.sheet, tracker::RealismSheet(**bank, *r)))
-      return GB_LOG_ERROR("cannot write {}", f.sheet), 1;
+    if (!cv::imwrite(f.sheet, tracker::RealismSheet(*bank, r)))
+      return Status::Error(fmt::format("cannot write {}", f.sheet));
     GB_LOG_INFO("wrote {}", f.sheet);
   }
-  const auto& s = r->summary;
+  const auto& s = r.summary;
   if (s.n == 0)
-    return GB_LOG_ERROR("no image could be matched (first reason: {})",
-                        r->invalid.empty() ? "none" : r->invalid.front().second),
-           1;
+    return Status::Error(fmt::format("no image could be matched (first reason: {})",
+                                     r.invalid.empty() ? "none" : r.invalid.front().second));
   if (f.json) {
     nlohmann::json j = {{"mean_pixel_error", s.mean},
                         {"median_pixel_error", s.median},
                         {"p90_pixel_error", s.p90},
                         {"n", s.n},
-                        {"invalid", r->invalid.size()},
+                        {"invalid", r.invalid.size()},
                         {"bank", f.bank},
-                        {"bank_size", (*bank)->size()},
-                        {"index", (*index)->Describe()},
+                        {"bank_size", bank->size()},
+                        {"index", index->Describe()},
                         {"mirrored_matches", o.match_mirrored},
                         {"seconds", secs}};
     fmt::print("{}\n", j.dump());
-    return 0;
+    return kExitOk;
   }
   fmt::print("pixel error of {} real eyes against {} bank crops ({}; {:.1f} s):\n", s.n,
-             (*bank)->size(), (*index)->Describe(), secs);
-  PrintHistogram(*r);
+             bank->size(), index->Describe(), secs);
+  PrintHistogram(r);
   fmt::print("mean_pixel_error={:.4f} median_pixel_error={:.4f} n={}\n", s.mean, s.median, s.n);
-  return 0;
+  return kExitOk;
 }
 
 struct GazeFlags {
@@ -107,53 +104,50 @@ struct GazeFlags {
   IndexFlags index;
 };
 
-int RunGaze(const GazeFlags& f) {
-  auto bank = OpenLimited(f.bank, f.limit);
-  if (!bank.ok()) return GB_LOG_ERROR("{}", bank.message()), 1;
+StatusOr<ExitCode> RunGaze(const GazeFlags& f) {
   tracker::GazeEvalOptions o;
   o.k = f.k;
   o.progress = !f.json;
-  if (f.k < 1) return GB_LOG_ERROR("--k must be at least 1"), 2;
+  if (f.k < 1) return UsageError(Status::Error("--k must be at least 1"));
   auto size = ParseSizeFlag(f.size, "--size");
-  if (!size.ok()) return GB_LOG_ERROR("{}", size.message()), 2;
+  if (!size.ok()) return UsageError(size.status());
   o.image_size = *size;
-  auto index = f.index.Build(**bank);
-  if (!index.ok()) return GB_LOG_ERROR("{}", index.message()), 1;
+  GB_ASSIGN_OR_RETURN(auto bank, OpenLimited(f.bank, f.limit));
+  GB_ASSIGN_OR_RETURN(auto index, f.index.Build(*bank));
   const auto t0 = std::chrono::steady_clock::now();
-  auto r = tracker::EvaluateGaze(**bank, **index, f.dataset, o);
-  if (!r.ok()) return GB_LOG_ERROR("{}", r.message()), 1;
+  GB_ASSIGN_OR_RETURN(auto r, tracker::EvaluateGaze(*bank, *index, f.dataset, o));
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  for (const auto& [file, why] : r->invalid) GB_LOG_WARN("{}: {}", file.string(), why);
+  for (const auto& [file, why] : r.invalid) GB_LOG_WARN("{}: {}", file.string(), why);
   if (!f.csv.empty()) {
     std::ofstream out(f.csv);
     out << "json,error_deg,pixel_error,true_pitch_deg,true_yaw_deg,est_pitch_deg,est_yaw_deg\n";
-    for (const auto& s : r->samples)
+    for (const auto& s : r.samples)
       out << fmt::format("{},{:.4f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f}\n", s.json.string(),
                          s.error_deg, s.pixel_error, s.true_pitch_deg, s.true_yaw_deg,
                          s.est_pitch_deg, s.est_yaw_deg);
-    if (!out) return GB_LOG_ERROR("cannot write {}", f.csv), 1;
+    if (!out) return Status::Error(fmt::format("cannot write {}", f.csv));
   }
-  const auto& s = r->summary;
-  if (s.n == 0) return GB_LOG_ERROR("{}: no sample could be evaluated", f.dataset), 1;
+  const auto& s = r.summary;
+  if (s.n == 0) return Status::Error(fmt::format("{}: no sample could be evaluated", f.dataset));
   if (f.json) {
     nlohmann::json j = {{"median_gaze_error_deg", s.median},
                         {"mean_gaze_error_deg", s.mean},
                         {"p90_gaze_error_deg", s.p90},
                         {"n", s.n},
-                        {"invalid", r->invalid.size()},
+                        {"invalid", r.invalid.size()},
                         {"k", f.k},
                         {"bank", f.bank},
-                        {"bank_size", (*bank)->size()},
-                        {"index", (*index)->Describe()},
+                        {"bank_size", bank->size()},
+                        {"index", index->Describe()},
                         {"seconds", secs}};
     fmt::print("{}\n", j.dump());
-    return 0;
+    return kExitOk;
   }
   fmt::print("gaze error of {} samples against {} bank crops ({}, k={}; {:.1f} s)\n", s.n,
-             (*bank)->size(), (*index)->Describe(), f.k, secs);
+             bank->size(), index->Describe(), f.k, secs);
   fmt::print("median_gaze_error_deg={:.3f} mean_gaze_error_deg={:.3f} n={}\n", s.median, s.mean,
              s.n);
-  return 0;
+  return kExitOk;
 }
 
 }  // namespace
@@ -184,7 +178,7 @@ Runner RegisterEval(CLI::App& app) {
   gaze->add_option("--limit", gf->limit, "use only the bank's first N samples")
       ->capture_default_str();
   gf->index.Add(gaze);
-  return [=] { return realism->parsed() ? RunRealism(*rf) : RunGaze(*gf); };
+  return [=] { return ExitCodeOf(realism->parsed() ? RunRealism(*rf) : RunGaze(*gf)); };
 }
 
 }  // namespace gazebank::app

@@ -28,18 +28,16 @@ StatusOr<std::unique_ptr<tracker::KnnIndex>> IndexFlags::Build(const Bank& bank)
     return std::unique_ptr<tracker::KnnIndex>(new tracker::ExactIndex(bank, threads));
   tracker::FlannOptions o = flann;
   o.threads = threads;
-  auto index = tracker::FlannIndex::Build(bank, o);
-  if (!index.ok()) return index.status();
-  GB_LOG_INFO("built {} over {} samples in {:.1f} s", (*index)->Describe(), bank.size(),
-              (*index)->build_seconds());
-  return std::unique_ptr<tracker::KnnIndex>(std::move(index).value());
+  GB_ASSIGN_OR_RETURN(auto index, tracker::FlannIndex::Build(bank, o));
+  GB_LOG_INFO("built {} over {} samples in {:.1f} s", index->Describe(), bank.size(),
+              index->build_seconds());
+  return std::unique_ptr<tracker::KnnIndex>(std::move(index));
 }
 
 StatusOr<std::optional<cv::Size>> ParseSizeFlag(const std::string& text, const char* flag) {
   if (text.empty()) return std::optional<cv::Size>();
-  auto size = ParseImageSize(text, flag);
-  if (!size.ok()) return size.status();
-  return std::optional<cv::Size>(*size);
+  GB_ASSIGN_OR_RETURN(auto size, ParseImageSize(text).WithContext(flag));
+  return std::optional<cv::Size>(size);
 }
 
 StatusOr<std::unique_ptr<Bank>> OpenBank(const std::string& path) {

@@ -20,6 +20,16 @@ struct IndexFlags {
   int threads = 0;
   tracker::FlannOptions flann;
 
+  // The tracking commands' default (`track`, `live`, `bench track`): FLANN with more checks than
+  // the library's default, the setting the README's speed/accuracy table picks for 30 FPS.
+  static constexpr int kTrackingFlannChecks = 256;
+  static IndexFlags ForTracking() {
+    IndexFlags f;
+    f.kind = "flann";
+    f.flann.checks = kTrackingFlannChecks;
+    return f;
+  }
+
   void Add(CLI::App* cmd);
   StatusOr<std::unique_ptr<tracker::KnnIndex>> Build(const Bank& bank) const;
 };

@@ -9,6 +9,8 @@
 #include "app/commands.h"
 #include "app/index_flags.h"
 #include "core/angles.h"
+#include "core/exit_code.h"
+#include "core/eye_crop.h"
 #include "core/eye_sample.h"
 #include "core/log.h"
 
@@ -20,12 +22,9 @@ struct InspectOptions {
   std::string size;  // WxH for original files that do not record it
 };
 
-int RunInspect(const InspectOptions& o) {
+StatusOr<ExitCode> RunInspect(const InspectOptions& o) {
   auto parsed = ParseSizeFlag(o.size, "--size");
-  if (!parsed.ok()) {
-    GB_LOG_ERROR("{}", parsed.message());
-    return 2;
-  }
+  if (!parsed.ok()) return UsageError(parsed.status());
   const std::optional<cv::Size> size = *parsed;
   int failures = 0;
   for (const auto& file : o.files) {
@@ -36,7 +35,14 @@ int RunInspect(const InspectOptions& o) {
       continue;
     }
     const PitchYaw py = PitchYawFromVector(s->gaze_in_camera);
-    const glm::dvec2 mc = s->MedialCornerPx(), lc = s->LateralCornerPx();
+    // The corners banks and the tracker align this sample by (one rule, core/eye_crop.h).
+    auto corners = AlignmentCorners(*s);
+    if (!corners.ok()) {
+      GB_LOG_ERROR("{}: {}", file, corners.message());
+      ++failures;
+      continue;
+    }
+    const cv::Point2d mc = corners->medial, lc = corners->lateral;
     fmt::print(
         "{}: image {}x{} gaze_pitch_deg={:.3f} gaze_yaw_deg={:.3f} camera_pitch_deg={:.3f} "
         "camera_yaw_deg={:.3f} medial_corner_px=({:.2f},{:.2f}) lateral_corner_px=({:.2f},{:.2f}) "
@@ -45,10 +51,10 @@ int RunInspect(const InspectOptions& o) {
         RadToDeg(py.yaw_rad), RadToDeg(s->camera_pitch_rad), RadToDeg(s->camera_yaw_rad), mc.x,
         mc.y, lc.x, lc.y, s->iris_texture, s->primary_skin_texture,
         s->extras ? fmt::format(" seed={} index={} eye={}", s->extras->seed, s->extras->index,
-                                s->extras->eye_side)
+                                EyeName(s->extras->eye_side))
                   : "");
   }
-  return failures == 0 ? 0 : 1;
+  return failures == 0 ? kExitOk : kExitFailure;  // each bad file was reported above
 }
 
 }  // namespace
@@ -60,7 +66,7 @@ Runner RegisterInspect(CLI::App& app) {
   cmd->add_option("files", opts->files, "UnityEyes JSON files")->required();
   cmd->add_option("--size", opts->size,
                   "image size WxH, for original UnityEyes files without an image beside them");
-  return [opts] { return RunInspect(*opts); };
+  return [opts] { return ExitCodeOf(RunInspect(*opts)); };
 }
 
 }  // namespace gazebank::app

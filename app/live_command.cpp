@@ -21,6 +21,8 @@
 
 #include "app/commands.h"
 #include "app/index_flags.h"
+#include "core/angles.h"
+#include "core/exit_code.h"
 #include "core/log.h"
 #include "tracker/frame_source.h"
 #include "tracker/overlay.h"
@@ -39,6 +41,8 @@ struct LiveFlags {
 
 using Clock = std::chrono::steady_clock;
 
+constexpr int kPanelWidthPx = 300;
+
 Status SaveWindow(GLFWwindow* window, const std::string& path) {
   int w = 0, h = 0;
   glfwGetFramebufferSize(window, &w, &h);
@@ -53,205 +57,254 @@ Status SaveWindow(GLFWwindow* window, const std::string& path) {
   return Status::Ok();
 }
 
-int RunLive(const LiveFlags& f) {
-  auto bank = OpenBank(f.bank);
-  if (!bank.ok()) return GB_LOG_ERROR("{}", bank.message()), 1;
-  auto source = tracker::OpenSource(f.input);
-  if (!source.ok()) return GB_LOG_ERROR("{}", source.message()), 1;
-  // Both searches ready, so I switches at once.
-  IndexFlags exact_flags = f.index, flann_flags = f.index;
-  exact_flags.kind = "exact";
-  flann_flags.kind = "flann";
-  auto flann = flann_flags.Build(**bank);
-  if (!flann.ok()) return GB_LOG_ERROR("{}", flann.message()), 1;
+// The GLFW window with its Dear ImGui context and the texture the frame is drawn into: made by
+// Open, torn down (in reverse order) by the destructor.
+class LiveWindow {
+ public:
+  static StatusOr<std::unique_ptr<LiveWindow>> Open(cv::Size frame_size, bool vsync) {
+    glfwSetErrorCallback(
+        [](int code, const char* what) { GB_LOG_ERROR("GLFW {}: {}", code, what); });
+    if (!glfwInit())
+      return Status::Error(
+          "cannot open a window: no display (set DISPLAY, or run under xvfb-run; for files "
+          "without a window use `gazebank track`)");
+    std::unique_ptr<LiveWindow> w(new LiveWindow);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
+    // The video at twice its size, the panel beside it.
+    w->window_ = glfwCreateWindow(frame_size.width * 2 + kPanelWidthPx, frame_size.height * 2,
+                                  "gazebank live", nullptr, nullptr);
+    if (!w->window_) return Status::Error("cannot create an OpenGL 3.3 window");
+    glfwMakeContextCurrent(w->window_);
+    glfwSwapInterval(vsync ? 1 : 0);
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;
+    ImGui::StyleColorsDark();
+    ImGui_ImplGlfw_InitForOpenGL(w->window_, true);
+    ImGui_ImplOpenGL3_Init("#version 330 core");
+    w->imgui_ = true;
+    glGenTextures(1, &w->texture_);
+    glBindTexture(GL_TEXTURE_2D, w->texture_);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    return w;
+  }
+
+  ~LiveWindow() {
+    if (texture_) glDeleteTextures(1, &texture_);
+    if (imgui_) {
+      ImGui_ImplOpenGL3_Shutdown();
+      ImGui_ImplGlfw_Shutdown();
+      ImGui::DestroyContext();
+    }
+    if (window_) glfwDestroyWindow(window_);
+    glfwTerminate();
+  }
+
+  GLFWwindow* get() const { return window_; }
+  bool ShouldClose() const { return glfwWindowShouldClose(window_); }
+
+  // True once per press of `key` (GLFW's key state: this ImGui, 1.86, names few letter keys).
+  bool Pressed(int key) {
+    const bool down = glfwGetKey(window_, key) == GLFW_PRESS;
+    const bool edge = down && !key_down_[key];
+    key_down_[key] = down;
+    return edge;
+  }
+
+  // Uploads the frame (BGR) and draws it into the window left of the panel, keeping its aspect.
+  void DrawFrame(const cv::Mat& bgr) {
+    cv::Mat rgb;
+    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+    glBindTexture(GL_TEXTURE_2D, texture_);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB, rgb.cols, rgb.rows, 0, GL_RGB, GL_UNSIGNED_BYTE,
+                 rgb.data);
+    const cv::Size fb = FramebufferSize();
+    const float vw = static_cast<float>(fb.width - kPanelWidthPx),
+                scale = std::min(vw / rgb.cols, static_cast<float>(fb.height) / rgb.rows);
+    ImGui::GetBackgroundDrawList()->AddImage(
+        reinterpret_cast<ImTextureID>(static_cast<intptr_t>(texture_)), ImVec2(0, 0),
+        ImVec2(rgb.cols * scale, rgb.rows * scale));
+  }
+
+  cv::Size FramebufferSize() const {
+    int w = 0, h = 0;
+    glfwGetFramebufferSize(window_, &w, &h);
+    return {w, h};
+  }
+
+ private:
+  LiveWindow() = default;
+  GLFWwindow* window_ = nullptr;
+  bool imgui_ = false;
+  GLuint texture_ = 0;
+  std::map<int, bool> key_down_;
+};
+
+// Both searches, built once at start: I swaps them in the pipeline at once. A search that could
+// not be built is kept as the reason, shown in the panel when I asks for it.
+struct Searches {
+  std::unique_ptr<tracker::KnnIndex> standby;  // the one not in the pipeline; may be null
+  std::string standby_error;                   // why there is no standby search
+  std::string message;                         // the panel's last word on switching
+};
+
+struct LiveState {
+  tracker::OverlayOptions overlay;
+  bool paused = false, ended = false, want_shot = false, quit = false;
+  int shown = 0;
+  std::deque<double> frame_times;  // of the last 30 processed frames, for the FPS
+  tracker::GazeResult result;
+  cv::Mat shown_frame;
+  double fps() const {
+    return frame_times.size() > 1
+               ? (frame_times.size() - 1) / (frame_times.back() - frame_times.front())
+               : 0;
+  }
+};
+
+void HandleKeys(LiveWindow& window, LiveState& st, tracker::Pipeline& pipeline, Searches& s) {
+  if (ImGui::GetIO().WantCaptureKeyboard) return;
+  if (window.Pressed(GLFW_KEY_SPACE)) st.paused = !st.paused;
+  if (window.Pressed(GLFW_KEY_L)) st.overlay.landmarks = !st.overlay.landmarks;
+  if (window.Pressed(GLFW_KEY_A)) st.overlay.arrows = !st.overlay.arrows;
+  if (window.Pressed(GLFW_KEY_C)) st.overlay.crops = !st.overlay.crops;
+  if (window.Pressed(GLFW_KEY_T)) st.overlay.text = !st.overlay.text;
+  if (window.Pressed(GLFW_KEY_S)) st.want_shot = true;
+  if (window.Pressed(GLFW_KEY_Q) || window.Pressed(GLFW_KEY_ESCAPE)) st.quit = true;
+  if (window.Pressed(GLFW_KEY_I)) {
+    if (s.standby) {
+      s.standby = pipeline.SwapIndex(std::move(s.standby));
+      s.message = "switched to " + pipeline.index().Describe();
+    } else {
+      s.message = "cannot switch: " + s.standby_error;
+    }
+  }
+}
+
+// The panel right of the video: state, per-stage timings, the search, per-eye results, and the
+// overlay's toggles (which edit st->overlay).
+void DrawPanel(LiveState* st_out, const tracker::Pipeline& pipeline, const Searches& s, int k,
+               cv::Size framebuffer) {
+  const LiveState& st = *st_out;
+  ImGui::SetNextWindowPos(ImVec2(static_cast<float>(framebuffer.width - kPanelWidthPx), 0));
+  ImGui::SetNextWindowSize(
+      ImVec2(static_cast<float>(kPanelWidthPx), static_cast<float>(framebuffer.height)));
+  ImGui::Begin("gazebank", nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  ImGui::Text("%s", st.paused ? "PAUSED" : st.ended ? "END OF INPUT" : "live");
+  ImGui::Text("frame %lld  %.1f FPS", static_cast<long long>(st.result.frame), st.fps());
+  ImGui::Separator();
+  const auto& t = st.result.timings;
+  ImGui::Text("detect    %6.2f ms", t.landmarks_detect_ms);
+  ImGui::Text("landmarks %6.2f ms", t.landmarks_shape_ms);
+  ImGui::Text("align     %6.2f ms", t.align_ms);
+  ImGui::Text("kNN       %6.2f ms", t.knn_ms);
+  ImGui::Text("total     %6.2f ms", t.total_ms);
+  ImGui::Separator();
+  ImGui::Text("bank %llu crops", static_cast<unsigned long long>(pipeline.bank().size()));
+  ImGui::TextWrapped("%s", pipeline.index().Describe().c_str());
+  if (!s.message.empty()) ImGui::TextWrapped("%s", s.message.c_str());
+  ImGui::Text("k = %d", k);
+  ImGui::Separator();
+  for (const auto& face : st.result.faces) {
+    ImGui::Text("face %d: x %+.1f y %+.1f deg", face.id, RadToDeg(face.gaze_angle_x_rad),
+                RadToDeg(face.gaze_angle_y_rad));
+    for (int e = 0; e < 2; ++e)
+      ImGui::Text("  eye %d: %s err %.2f", e, tracker::EyeStatusText(face.eyes[e]).c_str(),
+                  face.eyes[e].pixel_error);
+  }
+  if (st.result.faces.empty()) ImGui::Text("no face");
+  ImGui::Separator();
+  ImGui::Checkbox("landmarks (L)", &st_out->overlay.landmarks);
+  ImGui::Checkbox("gaze arrows (A)", &st_out->overlay.arrows);
+  ImGui::Checkbox("crops (C)", &st_out->overlay.crops);
+  ImGui::Checkbox("text (T)", &st_out->overlay.text);
+  ImGui::TextWrapped("Space pause, I exact/FLANN, S screenshot, Q quit");
+  ImGui::End();
+}
+
+StatusOr<ExitCode> RunLive(const LiveFlags& f) {
+  GB_ASSIGN_OR_RETURN(auto bank, OpenBank(f.bank));
+  GB_ASSIGN_OR_RETURN(auto source, tracker::OpenSource(f.input));
+  // The asked-for search goes into the pipeline, the other waits for I.
+  IndexFlags other_flags = f.index;
+  other_flags.kind = f.index.kind == "flann" ? "exact" : "flann";
+  GB_ASSIGN_OR_RETURN(auto index, f.index.Build(*bank));
+  Searches searches;
+  if (auto other = other_flags.Build(*bank); other.ok())
+    searches.standby = std::move(other).value();
+  else
+    searches.standby_error = other.message();
   tracker::PipelineOptions po;
   po.k = f.k;
   po.keep_crops = true;
   po.landmarks.model_path = f.landmarks;
-  bool use_flann = f.index.kind == "flann";
-  auto make = [&](bool with_flann) {
-    std::unique_ptr<tracker::KnnIndex> idx;
-    if (with_flann)
-      idx = std::move(tracker::FlannIndex::Build(**bank, flann_flags.flann).value());
-    else
-      idx = std::make_unique<tracker::ExactIndex>(**bank, f.index.threads);
-    return tracker::Pipeline::Create(**bank, std::move(idx), po);
-  };
-  auto pipeline = make(use_flann);
-  if (!pipeline.ok()) return GB_LOG_ERROR("{}", pipeline.message()), 1;
+  GB_ASSIGN_OR_RETURN(auto pipeline, tracker::Pipeline::Create(*bank, std::move(index), po));
 
-  glfwSetErrorCallback([](int code, const char* what) { GB_LOG_ERROR("GLFW {}: {}", code, what); });
-  if (!glfwInit())
-    return GB_LOG_ERROR(
-               "cannot open a window: no display (set DISPLAY, or run under xvfb-run; "
-               "for files without a window use `gazebank track`)"),
-           1;
   tracker::Frame frame;
-  auto first = (*source)->Next(&frame);
-  if (!first.ok() || !*first) {
-    glfwTerminate();
-    return GB_LOG_ERROR("{}: no frames", f.input), 1;
-  }
-  const cv::Size size = frame.bgr.size();
-  const int panel_w = 300;
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
-  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-  glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
-  GLFWwindow* window = glfwCreateWindow(size.width * 2 + panel_w, size.height * 2, "gazebank live",
-                                        nullptr, nullptr);
-  if (!window) {
-    glfwTerminate();
-    return GB_LOG_ERROR("cannot create an OpenGL 3.3 window"), 1;
-  }
-  glfwMakeContextCurrent(window);
-  glfwSwapInterval(f.screenshot.empty() ? 1 : 0);
-  IMGUI_CHECKVERSION();
-  ImGui::CreateContext();
-  ImGui::GetIO().IniFilename = nullptr;
-  ImGui::StyleColorsDark();
-  ImGui_ImplGlfw_InitForOpenGL(window, true);
-  ImGui_ImplOpenGL3_Init("#version 330 core");
-  GLuint tex = 0;
-  glGenTextures(1, &tex);
-  glBindTexture(GL_TEXTURE_2D, tex);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  GB_ASSIGN_OR_RETURN(const bool first, source->Next(&frame));
+  if (!first) return Status::Error(f.input + ": no frames");
+  GB_ASSIGN_OR_RETURN(auto window, LiveWindow::Open(frame.bgr.size(), f.screenshot.empty()));
 
-  tracker::OverlayOptions overlay;
-  bool paused = false, ended = false, want_shot = false;
-  int shown = 0, rc = 0;
-  std::deque<double> frame_times;
-  std::map<int, bool> key_down;
-  tracker::GazeResult result;
-  cv::Mat shown_frame;
+  LiveState st;
+  ExitCode rc = kExitOk;
   const auto start = Clock::now();
   const double first_ts = frame.timestamp_s;
-  bool have_frame = true;
-  while (!glfwWindowShouldClose(window)) {
+  // Dear ImGui's frame loop: poll, new frame, widgets, render, swap.
+  while (!window->ShouldClose()) {
     glfwPollEvents();
-    const ImGuiIO& io = ImGui::GetIO();
-    // Key presses (edges), read from GLFW: this ImGui (1.86) names only a few letter keys.
-    auto pressed = [&](int key) {
-      const bool down = glfwGetKey(window, key) == GLFW_PRESS;
-      const bool edge = down && !key_down[key];
-      key_down[key] = down;
-      return edge;
-    };
-    if (!io.WantCaptureKeyboard) {
-      if (pressed(GLFW_KEY_SPACE)) paused = !paused;
-      if (pressed(GLFW_KEY_L)) overlay.landmarks = !overlay.landmarks;
-      if (pressed(GLFW_KEY_A)) overlay.arrows = !overlay.arrows;
-      if (pressed(GLFW_KEY_C)) overlay.crops = !overlay.crops;
-      if (pressed(GLFW_KEY_T)) overlay.text = !overlay.text;
-      if (pressed(GLFW_KEY_S)) want_shot = true;
-      if (pressed(GLFW_KEY_Q) || pressed(GLFW_KEY_ESCAPE)) break;
-      if (pressed(GLFW_KEY_I)) {
-        use_flann = !use_flann;
-        auto next = make(use_flann);
-        if (next.ok()) pipeline = std::move(next);
-      }
-    }
-    if (!paused && have_frame && !ended) {
+    HandleKeys(*window, st, *pipeline, searches);
+    if (st.quit) break;
+    if (!st.paused && !st.ended) {
       // Files play at their own rate unless --no-pacing.
       if (!f.no_pacing && f.screenshot.empty()) {
         const double due = frame.timestamp_s - first_ts;
         const double now = std::chrono::duration<double>(Clock::now() - start).count();
         if (due > now) std::this_thread::sleep_for(std::chrono::duration<double>(due - now));
       }
-      result = (*pipeline)->Process(frame);
-      shown_frame = frame.bgr.clone();
-      frame_times.push_back(std::chrono::duration<double>(Clock::now() - start).count());
-      while (frame_times.size() > 30) frame_times.pop_front();
-      ++shown;
-      auto next = (*source)->Next(&frame);
-      if (!next.ok()) {
-        GB_LOG_ERROR("{}", next.message());
-        ended = true;
-      } else if (!*next) {
-        ended = true;
-      }
+      st.result = pipeline->Process(frame);
+      st.shown_frame = frame.bgr.clone();
+      st.frame_times.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+      while (st.frame_times.size() > 30) st.frame_times.pop_front();
+      ++st.shown;
+      auto next = source->Next(&frame);
+      if (!next.ok()) GB_LOG_ERROR("{}", next.message());
+      st.ended = !next.ok() || !*next;
     }
-    const double fps = frame_times.size() > 1
-                           ? (frame_times.size() - 1) / (frame_times.back() - frame_times.front())
-                           : 0;
-    cv::Mat drawn = shown_frame.clone();
-    tracker::DrawOverlay(&drawn, result, overlay, "");
-    cv::cvtColor(drawn, drawn, cv::COLOR_BGR2RGB);
-    glBindTexture(GL_TEXTURE_2D, tex);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB, drawn.cols, drawn.rows, 0, GL_RGB, GL_UNSIGNED_BYTE,
-                 drawn.data);
+    cv::Mat drawn = st.shown_frame.clone();
+    tracker::DrawOverlay(&drawn, st.result, st.overlay, "");
 
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
-    int ww = 0, wh = 0;
-    glfwGetFramebufferSize(window, &ww, &wh);
-    // The video fills the window left of the panel, keeping its aspect ratio.
-    const float vw = static_cast<float>(ww - panel_w),
-                scale = std::min(vw / drawn.cols, static_cast<float>(wh) / drawn.rows);
-    ImGui::GetBackgroundDrawList()->AddImage(
-        reinterpret_cast<ImTextureID>(static_cast<intptr_t>(tex)), ImVec2(0, 0),
-        ImVec2(drawn.cols * scale, drawn.rows * scale));
-    ImGui::SetNextWindowPos(ImVec2(static_cast<float>(ww - panel_w), 0));
-    ImGui::SetNextWindowSize(ImVec2(static_cast<float>(panel_w), static_cast<float>(wh)));
-    ImGui::Begin("gazebank", nullptr,
-                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
-    ImGui::Text("%s", paused ? "PAUSED" : ended ? "END OF INPUT" : "live");
-    ImGui::Text("frame %lld  %.1f FPS", static_cast<long long>(result.frame), fps);
-    ImGui::Separator();
-    const auto& t = result.timings;
-    ImGui::Text("detect    %6.2f ms", t.landmarks_detect_ms);
-    ImGui::Text("landmarks %6.2f ms", t.landmarks_shape_ms);
-    ImGui::Text("align     %6.2f ms", t.align_ms);
-    ImGui::Text("kNN       %6.2f ms", t.knn_ms);
-    ImGui::Text("total     %6.2f ms", t.total_ms);
-    ImGui::Separator();
-    ImGui::Text("bank %llu crops", static_cast<unsigned long long>((*bank)->size()));
-    ImGui::TextWrapped("%s", (*pipeline)->index().Describe().c_str());
-    ImGui::Text("k = %d", f.k);
-    ImGui::Separator();
-    for (const auto& face : result.faces) {
-      ImGui::Text("face %d: x %+.1f y %+.1f deg", face.id, face.gaze_angle_x_rad * 57.2958,
-                  face.gaze_angle_y_rad * 57.2958);
-      for (int e = 0; e < 2; ++e)
-        ImGui::Text("  eye %d: %s err %.2f", e, face.eyes[e].status.c_str(),
-                    face.eyes[e].pixel_error);
-    }
-    if (result.faces.empty()) ImGui::Text("no face");
-    ImGui::Separator();
-    ImGui::Checkbox("landmarks (L)", &overlay.landmarks);
-    ImGui::Checkbox("gaze arrows (A)", &overlay.arrows);
-    ImGui::Checkbox("crops (C)", &overlay.crops);
-    ImGui::Checkbox("text (T)", &overlay.text);
-    ImGui::TextWrapped("Space pause, I exact/FLANN, S screenshot, Q quit");
-    ImGui::End();
+    window->DrawFrame(drawn);
+    const cv::Size fb = window->FramebufferSize();
+    DrawPanel(&st, *pipeline, searches, f.k, fb);
     ImGui::Render();
-    glViewport(0, 0, ww, wh);
+    glViewport(0, 0, fb.width, fb.height);
     glClearColor(0.1f, 0.1f, 0.1f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-    const bool auto_shot = !f.screenshot.empty() && (shown >= f.frames || ended);
-    if (want_shot || auto_shot) {
+
+    const bool auto_shot = !f.screenshot.empty() && (st.shown >= f.frames || st.ended);
+    if (st.want_shot || auto_shot) {
       const std::string path = f.screenshot.empty() ? "gazebank-live.png" : f.screenshot;
-      if (Status st = SaveWindow(window, path); !st.ok()) {
-        GB_LOG_ERROR("{}", st.message());
-        rc = 1;
+      if (Status saved = SaveWindow(window->get(), path); !saved.ok()) {
+        GB_LOG_ERROR("{}", saved.message());
+        rc = kExitFailure;
       } else {
         GB_LOG_INFO("saved {}", path);
       }
-      want_shot = false;
+      st.want_shot = false;
       if (auto_shot) break;
     }
-    glfwSwapBuffers(window);
+    glfwSwapBuffers(window->get());
   }
-  glDeleteTextures(1, &tex);
-  ImGui_ImplOpenGL3_Shutdown();
-  ImGui_ImplGlfw_Shutdown();
-  ImGui::DestroyContext();
-  glfwDestroyWindow(window);
-  glfwTerminate();
   return rc;
 }
 
@@ -268,10 +321,9 @@ Runner RegisterLive(CLI::App& app) {
   cmd->add_flag("--no-pacing", f->no_pacing, "process files as fast as possible");
   cmd->add_option("--screenshot", f->screenshot, "save the window as PNG after --frames and exit");
   cmd->add_option("--frames", f->frames, "frames before --screenshot")->capture_default_str();
-  f->index.kind = "flann";
-  f->index.flann.checks = 256;
+  f->index = IndexFlags::ForTracking();
   f->index.Add(cmd);
-  return [f] { return RunLive(*f); };
+  return [f] { return ExitCodeOf(RunLive(*f)); };
 }
 
 }  // namespace gazebank::app

@@ -10,6 +10,7 @@
 
 #include "app/commands.h"
 #include "app/index_flags.h"
+#include "core/exit_code.h"
 #include "core/log.h"
 #include "core/progress.h"
 #include "tracker/frame_source.h"
@@ -35,41 +36,37 @@ struct TrackFlags {
   IndexFlags index;
 };
 
-int RunTrack(const TrackFlags& f) {
+StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
   if (f.csv.empty() && f.jsonl.empty() && f.video.empty())
     GB_LOG_WARN("no --csv, --jsonl or --video given: results are only summarised");
-  auto bank = OpenBank(f.bank);
-  if (!bank.ok()) return GB_LOG_ERROR("{}", bank.message()), 1;
+  // Flag values first, files after.
   tracker::SourceOptions so;
   auto cs = ParseSizeFlag(f.camera_size, "--camera-size");
-  if (!cs.ok() || !*cs) return GB_LOG_ERROR("--camera-size: expected WIDTHxHEIGHT"), 2;
+  if (!cs.ok() || !*cs) return UsageError(Status::Error("--camera-size: expected WIDTHxHEIGHT"));
+  GB_ASSIGN_OR_RETURN(auto bank, OpenBank(f.bank));
   so.camera_size = **cs;
   so.camera_fps = f.camera_fps;
   so.reconnect_attempts = f.reconnect;
   so.live = f.live;
-  auto source = tracker::OpenSource(f.input, so);
-  if (!source.ok()) return GB_LOG_ERROR("{}", source.message()), 1;
-  auto index = f.index.Build(**bank);
-  if (!index.ok()) return GB_LOG_ERROR("{}", index.message()), 1;
+  GB_ASSIGN_OR_RETURN(auto source, tracker::OpenSource(f.input, so));
+  GB_ASSIGN_OR_RETURN(auto index, f.index.Build(*bank));
   tracker::PipelineOptions po;
   po.k = f.k;
   po.smooth = !f.no_smooth;
   po.landmarks.model_path = f.landmarks;
   po.keep_crops = !f.video.empty();
-  auto pipeline = tracker::Pipeline::Create(**bank, std::move(index).value(), po);
-  if (!pipeline.ok()) return GB_LOG_ERROR("{}", pipeline.message()), 1;
-  GB_LOG_INFO("input: {}", (*source)->Describe());
-  GB_LOG_INFO("bank: {} samples, crop {}; {}; k={}", (*bank)->size(), (*bank)->crop().ToString(),
-              (*pipeline)->index().Describe(), f.k);
+  GB_ASSIGN_OR_RETURN(auto pipeline, tracker::Pipeline::Create(*bank, std::move(index), po));
+  GB_LOG_INFO("input: {}", source->Describe());
+  GB_LOG_INFO("bank: {} samples, crop {}; {}; k={}", bank->size(), bank->crop().ToString(),
+              pipeline->index().Describe(), f.k);
 
   tracker::Frame frame;
-  auto first = (*source)->Next(&frame);
-  if (!first.ok()) return GB_LOG_ERROR("{}", first.message()), 1;
-  if (!*first) return GB_LOG_ERROR("{}: no frames", f.input), 1;
-  auto outputs = tracker::TrackOutputs::Open({f.csv, f.jsonl, f.video}, (*source)->nominal_fps(),
-                                             frame.bgr.size());
-  if (!outputs.ok()) return GB_LOG_ERROR("{}", outputs.message()), 1;
-  const auto count = (*source)->frame_count();
+  GB_ASSIGN_OR_RETURN(auto first, source->Next(&frame));
+  if (!first) return Status::Error(fmt::format("{}: no frames", f.input));
+  GB_ASSIGN_OR_RETURN(auto outputs,
+                      tracker::TrackOutputs::Open({f.csv, f.jsonl, f.video}, source->nominal_fps(),
+                                                  frame.bgr.size()));
+  const auto count = source->frame_count();
   ProgressReporter progress(count ? static_cast<uint64_t>(*count) : 0, {.label = "track"});
   int64_t frames = 0, with_face = 0, with_gaze = 0;
   double total_ms = 0;
@@ -78,23 +75,22 @@ int RunTrack(const TrackFlags& f) {
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   for (bool have = true; have && !g_stop;) {
-    const tracker::GazeResult r = (*pipeline)->Process(frame);
+    const tracker::GazeResult r = pipeline->Process(frame);
     ++frames;
     total_ms += r.timings.total_ms;
     with_face += !r.faces.empty();
     with_gaze += !r.faces.empty() && r.faces[0].has_gaze;
     cv::Mat overlay;
-    if ((*outputs)->wants_video()) {
+    if (outputs->wants_video()) {
       overlay = frame.bgr.clone();
       tracker::DrawOverlay(
           &overlay, r, {},
           fmt::format("frame {}  pipeline {:.1f} ms", r.frame, r.timings.total_ms));
     }
-    if (Status st = (*outputs)->Write(r, overlay.empty() ? nullptr : &overlay); !st.ok())
-      return GB_LOG_ERROR("{}", st.message()), 1;
+    GB_RETURN_IF_ERROR(outputs->Write(r, overlay.empty() ? nullptr : &overlay));
     progress.Add();
     if (f.max_frames > 0 && frames >= f.max_frames) break;
-    auto next = (*source)->Next(&frame);
+    auto next = source->Next(&frame);
     if (!next.ok()) {
       stream_error = next.status();
       break;
@@ -103,7 +99,7 @@ int RunTrack(const TrackFlags& f) {
   }
   progress.Done();
   if (g_stop) GB_LOG_WARN("interrupted after {} frames; finishing the outputs", frames);
-  if (Status st = (*outputs)->Finish(); !st.ok()) return GB_LOG_ERROR("{}", st.message()), 1;
+  GB_RETURN_IF_ERROR(outputs->Finish());
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   GB_LOG_INFO(
       "{} frames in {:.1f} s ({:.1f} FPS; pipeline {:.1f} ms/frame); a face in {}, gaze in {}",
@@ -113,13 +109,13 @@ int RunTrack(const TrackFlags& f) {
   if (!stream_error.ok()) {
     GB_LOG_ERROR("the input failed after {} frames: {} (results up to there are written)", frames,
                  stream_error.message());
-    return 3;
+    return kExitIncomplete;
   }
-  if (auto damage = (*source)->damage()) {
+  if (auto damage = source->damage()) {
     GB_LOG_ERROR("{} (results up to there are written)", *damage);
-    return 3;
+    return kExitIncomplete;
   }
-  return 0;
+  return kExitOk;
 }
 
 }  // namespace
@@ -145,10 +141,9 @@ Runner RegisterTrack(CLI::App& app) {
   cmd->add_flag("--no-smooth", f->no_smooth, "report raw per-frame gaze (no One Euro filter)");
   cmd->add_flag("--live", f->live,
                 "files and FIFOs: read in real time and drop stale frames, as from a camera");
-  f->index.kind = "flann";
-  f->index.flann.checks = 256;
+  f->index = IndexFlags::ForTracking();
   f->index.Add(cmd);
-  return [f] { return RunTrack(*f); };
+  return [f] { return ExitCodeOf(RunTrack(*f)); };
 }
 
 }  // namespace gazebank::app

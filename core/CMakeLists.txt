@@ -1,10 +1,13 @@
 # SPDX-License-Identifier: MIT
 add_library(gazebank_core
   angles.cpp
+  eye.cpp
   bank.cpp
   eye_crop.cpp
+  exit_code.cpp
   eye_sample.cpp
   file_io.cpp
+  index_set.cpp
   geometry.cpp
   log.cpp
   progress.cpp

@@ -15,6 +15,13 @@ double WrapAngleRad(double angle_rad) {
   return wrapped;
 }
 
+double Wrap360Deg(double angle_deg) {
+  double w = std::fmod(angle_deg, 360.0);
+  if (w < 0) w += 360.0;
+  if (w >= 360.0) w -= 360.0;  // a tiny negative w rounds to 360 when shifted
+  return w;
+}
+
 double WrapAngleDeg(double angle_deg) {
   if (!std::isfinite(angle_deg)) return std::nan("");
   double wrapped = std::remainder(angle_deg, 360.0);

@@ -30,6 +30,8 @@ constexpr double RadToDeg(double rad) { return rad * (180.0 / kPi); }
 double WrapAngleRad(double angle_rad);
 // Wraps an angle in degrees to (-180, 180]. NaN and infinities give NaN.
 double WrapAngleDeg(double angle_deg);
+// Wraps an angle in degrees to [0, 360), as Unity writes Euler angles. NaN stays NaN.
+double Wrap360Deg(double angle_deg);
 
 struct PitchYaw {
   double pitch_rad = 0.0;  // [-pi/2, pi/2], positive = up

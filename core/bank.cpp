@@ -102,7 +102,7 @@ BankWriter::~BankWriter() = default;
 
 StatusOr<std::unique_ptr<BankWriter>> BankWriter::Create(const fs::path& path,
                                                          const CropGeometry& crop) {
-  if (std::string err = crop.Check(); !err.empty()) return Status::Error("crop geometry: " + err);
+  GB_RETURN_IF_ERROR(crop.Check().WithContext("crop geometry"));
   std::error_code ec;
   if (fs::is_directory(path, ec))
     return Status::Error(fmt::format("{} is a directory; give a bank file name", path.string()));
@@ -249,7 +249,15 @@ StatusOr<std::unique_ptr<Bank>> Bank::Open(const fs::path& path, bool verify_pay
   crop.size = {static_cast<int>(h.crop_width), static_cast<int>(h.crop_height)};
   crop.medial = {h.medial_x, h.medial_y};
   crop.lateral = {h.lateral_x, h.lateral_y};
-  if (std::string err = crop.Check(); !err.empty()) return fail("crop geometry: " + err);
+  if (Status crop_ok = crop.Check(); !crop_ok.ok())
+    return fail("crop geometry: " + crop_ok.message());
+  // The descriptors' bytes mean v = (q - offset) / scale: a bank quantised otherwise would be
+  // compared with queries in another unit, so it is refused, not reinterpreted.
+  if (h.quant_scale != kDescriptorQuantScale || h.quant_offset != kDescriptorQuantOffset)
+    return fail(fmt::format(
+        "descriptors quantised with scale {} and offset {}; this build reads only scale {} and "
+        "offset {}",
+        h.quant_scale, h.quant_offset, kDescriptorQuantScale, kDescriptorQuantOffset));
   if (h.stride != static_cast<uint32_t>(DescriptorStride(crop)))
     return fail("descriptor stride does not match the crop size");
   const uint64_t desc_bytes = h.count * h.stride;
@@ -280,39 +288,7 @@ StatusOr<std::unique_ptr<Bank>> Bank::Open(const fs::path& path, bool verify_pay
 }
 
 // ---------------------------------------------------------------------------------------------
-// Index sets and merging
-
-uint64_t IndexSet::size() const {
-  uint64_t n = 0;
-  for (uint64_t i = start; i < start + count; ++i)
-    if (i % static_cast<uint64_t>(shard_count) == static_cast<uint64_t>(shard_index)) ++n;
-  return n;
-}
-
-json IndexSet::ToJson() const {
-  return {{"start", start},
-          {"count", count},
-          {"shard_index", shard_index},
-          {"shard_count", shard_count}};
-}
-
-StatusOr<IndexSet> IndexSet::FromJson(const json& j) {
-  IndexSet s;
-  if (!j.is_object() || !j.contains("start") || !j.contains("count") ||
-      !j.contains("shard_index") || !j.contains("shard_count"))
-    return Status::Error("metadata 'indices' is missing start, count, shard_index or shard_count");
-  try {
-    s.start = j.at("start").get<uint64_t>();
-    s.count = j.at("count").get<uint64_t>();
-    s.shard_index = j.at("shard_index").get<int>();
-    s.shard_count = j.at("shard_count").get<int>();
-  } catch (const json::exception&) {
-    return Status::Error("metadata 'indices' has a value of the wrong type");
-  }
-  if (s.shard_count < 1 || s.shard_index < 0 || s.shard_index >= s.shard_count)
-    return Status::Error("metadata 'indices' has an invalid shard");
-  return s;
-}
+// Merging
 
 StatusOr<MergeResult> MergeBanks(const std::vector<fs::path>& inputs, const fs::path& output,
                                  const IndexSet& expected) {
@@ -323,27 +299,25 @@ StatusOr<MergeResult> MergeBanks(const std::vector<fs::path>& inputs, const fs::
     std::error_code ec;
     if (fs::equivalent(p, output, ec))
       return Status::Error(fmt::format("{} is both an input and the output", p.string()));
-    auto bank = Bank::Open(p);
-    if (!bank.ok()) return bank.status();
-    json d = (*bank)->info().metadata;
+    GB_ASSIGN_OR_RETURN(auto bank, Bank::Open(p));
+    json d = bank->info().metadata;
     d.erase("indices");
     d.erase("provenance");
     if (banks.empty()) {
       distribution = d;
     } else {
-      if (!((*bank)->crop() == banks[0]->crop()))
+      if (!(bank->crop() == banks[0]->crop()))
         return Status::Error(fmt::format("{} has crop geometry {}, {} has {}", p.string(),
-                                         (*bank)->crop().ToString(), inputs[0].string(),
+                                         bank->crop().ToString(), inputs[0].string(),
                                          banks[0]->crop().ToString()));
       if (d != distribution)
         return Status::Error(fmt::format(
             "{} was made with other settings than {} (metadata differs beyond 'indices')",
             p.string(), inputs[0].string()));
     }
-    banks.push_back(std::move(bank).value());
+    banks.push_back(std::move(bank));
   }
-  auto writer = BankWriter::Create(output, banks[0]->crop());
-  if (!writer.ok()) return writer.status();
+  GB_ASSIGN_OR_RETURN(auto writer, BankWriter::Create(output, banks[0]->crop()));
 
   // k-way merge by sample index; every input is sorted by index (writers add in index order).
   using Head = std::pair<uint64_t, size_t>;  // (index, bank)
@@ -371,7 +345,7 @@ StatusOr<MergeResult> MergeBanks(const std::vector<fs::path>& inputs, const fs::
       return Status::Error(fmt::format("sample index {} is missing from every input", next));
     }
     const uint64_t i = pos[b]++;
-    GB_RETURN_IF_ERROR((*writer)->Add({banks[b]->descriptor(i), stride}, banks[b]->record(i)));
+    GB_RETURN_IF_ERROR(writer->Add({banks[b]->descriptor(i), stride}, banks[b]->record(i)));
     next = advance_expected(next + 1);
     if (pos[b] < banks[b]->size()) heads.push({banks[b]->record(pos[b]).index, b});
   }
@@ -379,8 +353,8 @@ StatusOr<MergeResult> MergeBanks(const std::vector<fs::path>& inputs, const fs::
     return Status::Error(fmt::format("sample index {} is missing from every input", next));
   json meta = banks[0]->info().metadata;
   meta["indices"] = expected.ToJson();
-  GB_RETURN_IF_ERROR((*writer)->Finish(meta));
-  return MergeResult{(*writer)->count()};
+  GB_RETURN_IF_ERROR(writer->Finish(meta));
+  return MergeResult{writer->count()};
 }
 
 }  // namespace gazebank

@@ -29,6 +29,7 @@
 
 #include "core/eye_crop.h"
 #include "core/eye_sample.h"
+#include "core/index_set.h"
 #include "core/status.h"
 
 namespace gazebank {
@@ -119,15 +120,6 @@ class Bank {
   size_t file_bytes_ = 0;
   const uint8_t* descriptors_ = nullptr;
   const BankRecord* records_ = nullptr;
-};
-
-// The index set a bank (or bank job) covers: {i in [start, start+count) : i mod shards == shard}.
-struct IndexSet {
-  uint64_t start = 0, count = 0;
-  int shard_index = 0, shard_count = 1;
-  uint64_t size() const;
-  nlohmann::json ToJson() const;
-  static StatusOr<IndexSet> FromJson(const nlohmann::json& j);
 };
 
 // Joins banks into one sorted by sample index, checking that they share crop geometry and the

@@ -6,15 +6,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 
 #include <fmt/format.h>
 
+#include "core/angles.h"
 #include "core/eye_sample.h"
 
 namespace gazebank {
-
-const char* EyeName(Eye eye) { return eye == Eye::kLeft ? "left" : "right"; }
 
 // The corner placements were derived by a grid search that minimised the realism error of
 // MPIIGaze's eyes against rendered banks (README, "Crop geometry"); the paper's 60x38 crop uses
@@ -46,8 +44,7 @@ StatusOr<CropGeometry> CropGeometry::Parse(const std::string& text) {
         fmt::format("crop geometry '{}': expected 'paper', 'mpiigaze' or WxH:mx,my,lx,ly (e.g. "
                     "60x38:4,18,55,18)",
                     text));
-  if (std::string err = g.Check(); !err.empty())
-    return Status::Error(fmt::format("crop geometry '{}': {}", text, err));
+  GB_RETURN_IF_ERROR(g.Check().WithContext(fmt::format("crop geometry '{}'", text)));
   return g;
 }
 
@@ -56,23 +53,24 @@ std::string CropGeometry::ToString() const {
                      lateral.y);
 }
 
-std::string CropGeometry::Check() const {
+Status CropGeometry::Check() const {
   if (size.width < 8 || size.height < 8 || size.width > 512 || size.height > 512)
-    return fmt::format("crop size {}x{} is not in 8..512", size.width, size.height);
+    return Status::Error(fmt::format("crop size {}x{} is not in 8..512", size.width, size.height));
   auto inside = [&](const cv::Point2d& p) {
     return std::isfinite(p.x) && std::isfinite(p.y) && p.x >= 0 && p.y >= 0 &&
            p.x <= size.width - 1 && p.y <= size.height - 1;
   };
-  if (!inside(medial) || !inside(lateral)) return "a corner lies outside the crop";
+  if (!inside(medial) || !inside(lateral)) return Status::Error("a corner lies outside the crop");
   if (lateral.x - medial.x < 4.0)
-    return "the lateral corner must lie at least 4 px right of the medial one";
-  return {};
+    return Status::Error("the lateral corner must lie at least 4 px right of the medial one");
+  return Status::Ok();
 }
 
-std::string CropOptions::Check() const {
-  if (!(min_corner_distance_px >= 1.0)) return "min_corner_distance_px must be >= 1";
-  if (!(max_roll_deg > 0.0 && max_roll_deg < 180.0)) return "max_roll_deg must be in (0, 180)";
-  return {};
+Status CropOptions::Check() const {
+  if (!(min_corner_distance_px >= 1.0)) return Status::Error("min_corner_distance_px must be >= 1");
+  if (!(max_roll_deg > 0.0 && max_roll_deg < 180.0))
+    return Status::Error("max_roll_deg must be in (0, 180)");
+  return Status::Ok();
 }
 
 CropTransform::CropTransform(const cv::Matx23d& crop_from_image, Eye eye)
@@ -125,8 +123,8 @@ StatusOr<CropTransform> CropTransformFromCorners(const cv::Point2d& medial_px,
                                                  const cv::Point2d& lateral_px, Eye eye,
                                                  const CropGeometry& geometry, cv::Size image_size,
                                                  const CropOptions& options) {
-  GB_CHECK_MSG(geometry.Check().empty(), geometry.Check());
-  GB_CHECK_MSG(options.Check().empty(), options.Check());
+  GB_CHECK_MSG(geometry.Check().ok(), geometry.Check().message());
+  GB_CHECK_MSG(options.Check().ok(), options.Check().message());
   if (!std::isfinite(medial_px.x) || !std::isfinite(medial_px.y) || !std::isfinite(lateral_px.x) ||
       !std::isfinite(lateral_px.y))
     return Status::Error("an eye corner is not a finite number");
@@ -146,12 +144,12 @@ StatusOr<CropTransform> CropTransformFromCorners(const cv::Point2d& medial_px,
   // In the image a left eye's lateral corner is right of its medial one; a right eye's is left.
   const double sign = eye == Eye::kLeft ? 1.0 : -1.0;
   const double roll = std::atan2(v.y * sign, v.x * sign);
-  const double max_roll = options.max_roll_deg * std::numbers::pi / 180.0;
+  const double max_roll = DegToRad(options.max_roll_deg);
   if (std::abs(roll) > max_roll)
     return Status::Error(fmt::format(
         "the {} eye's corners are rolled {:.0f} deg from upright (limit {:.0f}): swapped corners "
         "or a face upside down",
-        EyeName(eye), roll * 180.0 / std::numbers::pi, options.max_roll_deg));
+        EyeName(eye), RadToDeg(roll), options.max_roll_deg));
 
   // Solve crop = s * R * F * image + t, with F = reflection in x for a right eye.
   const cv::Point2d w = geometry.lateral - geometry.medial;
@@ -197,9 +195,11 @@ StatusOr<cv::Mat> CutEyeCrop(const cv::Mat& image, const CropTransform& transfor
   // Shift to the clipped region's origin.
   m(0, 2) += m(0, 0) * clipped.x + m(0, 1) * clipped.y;
   m(1, 2) += m(1, 0) * clipped.x + m(1, 1) * clipped.y;
-  // Area-average down to the crop's scale first, so the warp itself only rotates.
+  // Area-average down to the crop's scale first, so the warp itself only rotates: a bilinear warp
+  // that minifies by more than 1 / kPreDownsampleBelowScale (1.25x) skips pixels and aliases.
+  constexpr double kPreDownsampleBelowScale = 0.8;
   const double s = transform.scale();
-  if (s < 0.8) {
+  if (s < kPreDownsampleBelowScale) {
     const cv::Size small(std::max(1, static_cast<int>(std::lround(grey.cols * s))),
                          std::max(1, static_cast<int>(std::lround(grey.rows * s))));
     const double fx = static_cast<double>(small.width) / grey.cols;
@@ -278,7 +278,7 @@ StatusOr<SampleCorners> AlignmentCorners(const EyeSample& sample) {
     // Ours: the corners on the rendered (subdivided) surface.
     c.medial = {sample.extras->medial_corner_px.x, sample.extras->medial_corner_px.y};
     c.lateral = {sample.extras->lateral_corner_px.x, sample.extras->lateral_corner_px.y};
-    if (sample.extras->eye_side == "right") c.eye = Eye::kRight;
+    c.eye = sample.extras->eye_side;
     return c;
   }
   c.medial = {sample.interior_margin[0].px.x, sample.interior_margin[0].px.y};

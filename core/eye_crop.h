@@ -18,14 +18,12 @@
 #include <cstdint>
 #include <string>
 
+#include "core/eye.h"
 #include "core/status.h"
 
 namespace gazebank {
 
 struct EyeSample;
-
-enum class Eye : uint8_t { kLeft = 0, kRight = 1 };  // the subject's left or right eye
-const char* EyeName(Eye eye);
 
 // Where the corners of a left eye go in the crop (OpenCV pixels, pixel centres at integers). In a
 // left eye seen from the front, the medial (nasal) corner is on the image's left.
@@ -40,7 +38,7 @@ struct CropGeometry {
   // "paper", "mpiigaze" or "WxH:mx,my,lx,ly".
   static StatusOr<CropGeometry> Parse(const std::string& text);
   std::string ToString() const;  // in Parse's explicit form
-  std::string Check() const;     // empty when valid
+  Status Check() const;          // OK, or what is wrong
   int descriptor_length() const { return size.area(); }
   bool operator==(const CropGeometry&) const = default;
 };
@@ -51,7 +49,7 @@ struct CropOptions {
   // The eye's roll (angle of the medial-to-lateral line) must be within this of upright; more
   // means the corners are swapped or the face is upside down.
   double max_roll_deg = 60.0;
-  std::string Check() const;
+  Status Check() const;  // OK, or what is wrong
 };
 
 // crop_px = crop_from_image * [image_px; 1]. For a right eye the linear part has det < 0.

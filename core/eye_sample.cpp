@@ -40,11 +40,10 @@ StatusOr<const json*> Child(const json& obj, const std::string& parent, const ch
 }
 
 StatusOr<std::string> GetString(const json& obj, const std::string& parent, const char* name) {
-  auto child = Child(obj, parent, name);
-  if (!child.ok()) return child.status();
+  GB_ASSIGN_OR_RETURN(auto child, Child(obj, parent, name));
   const std::string key = parent.empty() ? name : parent + "." + name;
-  if (!(*child)->is_string()) return KeyError(key, "expected a string");
-  return (*child)->get<std::string>();
+  if (!child->is_string()) return KeyError(key, "expected a string");
+  return child->get<std::string>();
 }
 
 StatusOr<double> NumberAt(const json& value, const std::string& key) {
@@ -60,32 +59,29 @@ StatusOr<double> NumberAt(const json& value, const std::string& key) {
 }
 
 StatusOr<double> GetNumber(const json& obj, const std::string& parent, const char* name) {
-  auto child = Child(obj, parent, name);
-  if (!child.ok()) return child.status();
-  return NumberAt(**child, parent.empty() ? name : parent + "." + name);
+  GB_ASSIGN_OR_RETURN(auto child, Child(obj, parent, name));
+  return NumberAt(*child, parent.empty() ? name : parent + "." + name);
 }
 
 StatusOr<std::vector<double>> GetTuple(const json& obj, const std::string& parent, const char* name,
                                        size_t n) {
-  auto s = GetString(obj, parent, name);
-  if (!s.ok()) return s.status();
-  auto t = ParseTuple(*s, n);
+  GB_ASSIGN_OR_RETURN(auto s, GetString(obj, parent, name));
+  auto t = ParseTuple(s, n);
   if (!t.ok()) return KeyError(parent.empty() ? name : parent + "." + name, t.message());
   return t;
 }
 
 StatusOr<std::vector<ImageLandmark>> GetLandmarks(const json& root, const char* name,
                                                   size_t expected, int height) {
-  auto arr = Child(root, "", name);
-  if (!arr.ok()) return arr.status();
-  if (!(*arr)->is_array()) return KeyError(name, "expected an array");
-  if ((*arr)->size() != expected)
-    return KeyError(name, fmt::format("expected {} landmarks, found {}", expected, (*arr)->size()));
+  GB_ASSIGN_OR_RETURN(auto arr, Child(root, "", name));
+  if (!arr->is_array()) return KeyError(name, "expected an array");
+  if (arr->size() != expected)
+    return KeyError(name, fmt::format("expected {} landmarks, found {}", expected, arr->size()));
   std::vector<ImageLandmark> out;
   out.reserve(expected);
   for (size_t i = 0; i < expected; ++i) {
     const std::string key = fmt::format("{}[{}]", name, i);
-    const json& item = (**arr)[i];
+    const json& item = (*arr)[i];
     if (!item.is_string()) return KeyError(key, "expected a string \"(x, y, z)\"");
     auto t = ParseTuple(item.get<std::string>(), 3);
     if (!t.ok()) return KeyError(key, t.message());
@@ -114,13 +110,6 @@ ordered_json LandmarksToJson(const std::vector<ImageLandmark>& lms, int height) 
   return arr;
 }
 
-double Wrap360(double deg) {
-  double w = std::fmod(deg, 360.0);
-  if (w < 0) w += 360.0;
-  if (w >= 360.0) w -= 360.0;
-  return w;
-}
-
 json Vec(const glm::dvec2& v) { return json::array({v.x, v.y}); }
 json Vec(const glm::dvec3& v) { return json::array({v.x, v.y, v.z}); }
 
@@ -129,10 +118,9 @@ StatusOr<glm::dvec2> ReadVec2(const json& obj, const char* name) {
   auto it = obj.find(name);
   if (it == obj.end()) return Status::Error(fmt::format("missing key '{}'", key));
   if (!it->is_array() || it->size() != 2) return KeyError(key, "expected [x, y]");
-  auto x = NumberAt((*it)[0], key), y = NumberAt((*it)[1], key);
-  if (!x.ok()) return x.status();
-  if (!y.ok()) return y.status();
-  return glm::dvec2(*x, *y);
+  GB_ASSIGN_OR_RETURN(const double x, NumberAt((*it)[0], key));
+  GB_ASSIGN_OR_RETURN(const double y, NumberAt((*it)[1], key));
+  return glm::dvec2(x, y);
 }
 
 StatusOr<glm::dvec3> ReadVec3(const json& obj, const char* name) {
@@ -142,9 +130,8 @@ StatusOr<glm::dvec3> ReadVec3(const json& obj, const char* name) {
   if (!it->is_array() || it->size() != 3) return KeyError(key, "expected [x, y, z]");
   glm::dvec3 v;
   for (int i = 0; i < 3; ++i) {
-    auto c = NumberAt((*it)[i], key);
-    if (!c.ok()) return c.status();
-    v[i] = *c;
+    GB_ASSIGN_OR_RETURN(auto c, NumberAt((*it)[i], key));
+    v[i] = c;
   }
   return v;
 }
@@ -152,20 +139,8 @@ StatusOr<glm::dvec3> ReadVec3(const json& obj, const char* name) {
 StatusOr<SampleExtras> ParseExtras(const json& g) {
   SampleExtras e;
   if (!g.is_object()) return KeyError("gazebank", "expected an object");
-#define GB_READ_NUM(field, name)             \
-  {                                          \
-    auto v = GetNumber(g, "gazebank", name); \
-    if (!v.ok()) return v.status();          \
-    field = *v;                              \
-  }
-#define GB_READ_VEC(fn, field, name) \
-  {                                  \
-    auto v = fn(g, name);            \
-    if (!v.ok()) return v.status();  \
-    field = *v;                      \
-  }
   double version = 0, seed = 0, index = 0;
-  GB_READ_NUM(version, "version");
+  GB_ASSIGN_OR_RETURN(version, GetNumber(g, "gazebank", "version"));
   if (version != 1)
     return KeyError("gazebank.version", fmt::format("unsupported version {}", version));
   e.version = 1;
@@ -174,39 +149,36 @@ StatusOr<SampleExtras> ParseExtras(const json& g) {
   if (auto it = g.find("seed"); it != g.end() && it->is_number_unsigned()) {
     e.seed = it->get<uint64_t>();
   } else {
-    GB_READ_NUM(seed, "seed");
+    GB_ASSIGN_OR_RETURN(seed, GetNumber(g, "gazebank", "seed"));
     e.seed = static_cast<uint64_t>(seed);
   }
   if (auto it = g.find("index"); it != g.end() && it->is_number_unsigned()) {
     e.index = it->get<uint64_t>();
   } else {
-    GB_READ_NUM(index, "index");
+    GB_ASSIGN_OR_RETURN(index, GetNumber(g, "gazebank", "index"));
     e.index = static_cast<uint64_t>(index);
   }
-  auto side = GetString(g, "gazebank", "eye_side");
-  if (!side.ok()) return side.status();
-  if (*side != "left" && *side != "right")
-    return KeyError("gazebank.eye_side", fmt::format("'{}' is neither 'left' nor 'right'", *side));
-  e.eye_side = *side;
+  GB_ASSIGN_OR_RETURN(auto side, GetString(g, "gazebank", "eye_side"));
+  const std::optional<Eye> eye = EyeFromName(side);
+  if (!eye)
+    return KeyError("gazebank.eye_side", fmt::format("'{}' is neither 'left' nor 'right'", side));
+  e.eye_side = *eye;
   if (auto it = g.find("model_pack"); it != g.end() && it->is_string()) e.model_pack = *it;
-  GB_READ_VEC(ReadVec2, e.medial_corner_px, "medial_corner_px");
-  GB_READ_VEC(ReadVec2, e.lateral_corner_px, "lateral_corner_px");
-  GB_READ_VEC(ReadVec3, e.medial_corner_in_camera_mm, "medial_corner_in_camera_mm");
-  GB_READ_VEC(ReadVec3, e.lateral_corner_in_camera_mm, "lateral_corner_in_camera_mm");
-  GB_READ_VEC(ReadVec2, e.eyeball_center_px, "eyeball_center_px");
-  GB_READ_VEC(ReadVec3, e.eyeball_center_in_camera_mm, "eyeball_center_in_camera_mm");
-  GB_READ_NUM(e.eyeball_radius_mm, "eyeball_radius_mm");
-  GB_READ_NUM(e.iris_radius_mm, "iris_radius_mm");
-  GB_READ_NUM(e.pupil_radius_mm, "pupil_radius_mm");
-  GB_READ_NUM(e.pixels_per_mm, "pixels_per_mm");
-#undef GB_READ_NUM
-#undef GB_READ_VEC
+  GB_ASSIGN_OR_RETURN(e.medial_corner_px, ReadVec2(g, "medial_corner_px"));
+  GB_ASSIGN_OR_RETURN(e.lateral_corner_px, ReadVec2(g, "lateral_corner_px"));
+  GB_ASSIGN_OR_RETURN(e.medial_corner_in_camera_mm, ReadVec3(g, "medial_corner_in_camera_mm"));
+  GB_ASSIGN_OR_RETURN(e.lateral_corner_in_camera_mm, ReadVec3(g, "lateral_corner_in_camera_mm"));
+  GB_ASSIGN_OR_RETURN(e.eyeball_center_px, ReadVec2(g, "eyeball_center_px"));
+  GB_ASSIGN_OR_RETURN(e.eyeball_center_in_camera_mm, ReadVec3(g, "eyeball_center_in_camera_mm"));
+  GB_ASSIGN_OR_RETURN(e.eyeball_radius_mm, GetNumber(g, "gazebank", "eyeball_radius_mm"));
+  GB_ASSIGN_OR_RETURN(e.iris_radius_mm, GetNumber(g, "gazebank", "iris_radius_mm"));
+  GB_ASSIGN_OR_RETURN(e.pupil_radius_mm, GetNumber(g, "gazebank", "pupil_radius_mm"));
+  GB_ASSIGN_OR_RETURN(e.pixels_per_mm, GetNumber(g, "gazebank", "pixels_per_mm"));
   if (auto it = g.find("shape_coeffs_sigma"); it != g.end()) {
     if (!it->is_array()) return KeyError("gazebank.shape_coeffs_sigma", "expected an array");
     for (const auto& v : *it) {
-      auto n = NumberAt(v, "gazebank.shape_coeffs_sigma");
-      if (!n.ok()) return n.status();
-      e.shape_coeffs_sigma.push_back(*n);
+      GB_ASSIGN_OR_RETURN(auto n, NumberAt(v, "gazebank.shape_coeffs_sigma"));
+      e.shape_coeffs_sigma.push_back(n);
     }
   }
   if (auto it = g.find("details"); it != g.end()) e.details = *it;
@@ -258,20 +230,6 @@ StatusOr<std::vector<double>> ParseTuple(const std::string& text, size_t expecte
   return out;
 }
 
-glm::dvec2 EyeSample::MedialCornerPx() const {
-  if (extras) return extras->medial_corner_px;
-  glm::dvec2 mean(0.0);
-  for (const auto& lm : caruncle) mean += lm.px;
-  return caruncle.empty() ? mean : mean / static_cast<double>(caruncle.size());
-}
-
-glm::dvec2 EyeSample::LateralCornerPx() const {
-  if (extras) return extras->lateral_corner_px;
-  return interior_margin.size() > kLateralCornerMarginIndex
-             ? interior_margin[kLateralCornerMarginIndex].px
-             : glm::dvec2(0.0);
-}
-
 StatusOr<EyeSample> ParseEyeSampleJson(const std::string& text,
                                        std::optional<cv::Size> image_size) {
   json root = json::parse(text, nullptr, /*allow_exceptions=*/false);
@@ -280,9 +238,8 @@ StatusOr<EyeSample> ParseEyeSampleJson(const std::string& text,
 
   EyeSample s;
   if (auto it = root.find("gazebank"); it != root.end()) {
-    auto extras = ParseExtras(*it);
-    if (!extras.ok()) return extras.status();
-    s.extras = std::move(*extras);
+    GB_ASSIGN_OR_RETURN(auto extras, ParseExtras(*it));
+    s.extras = std::move(extras);
     if (auto sz = it->find("image_size"); sz != it->end() && sz->is_array() && sz->size() == 2 &&
                                           (*sz)[0].is_number_integer() &&
                                           (*sz)[1].is_number_integer()) {
@@ -302,78 +259,62 @@ StatusOr<EyeSample> ParseEyeSampleJson(const std::string& text,
         fmt::format("image size {}x{} is not positive", s.image_size.width, s.image_size.height));
   const int h = s.image_size.height;
 
-  auto margin = GetLandmarks(root, "interior_margin_2d", kInteriorMarginCount, h);
-  if (!margin.ok()) return margin.status();
-  auto caruncle = GetLandmarks(root, "caruncle_2d", kCaruncleCount, h);
-  if (!caruncle.ok()) return caruncle.status();
-  auto iris = GetLandmarks(root, "iris_2d", kIrisCount, h);
-  if (!iris.ok()) return iris.status();
-  s.interior_margin = std::move(*margin);
-  s.caruncle = std::move(*caruncle);
-  s.iris = std::move(*iris);
+  GB_ASSIGN_OR_RETURN(auto margin,
+                      GetLandmarks(root, "interior_margin_2d", kInteriorMarginCount, h));
+  GB_ASSIGN_OR_RETURN(auto caruncle, GetLandmarks(root, "caruncle_2d", kCaruncleCount, h));
+  GB_ASSIGN_OR_RETURN(auto iris, GetLandmarks(root, "iris_2d", kIrisCount, h));
+  s.interior_margin = std::move(margin);
+  s.caruncle = std::move(caruncle);
+  s.iris = std::move(iris);
 
-  auto eye = Child(root, "", "eye_details");
-  if (!eye.ok()) return eye.status();
-  auto look = GetTuple(**eye, "eye_details", "look_vec", 4);
-  if (!look.ok()) return look.status();
-  const glm::dvec3 look_unity((*look)[0], (*look)[1], (*look)[2]);
+  GB_ASSIGN_OR_RETURN(auto eye, Child(root, "", "eye_details"));
+  GB_ASSIGN_OR_RETURN(auto look, GetTuple(*eye, "eye_details", "look_vec", 4));
+  const glm::dvec3 look_unity(look[0], look[1], look[2]);
   if (!(glm::length(look_unity) > 0.5))
     return KeyError("eye_details.look_vec", "is not a unit vector");
   s.gaze_in_camera = glm::normalize(glm::dvec3(look_unity.x, -look_unity.y, look_unity.z));
-  auto pupil = GetNumber(**eye, "eye_details", "pupil_size");
-  if (!pupil.ok()) return pupil.status();
-  auto iris_size = GetNumber(**eye, "eye_details", "iris_size");
-  if (!iris_size.ok()) return iris_size.status();
-  auto iris_tex = GetString(**eye, "eye_details", "iris_texture");
-  if (!iris_tex.ok()) return iris_tex.status();
-  s.pupil_size = *pupil;
-  s.iris_size = *iris_size;
-  s.iris_texture = *iris_tex;
+  GB_ASSIGN_OR_RETURN(auto pupil, GetNumber(*eye, "eye_details", "pupil_size"));
+  GB_ASSIGN_OR_RETURN(auto iris_size, GetNumber(*eye, "eye_details", "iris_size"));
+  GB_ASSIGN_OR_RETURN(auto iris_tex, GetString(*eye, "eye_details", "iris_texture"));
+  s.pupil_size = pupil;
+  s.iris_size = iris_size;
+  s.iris_texture = iris_tex;
 
-  auto light = Child(root, "", "lighting_details");
-  if (!light.ok()) return light.status();
+  GB_ASSIGN_OR_RETURN(auto light, Child(root, "", "lighting_details"));
   const std::string lp = "lighting_details";
-  auto sky = GetString(**light, lp, "skybox_texture");
-  if (!sky.ok()) return sky.status();
-  s.lighting.skybox_texture = *sky;
+  GB_ASSIGN_OR_RETURN(auto sky, GetString(*light, lp, "skybox_texture"));
+  s.lighting.skybox_texture = sky;
   for (auto [field, name] : {std::pair{&s.lighting.skybox_exposure, "skybox_exposure"},
                              std::pair{&s.lighting.skybox_rotation_deg, "skybox_rotation"},
                              std::pair{&s.lighting.ambient_intensity, "ambient_intensity"},
                              std::pair{&s.lighting.light_intensity, "light_intensity"}}) {
-    auto v = GetNumber(**light, lp, name);
-    if (!v.ok()) return v.status();
-    *field = *v;
+    GB_ASSIGN_OR_RETURN(auto v, GetNumber(*light, lp, name));
+    *field = v;
   }
-  auto lrot = GetTuple(**light, lp, "light_rotation", 3);
-  if (!lrot.ok()) return lrot.status();
-  s.lighting.light_rotation_deg = {(*lrot)[0], (*lrot)[1], (*lrot)[2]};
+  GB_ASSIGN_OR_RETURN(auto lrot, GetTuple(*light, lp, "light_rotation", 3));
+  s.lighting.light_rotation_deg = {lrot[0], lrot[1], lrot[2]};
 
-  auto region = Child(root, "", "eye_region_details");
-  if (!region.ok()) return region.status();
-  auto coeffs = Child(**region, "eye_region_details", "pca_shape_coeffs");
-  if (!coeffs.ok()) return coeffs.status();
-  if (!(*coeffs)->is_array())
+  GB_ASSIGN_OR_RETURN(auto region, Child(root, "", "eye_region_details"));
+  GB_ASSIGN_OR_RETURN(auto coeffs, Child(*region, "eye_region_details", "pca_shape_coeffs"));
+  if (!coeffs->is_array())
     return KeyError("eye_region_details.pca_shape_coeffs", "expected an array");
-  for (size_t i = 0; i < (*coeffs)->size(); ++i) {
-    auto v = NumberAt((**coeffs)[i], fmt::format("eye_region_details.pca_shape_coeffs[{}]", i));
-    if (!v.ok()) return v.status();
-    s.pca_shape_coeffs.push_back(*v);
+  for (size_t i = 0; i < coeffs->size(); ++i) {
+    GB_ASSIGN_OR_RETURN(
+        auto v, NumberAt((*coeffs)[i], fmt::format("eye_region_details.pca_shape_coeffs[{}]", i)));
+    s.pca_shape_coeffs.push_back(v);
   }
-  auto skin = GetString(**region, "eye_region_details", "primary_skin_texture");
-  if (!skin.ok()) return skin.status();
-  s.primary_skin_texture = *skin;
+  GB_ASSIGN_OR_RETURN(auto skin, GetString(*region, "eye_region_details", "primary_skin_texture"));
+  s.primary_skin_texture = skin;
 
-  auto head = GetTuple(root, "", "head_pose", 3);
-  if (!head.ok()) return head.status();
-  s.camera_pitch_rad = DegToRad(WrapAngleDeg((*head)[0]));
-  s.camera_yaw_rad = DegToRad(WrapAngleDeg((*head)[1] - 180.0));
+  GB_ASSIGN_OR_RETURN(auto head, GetTuple(root, "", "head_pose", 3));
+  s.camera_pitch_rad = DegToRad(WrapAngleDeg(head[0]));
+  s.camera_yaw_rad = DegToRad(WrapAngleDeg(head[1] - 180.0));
   return s;
 }
 
 StatusOr<EyeSample> ReadEyeSampleFile(const fs::path& path, std::optional<cv::Size> image_size) {
-  auto text = ReadFile(path);
-  if (!text.ok()) return text.status();
-  const bool has_extras = text->find("\"gazebank\"") != std::string::npos;
+  GB_ASSIGN_OR_RETURN(auto text, ReadFile(path));
+  const bool has_extras = text.find("\"gazebank\"") != std::string::npos;
   if (!has_extras && !image_size) {
     for (const char* ext : {".jpg", ".png", ".jpeg"}) {
       fs::path img = path;
@@ -386,7 +327,7 @@ StatusOr<EyeSample> ReadEyeSampleFile(const fs::path& path, std::optional<cv::Si
       }
     }
   }
-  auto sample = ParseEyeSampleJson(*text, image_size);
+  auto sample = ParseEyeSampleJson(text, image_size);
   if (!sample.ok()) return sample.status().WithContext(path.string());
   return sample;
 }
@@ -414,8 +355,9 @@ std::string EyeSampleToJson(const EyeSample& s) {
   r["pca_shape_coeffs"] = ordered_json::array();
   for (double c : s.pca_shape_coeffs) r["pca_shape_coeffs"].push_back(FormatGeneral(c));
   r["primary_skin_texture"] = s.primary_skin_texture;
-  root["head_pose"] = FormatVec(
-      {Wrap360(RadToDeg(s.camera_pitch_rad)), Wrap360(180.0 + RadToDeg(s.camera_yaw_rad)), 0.0}, 4);
+  root["head_pose"] = FormatVec({Wrap360Deg(RadToDeg(s.camera_pitch_rad)),
+                                 Wrap360Deg(180.0 + RadToDeg(s.camera_yaw_rad)), 0.0},
+                                4);
   if (s.extras) {
     const SampleExtras& e = *s.extras;
     ordered_json g2;
@@ -423,7 +365,7 @@ std::string EyeSampleToJson(const EyeSample& s) {
     g2["image_size"] = {s.image_size.width, s.image_size.height};
     g2["seed"] = e.seed;
     g2["index"] = e.index;
-    g2["eye_side"] = e.eye_side;
+    g2["eye_side"] = EyeName(e.eye_side);
     g2["model_pack"] = e.model_pack;
     g2["gaze_in_camera"] = Vec(s.gaze_in_camera);
     const PitchYaw py = PitchYawFromVector(s.gaze_in_camera);

@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "core/eye.h"
 #include "core/status.h"
 
 namespace gazebank {
@@ -57,8 +58,8 @@ struct SampleExtras {
   int version = 1;
   uint64_t seed = 0;
   uint64_t index = 0;
-  std::string eye_side = "left";  // "left" or "right" (the subject's)
-  std::string model_pack;         // which eye model pack rendered it
+  Eye eye_side = Eye::kLeft;  // the subject's; "left" or "right" in the file
+  std::string model_pack;     // which eye model pack rendered it
   glm::dvec2 medial_corner_px{0.0};
   glm::dvec2 lateral_corner_px{0.0};
   glm::dvec3 medial_corner_in_camera_mm{0.0};
@@ -88,11 +89,8 @@ struct EyeSample {
   double camera_pitch_rad = 0.0;  // theta_c: positive = camera above the eye, looking down
   double camera_yaw_rad = 0.0;    // phi_c
   std::optional<SampleExtras> extras;
-
-  // Eye corners in pixels: from the extras when present, else GazeML's rule for original
-  // UnityEyes files (medial = mean of the caruncle, lateral = interior_margin[8]).
-  glm::dvec2 MedialCornerPx() const;
-  glm::dvec2 LateralCornerPx() const;
+  // The eye corners a sample is aligned by are AlignmentCorners (core/eye_crop.h): one rule for
+  // banks, the tracker and `gazebank inspect`.
 };
 
 // Parses UnityEyes JSON text. The image size comes from the "gazebank" extras when present, else

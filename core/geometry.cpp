@@ -21,13 +21,15 @@ CameraIntrinsics CameraIntrinsics::Approximate(int width_px, int height_px) {
   return k;
 }
 
-std::string CameraIntrinsics::Check() const {
+Status CameraIntrinsics::Check() const {
   if (width_px <= 0 || height_px <= 0)
-    return fmt::format("image size {}x{} must be positive", width_px, height_px);
+    return Status::Error(fmt::format("image size {}x{} must be positive", width_px, height_px));
   if (!(fx_px > 0.0) || !(fy_px > 0.0) || !std::isfinite(fx_px) || !std::isfinite(fy_px))
-    return fmt::format("focal lengths ({}, {}) px must be positive and finite", fx_px, fy_px);
-  if (!std::isfinite(cx_px) || !std::isfinite(cy_px)) return "principal point must be finite";
-  return {};
+    return Status::Error(
+        fmt::format("focal lengths ({}, {}) px must be positive and finite", fx_px, fy_px));
+  if (!std::isfinite(cx_px) || !std::isfinite(cy_px))
+    return Status::Error("principal point must be finite");
+  return Status::Ok();
 }
 
 std::optional<glm::dvec2> CameraIntrinsics::Project(const glm::dvec3& x_in_camera) const {
@@ -58,13 +60,14 @@ glm::dmat3 RotationFromAxisAngle(const glm::dvec3& axis, double angle_rad) {
   return m;
 }
 
-StatusOr<cv::Size> ParseImageSize(const std::string& text, const std::string& flag) {
+StatusOr<cv::Size> ParseImageSize(const std::string& text) {
   int w = 0, h = 0;
   char x = 0, extra = 0;
   if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
-    return Status::Error(fmt::format("{} '{}': expected WIDTHxHEIGHT, e.g. 400x300", flag, text));
-  if (w <= 0 || h <= 0 || w > 8192 || h > 8192)
-    return Status::Error(fmt::format("{} '{}': width and height must be in 1..8192", flag, text));
+    return Status::Error(fmt::format("'{}': expected WIDTHxHEIGHT, e.g. 400x300", text));
+  if (w <= 0 || h <= 0 || w > kMaxImageSidePx || h > kMaxImageSidePx)
+    return Status::Error(
+        fmt::format("'{}': width and height must be in 1..{}", text, kMaxImageSidePx));
   return cv::Size(w, h);
 }
 

@@ -31,7 +31,7 @@ struct CameraIntrinsics {
   static CameraIntrinsics Approximate(int width_px, int height_px);
 
   // Empty string when usable, else what is wrong.
-  std::string Check() const;
+  Status Check() const;  // OK, or what is wrong
 
   // Pixel of a camera-frame point; nullopt when the point is not in front of the camera.
   std::optional<glm::dvec2> Project(const glm::dvec3& x_in_camera) const;
@@ -72,7 +72,11 @@ struct RigidTransform {
 // axis is expressed in. A zero axis gives the identity.
 glm::dmat3 RotationFromAxisAngle(const glm::dvec3& axis, double angle_rad);
 
-// Parses an image size flag, "WIDTHxHEIGHT" with both in 1..8192; errors name the flag.
-StatusOr<cv::Size> ParseImageSize(const std::string& text, const std::string& flag);
+// The largest image side any command renders or reads as a size (pixels).
+inline constexpr int kMaxImageSidePx = 8192;
+
+// Parses "WIDTHxHEIGHT" with both in 1..kMaxImageSidePx. Errors quote the text; the caller says
+// where it came from (a flag, a file).
+StatusOr<cv::Size> ParseImageSize(const std::string& text);
 
 }  // namespace gazebank

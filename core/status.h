@@ -58,6 +58,12 @@ class [[nodiscard]] StatusOr {
     GB_CHECK_MSG(ok(), status_.message());
     return std::move(*value_);
   }
+  // The same with the error's message prefixed by `context` (see Status::WithContext).
+  StatusOr<T> WithContext(const std::string& context) && {
+    if (ok()) return std::move(*this);
+    return status_.WithContext(context);
+  }
+
   T* operator->() { return &value(); }
   const T* operator->() const { return &value(); }
   T& operator*() & { return value(); }
@@ -76,3 +82,15 @@ class [[nodiscard]] StatusOr {
     ::gazebank::Status gb_status_ = (expr);  \
     if (!gb_status_.ok()) return gb_status_; \
   } while (false)
+
+// `GB_ASSIGN_OR_RETURN(auto x, Make());` evaluates `Make()` (a StatusOr<T>); on error returns its
+// Status from the enclosing function, else declares (or assigns) `x` with the moved-out value.
+// It expands to two statements, so it cannot be the body of an unbraced if/for.
+#define GB_ASSIGN_OR_RETURN(lhs, expr) \
+  GB_ASSIGN_OR_RETURN_IMPL_(GB_STATUS_CONCAT_(gb_statusor_, __LINE__), lhs, expr)
+#define GB_ASSIGN_OR_RETURN_IMPL_(tmp, lhs, expr) \
+  auto tmp = (expr);                              \
+  if (!tmp.ok()) return tmp.status();             \
+  lhs = std::move(tmp).value()
+#define GB_STATUS_CONCAT_(a, b) GB_STATUS_CONCAT_IMPL_(a, b)
+#define GB_STATUS_CONCAT_IMPL_(a, b) a##b

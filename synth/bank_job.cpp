@@ -17,15 +17,15 @@ namespace gazebank::synth {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string BankJobOptions::Check() const {
-  if (out.empty()) return "--out is required";
-  if (count == 0) return "--count must be at least 1";
-  if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count)
-    return fmt::format("--shard {}/{}: expected K/N with 0 <= K < N", shard_index, shard_count);
-  if (std::string e = crop.Check(); !e.empty()) return "--crop: " + e;
-  if (supersample < 1 || supersample > 8) return "--supersample must be in 1..8";
-  if (chunk < 1) return "--chunk must be at least 1";
-  if (max_chunks < 0) return "--max-chunks must be >= 0";
+Status BankJobOptions::Check() const {
+  if (out.empty()) return Status::Error("no bank file given");
+  if (indices.count == 0) return Status::Error("the sample count must be at least 1");
+  GB_RETURN_IF_ERROR(indices.Check());
+  GB_RETURN_IF_ERROR(crop.Check().WithContext("crop geometry"));
+  if (supersample < 1 || supersample > 8)
+    return Status::Error(fmt::format("supersampling {} must be in 1..8", supersample));
+  if (chunk < 1) return Status::Error("the chunk size must be at least 1");
+  if (max_chunks < 0) return Status::Error(fmt::format("max chunks {} must be >= 0", max_chunks));
   return scene.Check();
 }
 
@@ -47,7 +47,7 @@ json BankJobMetadata(const BankJobOptions& o, const std::string& pack_name,
   // this key existed used the control-mesh corners and must not be merged with these.
   m["corners"] = "rendered-surface";
   m["environments"] = environment_names;
-  m["indices"] = IndexSet{o.start, o.count, o.shard_index, o.shard_count}.ToJson();
+  m["indices"] = o.indices.ToJson();
   return m;
 }
 
@@ -61,9 +61,8 @@ StatusOr<BankSample> RenderBankSample(Renderer& renderer, const EyeModelPack& pa
   EyeCamera cam = MakeCamera(scene.camera_pitch_deg, scene.camera_yaw_deg, o.reference_size);
   BankSample out;
   out.sample = DescribeScene(pack, scene, geo, cam);
-  auto corners = AlignmentCorners(out.sample);
-  if (!corners.ok()) return corners.status();
-  auto t = CropTransformFromCorners(corners->medial, corners->lateral, Eye::kLeft, o.crop);
+  GB_ASSIGN_OR_RETURN(auto corners, AlignmentCorners(out.sample));
+  auto t = CropTransformFromCorners(corners.medial, corners.lateral, Eye::kLeft, o.crop);
   if (!t.ok()) return t.status().WithContext(fmt::format("sample {}", index));
   out.transform = *t;
   cam.window_from_image = t->Supersampled(o.supersample).crop_from_image();
@@ -99,19 +98,18 @@ bool IsFinished(const fs::path& path, const json& expected) {
 }  // namespace
 
 StatusOr<BankJobResult> RunBankJob(const BankJobOptions& o) {
-  if (const std::string e = o.Check(); !e.empty()) return Status::Error(e);
+  GB_RETURN_IF_ERROR(o.Check());
   std::error_code ec;
   if (fs::is_directory(o.out, ec))
     return Status::Error(
-        fmt::format("--out {} is a folder; give a bank file name", o.out.string()));
+        fmt::format("the bank path {} is a folder; give a bank file name", o.out.string()));
   const fs::path parent = o.out.parent_path().empty() ? fs::path(".") : o.out.parent_path();
   GB_RETURN_IF_ERROR(EnsureDirectory(parent));
-  auto setup = OpenRenderSetup(o.assets_dir, o.hdr_dir, o.preset);
-  if (!setup.ok()) return setup.status();
-  const EyeModelPack* pack = setup->pack.get();
-  Renderer& r = *setup->renderer;
+  GB_ASSIGN_OR_RETURN(auto setup, OpenRenderSetup(o.assets_dir, o.hdr_dir, o.preset));
+  const EyeModelPack* pack = setup.pack.get();
+  Renderer& r = *setup.renderer;
   const std::vector<std::string> env_names = r.environment_names();
-  GB_LOG_INFO("eye model pack: {} ({}): {}", pack->name, setup->pack_dir.string(), setup->pack_why);
+  GB_LOG_INFO("eye model pack: {} ({}): {}", pack->name, setup.pack_dir.string(), setup.pack_why);
   GB_LOG_INFO("renderer: {}; preset {}; crop {} x{} supersampled", r.gl_description(),
               PresetName(o.preset), o.crop.ToString(), o.supersample);
 
@@ -120,7 +118,7 @@ StatusOr<BankJobResult> RunBankJob(const BankJobOptions& o) {
   const json meta = BankJobMetadata(o, pack->name, env_names);
   const json provenance = {{"renderer", r.gl_description()}};
   if (IsFinished(o.out, meta)) {
-    result.reused = IndexSet{o.start, o.count, o.shard_index, o.shard_count}.size();
+    result.reused = o.indices.size();
     GB_LOG_INFO("{} is already complete", o.out.string());
     result.complete = true;
     return result;
@@ -129,14 +127,14 @@ StatusOr<BankJobResult> RunBankJob(const BankJobOptions& o) {
   GB_RETURN_IF_ERROR(EnsureDirectory(parts));
 
   // Chunks cover spans of chunk * shard_count consecutive indices, so each is an IndexSet.
-  const uint64_t span = o.chunk * static_cast<uint64_t>(o.shard_count);
-  const IndexSet whole{o.start, o.count, o.shard_index, o.shard_count};
+  const IndexSet& whole = o.indices;
+  const uint64_t span = o.chunk * static_cast<uint64_t>(whole.shard_count);
   ProgressReporter progress(whole.size(), {.label = "bank", .enabled = o.progress});
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<fs::path> chunk_files;
   int chunks_rendered = 0;
-  for (uint64_t a = o.start; a < o.start + o.count; a += span) {
-    const IndexSet set{a, std::min(span, o.start + o.count - a), o.shard_index, o.shard_count};
+  for (uint64_t a = whole.start; a < whole.end(); a += span) {
+    const IndexSet set{a, std::min(span, whole.end() - a), whole.shard_index, whole.shard_count};
     const fs::path file = parts / fmt::format("chunk-{}.bank", a);
     chunk_files.push_back(file);
     json chunk_meta = meta;
@@ -153,20 +151,18 @@ StatusOr<BankJobResult> RunBankJob(const BankJobOptions& o) {
       return result;
     }
     ++chunks_rendered;
-    auto writer = BankWriter::Create(file, o.crop);
-    if (!writer.ok()) return writer.status();
-    for (uint64_t i = set.start; i < set.start + set.count; ++i) {
-      if (static_cast<int>(i % o.shard_count) != o.shard_index) continue;
-      auto s = RenderBankSample(r, *pack, o, i, env_names);
-      if (!s.ok()) return s.status();
-      auto norm = NormaliseCrop(s->crop);
+    GB_ASSIGN_OR_RETURN(auto writer, BankWriter::Create(file, o.crop));
+    for (uint64_t i = set.start; i < set.end(); ++i) {
+      if (!set.Contains(i)) continue;
+      GB_ASSIGN_OR_RETURN(auto s, RenderBankSample(r, *pack, o, i, env_names));
+      auto norm = NormaliseCrop(s.crop);
       if (!norm.ok()) return norm.status().WithContext(fmt::format("sample {}", i));
-      GB_RETURN_IF_ERROR((*writer)->Add(*norm, s->record));
+      GB_RETURN_IF_ERROR(writer->Add(*norm, s.record));
       ++result.rendered;
       progress.Add();
     }
     chunk_meta["provenance"] = provenance;
-    GB_RETURN_IF_ERROR((*writer)->Finish(chunk_meta));
+    GB_RETURN_IF_ERROR(writer->Finish(chunk_meta));
   }
   progress.Done();
   auto merged = MergeBanks(chunk_files, o.out, whole);

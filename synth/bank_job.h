@@ -16,6 +16,7 @@
 
 #include "core/bank.h"
 #include "core/eye_sample.h"
+#include "core/index_set.h"
 #include "core/status.h"
 #include "synth/renderer.h"
 #include "synth/scene.h"
@@ -24,9 +25,7 @@ namespace gazebank::synth {
 
 struct BankJobOptions {
   std::filesystem::path out;  // the bank file
-  uint64_t count = 1;
-  uint64_t start = 1;
-  int shard_index = 0, shard_count = 1;
+  IndexSet indices{.start = 1, .count = 1};
   uint64_t seed = 1;
   SceneOptions scene;  // scene.eye is ignored: banks hold left eyes
   CropGeometry crop = CropGeometry::Paper();
@@ -40,7 +39,7 @@ struct BankJobOptions {
   // schedulers with time limits or preemptible machines.
   int max_chunks = 0;
   bool progress = true;
-  std::string Check() const;
+  Status Check() const;  // OK, or what is wrong
 };
 
 struct BankJobResult {

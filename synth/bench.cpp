@@ -22,19 +22,15 @@ double Median(std::vector<double> v) {
 }  // namespace
 
 StatusOr<BenchResult> RunBench(const BenchOptions& o) {
-  auto choice = FindEyeModelPack(o.assets_dir);
-  if (!choice.ok()) return choice.status();
-  GB_LOG_INFO("eye model pack: {}: {}", choice->dir.string(), choice->why);
-  auto pack = LoadEyeModelPack(choice->dir);
-  if (!pack.ok()) return pack.status();
-  auto envs = LoadEnvironments(DefaultHdrDir());
-  if (!envs.ok()) return envs.status();
+  GB_ASSIGN_OR_RETURN(auto choice, FindEyeModelPack(o.assets_dir));
+  GB_LOG_INFO("eye model pack: {}: {}", choice.dir.string(), choice.why);
+  GB_ASSIGN_OR_RETURN(auto pack, LoadEyeModelPack(choice.dir));
+  GB_ASSIGN_OR_RETURN(auto envs, LoadEnvironments(DefaultHdrDir()));
   GB_RETURN_IF_ERROR(EnsureDirectory(o.out_dir));
   BenchResult result;
   for (Preset preset : o.presets) {
-    auto r = Renderer::Create(*pack, *envs, RenderOptions::FromPreset(preset));
-    if (!r.ok()) return r.status();
-    Renderer& renderer = **r;
+    GB_ASSIGN_OR_RETURN(auto r, Renderer::Create(pack, envs, RenderOptions::FromPreset(preset)));
+    Renderer& renderer = *r;
     result.gl_description = renderer.gl_description();
     const auto names = renderer.environment_names();
     const SceneOptions so;
@@ -42,27 +38,25 @@ StatusOr<BenchResult> RunBench(const BenchOptions& o) {
       // A crop-sized image frames the eye: the orthographic window shrinks with it.
       const double half_height = size.height >= 200 ? 4.0 : 1.2;
       auto prepare = [&](uint64_t i) {
-        SceneParams s = SampleScene(so, *pack, 99, i, names);
-        EyeGeometry g = BuildSceneGeometry(*pack, s, renderer.options().lashes);
+        SceneParams s = SampleScene(so, pack, 99, i, names);
+        EyeGeometry g = BuildSceneGeometry(pack, s, renderer.options().lashes);
         return std::make_tuple(s, g,
                                MakeCamera(s.camera_pitch_deg, s.camera_yaw_deg, size, half_height));
       };
-      for (size_t skin = 0; skin < pack->skins.size(); ++skin) {  // warm-up: every skin once
+      for (size_t skin = 0; skin < pack.skins.size(); ++skin) {  // warm-up: every skin once
         auto [s, g, c] = prepare(skin);
         s.skin = static_cast<int>(skin);
-        auto img = renderer.Render(s, g, c);
-        if (!img.ok()) return img.status();
+        GB_ASSIGN_OR_RETURN(auto img, renderer.Render(s, g, c));
       }
       std::vector<double> render_ms, total_ms;
       for (int i = 0; i < o.samples; ++i) {
         const auto t0 = std::chrono::steady_clock::now();
         auto [s, g, c] = prepare(1000 + i);
-        auto img = renderer.Render(s, g, c);
-        if (!img.ok()) return img.status();
+        GB_ASSIGN_OR_RETURN(auto img, renderer.Render(s, g, c));
         const auto t1 = std::chrono::steady_clock::now();
-        GB_RETURN_IF_ERROR(WriteImageAtomic(fmt::format("{}/{}.jpg", o.out_dir, i), *img, 95));
+        GB_RETURN_IF_ERROR(WriteImageAtomic(fmt::format("{}/{}.jpg", o.out_dir, i), img, 95));
         GB_RETURN_IF_ERROR(WriteEyeSampleFile(fmt::format("{}/{}.json", o.out_dir, i),
-                                              DescribeScene(*pack, s, g, c)));
+                                              DescribeScene(pack, s, g, c)));
         const auto t2 = std::chrono::steady_clock::now();
         render_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
         total_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t0).count());
@@ -77,8 +71,7 @@ StatusOr<BenchResult> RunBench(const BenchOptions& o) {
           auto [s, g, c] = prepare(1000 + i);
           s.lighting.light_intensity = 0;
           const auto t0 = std::chrono::steady_clock::now();
-          auto img = renderer.Render(s, g, c);
-          if (!img.ok()) return img.status();
+          GB_ASSIGN_OR_RETURN(auto img, renderer.Render(s, g, c));
           off_ms.push_back(
               std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                   .count());

@@ -25,8 +25,10 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "core/angles.h"
 #include "core/file_io.h"
 #include "core/random.h"
+#include "synth/unity_frame.h"
 
 namespace gazebank::synth {
 namespace fs = std::filesystem;
@@ -115,6 +117,9 @@ Anatomy DrawAnatomy(RandomStream& rng) {
 // anatomical distances; rings 6-9 fan out to a rounded box.
 std::vector<V2> Layout(const Anatomy& a) {
   std::vector<V2> p(kRegionVertices);
+  // Not DegToRad: x * pi / 180 and DegToRad's x * (pi / 180) differ in the last bit, and this
+  // rounding is part of the pack's bytes (content hash 3a83b2ec7731c613, which every built-in
+  // figure in the README was measured on).
   const double tilt = a[kCanthalTilt] * M_PI / 180.0, pfl = a[kFissureLength];
   // The canthal line runs below the visual axis: the iris centre sits above the corners, as in
   // MPIIGaze's crops (calibrated with 5k banks: realism 0.582 at -0.8 mm, 0.569 at -2.8 mm).
@@ -392,7 +397,6 @@ class PackWriter {
 
 // Frame U <-> the files' frame F (SPEC.md section 0): (x_U, y_U, z_U) = (-X, Z, -Y).
 V3 UnityToFile(const V3& u) { return {-u.x, -u.z, u.y}; }
-V3 FileToUnity(const V3& f) { return {-f.x, f.z, -f.y}; }
 
 std::string Chunk(uint16_t id, const std::string& body) {
   std::string s(6, '\0');

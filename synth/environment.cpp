@@ -37,15 +37,7 @@ std::array<glm::dvec3, 9> IrradianceSh(const cv::Mat& pano) {
     for (int x = 0; x < w; ++x) {
       const glm::dvec3 d = PanoramaDirection((x + 0.5) / w, v);
       const glm::dvec3 c(row[x][0], row[x][1], row[x][2]);
-      const double basis[9] = {0.282095,
-                               0.488603 * d.y,
-                               0.488603 * d.z,
-                               0.488603 * d.x,
-                               1.092548 * d.x * d.y,
-                               1.092548 * d.y * d.z,
-                               0.315392 * (3 * d.z * d.z - 1),
-                               1.092548 * d.x * d.z,
-                               0.546274 * (d.x * d.x - d.y * d.y)};
+      const std::array<double, 9> basis = ShBasis(d);
       for (int i = 0; i < 9; ++i) L[i] += c * (basis[i] * d_omega);
     }
   }
@@ -57,10 +49,9 @@ std::array<glm::dvec3, 9> IrradianceSh(const cv::Mat& pano) {
 }
 
 glm::dvec3 EvalIrradiance(const std::array<glm::dvec3, 9>& c, const glm::dvec3& d) {
-  return c[0] * 0.282095 + c[1] * (0.488603 * d.y) + c[2] * (0.488603 * d.z) +
-         c[3] * (0.488603 * d.x) + c[4] * (1.092548 * d.x * d.y) + c[5] * (1.092548 * d.y * d.z) +
-         c[6] * (0.315392 * (3 * d.z * d.z - 1)) + c[7] * (1.092548 * d.x * d.z) +
-         c[8] * (0.546274 * (d.x * d.x - d.y * d.y));
+  const std::array<double, 9> b = ShBasis(d);
+  return c[0] * b[0] + c[1] * b[1] + c[2] * b[2] + c[3] * b[3] + c[4] * b[4] + c[5] * b[5] +
+         c[6] * b[6] + c[7] * b[7] + c[8] * b[8];
 }
 
 StatusOr<Environment> LoadEnvironment(const fs::path& file, int width) {
@@ -104,7 +95,7 @@ StatusOr<std::vector<Environment>> LoadEnvironments(const fs::path& dir, int wid
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
     return Status::Error(
-        fmt::format("--hdr {}: not a folder (the default panoramas come with "
+        fmt::format("HDR panorama folder {}: not a folder (the default panoramas come with "
                     "Debian's blender-data package)",
                     dir.string()));
   std::vector<fs::path> files;
@@ -118,9 +109,8 @@ StatusOr<std::vector<Environment>> LoadEnvironments(const fs::path& dir, int wid
     return Status::Error(fmt::format("{}: no .exr or .hdr panoramas in this folder", dir.string()));
   std::vector<Environment> envs;
   for (const auto& f : files) {
-    auto env = LoadEnvironment(f, width);
-    if (!env.ok()) return env.status();
-    envs.push_back(std::move(*env));
+    GB_ASSIGN_OR_RETURN(auto env, LoadEnvironment(f, width));
+    envs.push_back(std::move(env));
   }
   return envs;
 }

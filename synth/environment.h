@@ -40,6 +40,26 @@ StatusOr<Environment> LoadEnvironment(const std::filesystem::path& file, int wid
 // Projects a panorama onto the 9 irradiance SH coefficients.
 std::array<glm::dvec3, 9> IrradianceSh(const cv::Mat& panorama_rgb32f);
 // Evaluates irradiance for a unit normal (frame U).
+// The real spherical harmonics of bands 0-2 (Ramamoorthi and Hanrahan 2001, eq. 3), in the order
+// the shader evaluates them: Y00, Y1-1 (y), Y10 (z), Y11 (x), Y2-2 (xy), Y2-1 (yz), Y20 (3z^2 - 1),
+// Y21 (xz), Y22 (x^2 - y^2). kShConstants are their normalisation constants; ShBasis gives the
+// nine values at a unit direction. The renderer folds the constants into the coefficients and
+// the shader (shaders.cpp, ambientSH) multiplies by the polynomials alone.
+inline constexpr std::array<double, 9> kShConstants = {
+    0.282095, 0.488603, 0.488603, 0.488603, 1.092548, 1.092548, 0.315392, 1.092548, 0.546274};
+inline std::array<double, 9> ShBasis(const glm::dvec3& d) {
+  const auto& k = kShConstants;
+  return {k[0],
+          k[1] * d.y,
+          k[2] * d.z,
+          k[3] * d.x,
+          k[4] * d.x * d.y,
+          k[5] * d.y * d.z,
+          k[6] * (3 * d.z * d.z - 1),
+          k[7] * d.x * d.z,
+          k[8] * (d.x * d.x - d.y * d.y)};
+}
+
 glm::dvec3 EvalIrradiance(const std::array<glm::dvec3, 9>& sh, const glm::dvec3& n);
 
 // Panorama lookup direction for a pixel centre and back (exposed for tests).

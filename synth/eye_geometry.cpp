@@ -9,11 +9,10 @@
 
 #include "core/angles.h"
 #include "core/geometry.h"
+#include "synth/unity_frame.h"
 
 namespace gazebank::synth {
 namespace {
-
-constexpr double kWorldPerMetre = 100.0;  // Unity world units (cm) per metre
 
 double Clamp01(double t) { return std::clamp(t, 0.0, 1.0); }
 glm::dvec3 Lerp(const glm::dvec3& a, const glm::dvec3& b, double t) {

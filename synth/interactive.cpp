@@ -55,10 +55,9 @@ double g_scroll = 0;
 }  // namespace
 
 Status RunInteractive(const InteractiveOptions& o) {
-  auto setup = OpenRenderSetup(o.assets_dir, o.hdr_dir, o.preset);
-  if (!setup.ok()) return setup.status();
-  const EyeModelPack* pack = setup->pack.get();
-  Renderer& r = *setup->renderer;
+  GB_ASSIGN_OR_RETURN(auto setup, OpenRenderSetup(o.assets_dir, o.hdr_dir, o.preset));
+  const EyeModelPack* pack = setup.pack.get();
+  Renderer& r = *setup.renderer;
   const auto names = r.environment_names();
 
   r.ReleaseContext();

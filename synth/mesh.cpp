@@ -104,14 +104,13 @@ class Reader {
 }  // namespace
 
 StatusOr<std::vector<Mesh>> Read3ds(const std::filesystem::path& path) {
-  auto data = ReadFile(path);
-  if (!data.ok()) return data.status();
-  if (data->size() < 6 || static_cast<uint8_t>((*data)[0]) != 0x4D ||
-      static_cast<uint8_t>((*data)[1]) != 0x4D)
+  GB_ASSIGN_OR_RETURN(auto data, ReadFile(path));
+  if (data.size() < 6 || static_cast<uint8_t>(data[0]) != 0x4D ||
+      static_cast<uint8_t>(data[1]) != 0x4D)
     return Status::Error(fmt::format("{}: not a .3ds file", path.string()));
   std::vector<Mesh> meshes;
-  Reader r(*data, path.string());
-  GB_RETURN_IF_ERROR(r.ParseChunks(0, data->size(), nullptr, &meshes));
+  Reader r(data, path.string());
+  GB_RETURN_IF_ERROR(r.ParseChunks(0, data.size(), nullptr, &meshes));
   for (const Mesh& m : meshes) {
     for (const auto& t : m.triangles)
       for (uint32_t v : t)

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/file_io.h"
+#include "synth/unity_frame.h"
 
 #ifndef GAZEBANK_SOURCE_DIR
 #define GAZEBANK_SOURCE_DIR "."
@@ -24,16 +25,13 @@ namespace gazebank::synth {
 namespace fs = std::filesystem;
 namespace {
 
-glm::dvec3 FileToUnity(const glm::dvec3& p) { return {-p.x, p.z, -p.y}; }
-
 // Parses every number in a text file (separators: space, comma, newline).
 StatusOr<std::vector<double>> ReadNumbers(const fs::path& path, size_t* rows = nullptr) {
-  auto text = ReadFile(path);
-  if (!text.ok()) return text.status();
+  GB_ASSIGN_OR_RETURN(auto text, ReadFile(path));
   std::vector<double> out;
   size_t row_count = 0;
-  const char* p = text->data();
-  const char* end = p + text->size();
+  const char* p = text.data();
+  const char* end = p + text.size();
   while (p < end) {
     while (p < end && (*p == ' ' || *p == ',' || *p == '\t' || *p == '\r' || *p == '\n')) {
       if (*p == '\n') ++row_count;
@@ -44,7 +42,7 @@ StatusOr<std::vector<double>> ReadNumbers(const fs::path& path, size_t* rows = n
     auto [next, ec] = std::from_chars(p, end, v);
     if (ec != std::errc())
       return Status::Error(
-          fmt::format("{}: not a number at byte {}", path.string(), p - text->data()));
+          fmt::format("{}: not a number at byte {}", path.string(), p - text.data()));
     out.push_back(v);
     p = next;
   }
@@ -56,24 +54,21 @@ StatusOr<Subdivision> ReadSubdivision(const fs::path& dir, const std::string& na
                                       size_t control_count) {
   Subdivision s;
   size_t rows = 0;
-  auto idx = ReadNumbers(dir / ("new_v_idxs_" + name + ".txt"), &rows);
-  if (!idx.ok()) return idx.status();
-  auto w = ReadNumbers(dir / ("new_v_weights_" + name + ".txt"));
-  if (!w.ok()) return w.status();
-  auto tris = ReadNumbers(dir / ("new_tris_" + name + ".txt"));
-  if (!tris.ok()) return tris.status();
-  if (rows == 0 || idx->size() % rows != 0 || w->size() != idx->size())
+  GB_ASSIGN_OR_RETURN(auto idx, ReadNumbers(dir / ("new_v_idxs_" + name + ".txt"), &rows));
+  GB_ASSIGN_OR_RETURN(auto w, ReadNumbers(dir / ("new_v_weights_" + name + ".txt")));
+  GB_ASSIGN_OR_RETURN(auto tris, ReadNumbers(dir / ("new_tris_" + name + ".txt")));
+  if (rows == 0 || idx.size() % rows != 0 || w.size() != idx.size())
     return Status::Error(
         fmt::format("{}: subdivision tables for '{}' have inconsistent sizes", dir.string(), name));
-  s.max_terms = static_cast<int>(idx->size() / rows);
+  s.max_terms = static_cast<int>(idx.size() / rows);
   s.control_count = control_count;
-  for (double v : *idx) {
+  for (double v : idx) {
     if (v < 0 || v >= control_count)
       return Status::Error(fmt::format("{}: subdivision index {} outside the {} control vertices",
                                        dir.string(), v, control_count));
     s.indices.push_back(static_cast<uint32_t>(v));
   }
-  s.weights = std::move(*w);
+  s.weights = std::move(w);
   s.even_row.assign(control_count, -1);
   for (size_t r = 0; r < rows; ++r) {
     int best = -1;
@@ -88,13 +83,13 @@ StatusOr<Subdivision> ReadSubdivision(const fs::path& dir, const std::string& na
     if (best >= 0 && top >= 0.4 && top > second + 1e-9 && s.even_row[best] < 0)
       s.even_row[best] = static_cast<int>(r);
   }
-  if (tris->size() % 3 != 0)
+  if (tris.size() % 3 != 0)
     return Status::Error(
         fmt::format("{}: new_tris_{} is not a list of triangles", dir.string(), name));
-  for (size_t i = 0; i < tris->size(); i += 3) {
+  for (size_t i = 0; i < tris.size(); i += 3) {
     std::array<uint32_t, 3> t;
     for (int k = 0; k < 3; ++k) {
-      const double v = (*tris)[i + k];
+      const double v = tris[i + k];
       if (v < 0 || v >= rows)
         return Status::Error(
             fmt::format("{}: new_tris_{} index {} past {} vertices", dir.string(), name, v, rows));
@@ -106,9 +101,8 @@ StatusOr<Subdivision> ReadSubdivision(const fs::path& dir, const std::string& na
 }
 
 StatusOr<Mesh> ReadSingleMesh(const fs::path& path) {
-  auto meshes = Read3ds(path);
-  if (!meshes.ok()) return meshes.status();
-  Mesh m = std::move(meshes->front());
+  GB_ASSIGN_OR_RETURN(auto meshes, Read3ds(path));
+  Mesh m = std::move(meshes.front());
   for (auto& p : m.positions) p = FileToUnity(p);
   return m;
 }
@@ -170,8 +164,8 @@ StatusOr<fs::path> FindUnityEyesPack(const std::string& explicit_dir) {
   };
   if (!explicit_dir.empty()) {
     if (usable(explicit_dir)) return fs::path(explicit_dir);
-    return Status::Error(fmt::format(
-        "--assets {}: not an eye model pack (no ShapePCA/mesh_mean.txt there)", explicit_dir));
+    return Status::Error(
+        fmt::format("{}: not an eye model pack (no ShapePCA/mesh_mean.txt there)", explicit_dir));
   }
   if (UnityEyesHidden())
     return Status::Error("the UnityEyes asset pack is hidden (GAZEBANK_HIDE_UNITYEYES is set)");
@@ -215,9 +209,8 @@ StatusOr<PackChoice> FindEyeModelPack(const std::string& assets) {
   };
   if (assets == "builtin") return builtin("asked for with --assets builtin");
   if (assets == "unityeyes") {
-    auto dir = FindUnityEyesPack();
-    if (!dir.ok()) return dir.status();
-    return PackChoice{*dir, "asked for with --assets unityeyes"};
+    GB_ASSIGN_OR_RETURN(auto dir, FindUnityEyesPack());
+    return PackChoice{dir, "asked for with --assets unityeyes"};
   }
   if (assets.empty() || assets == "auto") {
     auto dir = FindUnityEyesPack();
@@ -225,9 +218,8 @@ StatusOr<PackChoice> FindEyeModelPack(const std::string& assets) {
     return builtin(UnityEyesHidden() ? "the UnityEyes pack is hidden (GAZEBANK_HIDE_UNITYEYES)"
                                      : "no UnityEyes pack found (--assets DIR points at one)");
   }
-  auto dir = FindUnityEyesPack(assets);
-  if (!dir.ok()) return dir.status();
-  return PackChoice{*dir, "given with --assets"};
+  GB_ASSIGN_OR_RETURN(auto dir, FindUnityEyesPack(assets));
+  return PackChoice{dir, "given with --assets"};
 }
 
 namespace {
@@ -276,11 +268,10 @@ Status ReadIndexList(const nlohmann::json& topology, const char* key, std::array
 }
 
 StatusOr<PackDescription> ReadPackJson(const fs::path& path) {
-  auto text = ReadFile(path);
-  if (!text.ok()) return text.status();
+  GB_ASSIGN_OR_RETURN(auto text, ReadFile(path));
   PackDescription d;
   try {
-    const auto j = nlohmann::json::parse(*text);
+    const auto j = nlohmann::json::parse(text);
     if (j.value("format", "") != "gazebank-eye-model-pack")
       return Status::Error(path.string() + ": not a gazebank eye model pack description");
     d.name = fmt::format("{}-v{}", j.at("name").get<std::string>(), j.at("version").get<int>());
@@ -326,9 +317,8 @@ StatusOr<EyeModelPack> LoadEyeModelPack(const fs::path& dir) {
     return Status::Error(fmt::format("eye model pack {}: no such folder", dir.string()));
   PackDescription desc;
   if (fs::exists(dir / "pack.json", ec)) {
-    auto d = ReadPackJson(dir / "pack.json");
-    if (!d.ok()) return d.status();
-    desc = std::move(*d);
+    GB_ASSIGN_OR_RETURN(auto d, ReadPackJson(dir / "pack.json"));
+    desc = std::move(d);
   } else {
     desc = UnityEyesDescription();
   }
@@ -339,56 +329,46 @@ StatusOr<EyeModelPack> LoadEyeModelPack(const fs::path& dir) {
   const fs::path pca = dir / "ShapePCA";
 
   // Shape model.
-  auto mean = ReadNumbers(pca / "mesh_mean.txt");
-  if (!mean.ok()) return mean.status();
-  auto comps = ReadNumbers(pca / "pca_components.txt");
-  if (!comps.ok()) return comps.status();
-  auto cmean = ReadNumbers(pca / "transformed_mean.txt");
-  if (!cmean.ok()) return cmean.status();
-  auto cstd = ReadNumbers(pca / "transformed_std.txt");
-  if (!cstd.ok()) return cstd.status();
-  const size_t v = mean->size() / 3, k = cstd->size();
-  if (mean->size() % 3 || v == 0 || k == 0 || comps->size() != v * 3 * k || cmean->size() != k)
+  GB_ASSIGN_OR_RETURN(auto mean, ReadNumbers(pca / "mesh_mean.txt"));
+  GB_ASSIGN_OR_RETURN(auto comps, ReadNumbers(pca / "pca_components.txt"));
+  GB_ASSIGN_OR_RETURN(auto cmean, ReadNumbers(pca / "transformed_mean.txt"));
+  GB_ASSIGN_OR_RETURN(auto cstd, ReadNumbers(pca / "transformed_std.txt"));
+  const size_t v = mean.size() / 3, k = cstd.size();
+  if (mean.size() % 3 || v == 0 || k == 0 || comps.size() != v * 3 * k || cmean.size() != k)
     return Status::Error(
         fmt::format("{}: PCA files disagree in size ({} mean values, {} component "
                     "values, {} stds)",
-                    pca.string(), mean->size(), comps->size(), k));
-  pack.shape.coeff_mean = *cmean;
-  pack.shape.coeff_std = *cstd;
+                    pca.string(), mean.size(), comps.size(), k));
+  pack.shape.coeff_mean = cmean;
+  pack.shape.coeff_std = cstd;
   const glm::dvec3 offset(0.0, 0.0, pack.skin_offset_z_m);
   for (size_t i = 0; i < v; ++i)
-    pack.shape.mean.push_back(
-        FileToUnity({(*mean)[3 * i], (*mean)[3 * i + 1], (*mean)[3 * i + 2]}) + offset);
+    pack.shape.mean.push_back(FileToUnity({mean[3 * i], mean[3 * i + 1], mean[3 * i + 2]}) +
+                              offset);
   pack.shape.components.assign(k, std::vector<glm::dvec3>(v));
   for (size_t i = 0; i < v; ++i)
     for (size_t j = 0; j < k; ++j)
-      pack.shape.components[j][i] =
-          FileToUnity({(*comps)[(3 * i) * k + j], (*comps)[(3 * i + 1) * k + j],
-                       (*comps)[(3 * i + 2) * k + j]});
+      pack.shape.components[j][i] = FileToUnity(
+          {comps[(3 * i) * k + j], comps[(3 * i + 1) * k + j], comps[(3 * i + 2) * k + j]});
 
   // Meshes.
-  auto region = ReadSingleMesh(dir / "eye_region.3ds");
-  if (!region.ok()) return region.status();
-  pack.eye_region = std::move(*region);
+  GB_ASSIGN_OR_RETURN(auto region, ReadSingleMesh(dir / "eye_region.3ds"));
+  pack.eye_region = std::move(region);
   if (pack.eye_region.positions.size() != v || pack.eye_region.uvs.size() != v)
     return Status::Error(fmt::format("{}: eye_region.3ds has {} vertices, the PCA model {}",
                                      dir.string(), pack.eye_region.positions.size(), v));
-  auto eyeball = ReadSingleMesh(dir / "Eyeball" / "eyeball.3ds");
-  if (!eyeball.ok()) return eyeball.status();
-  pack.eyeball = std::move(*eyeball);
-  auto wet = ReadSingleMesh(dir / "Wetness" / "eye_wetness_1.3ds");
-  if (!wet.ok()) return wet.status();
-  pack.wetness = std::move(*wet);
-  auto lashes = ReadSingleMesh(dir / "Lashes" / "eye_lashes.3ds");
-  if (!lashes.ok()) return lashes.status();
-  pack.lash_template = std::move(*lashes);
+  GB_ASSIGN_OR_RETURN(auto eyeball, ReadSingleMesh(dir / "Eyeball" / "eyeball.3ds"));
+  pack.eyeball = std::move(eyeball);
+  GB_ASSIGN_OR_RETURN(auto wet, ReadSingleMesh(dir / "Wetness" / "eye_wetness_1.3ds"));
+  pack.wetness = std::move(wet);
+  GB_ASSIGN_OR_RETURN(auto lashes, ReadSingleMesh(dir / "Lashes" / "eye_lashes.3ds"));
+  pack.lash_template = std::move(lashes);
 
-  auto sub = ReadSubdivision(dir / "SubdivData", "eye_region", v);
-  if (!sub.ok()) return sub.status();
-  pack.eye_region_subdivision = std::move(*sub);
-  auto wsub = ReadSubdivision(dir / "SubdivData", "eye_wetness", pack.wetness.positions.size());
-  if (!wsub.ok()) return wsub.status();
-  pack.wetness_subdivision = std::move(*wsub);
+  GB_ASSIGN_OR_RETURN(auto sub, ReadSubdivision(dir / "SubdivData", "eye_region", v));
+  pack.eye_region_subdivision = std::move(sub);
+  GB_ASSIGN_OR_RETURN(
+      auto wsub, ReadSubdivision(dir / "SubdivData", "eye_wetness", pack.wetness.positions.size()));
+  pack.wetness_subdivision = std::move(wsub);
 
   // Validate topology indices against the meshes.
   const EyeTopology& topo = pack.topology;

@@ -19,43 +19,33 @@
 namespace gazebank::synth {
 namespace fs = std::filesystem;
 
-std::string RenderJobOptions::Check() const {
-  if (out_dir.empty()) return "--out is required";
-  if (count == 0) return "--count must be at least 1";
-  if (size.width <= 0 || size.height <= 0 || size.width > 8192 || size.height > 8192)
-    return fmt::format("--size {}x{}: width and height must be in 1..8192", size.width,
-                       size.height);
-  if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count)
-    return fmt::format("--shard {}/{}: expected K/N with 0 <= K < N", shard_index, shard_count);
+Status RenderJobOptions::Check() const {
+  if (out_dir.empty()) return Status::Error("no output folder given");
+  if (indices.count == 0) return Status::Error("the sample count must be at least 1");
+  GB_RETURN_IF_ERROR(indices.Check());
+  if (size.width <= 0 || size.height <= 0 || size.width > kMaxImageSidePx ||
+      size.height > kMaxImageSidePx)
+    return Status::Error(fmt::format("image size {}x{}: width and height must be in 1..{}",
+                                     size.width, size.height, kMaxImageSidePx));
   if (format != "jpg" && format != "png")
-    return fmt::format("--format {}: expected jpg or png", format);
-  if (jpeg_quality < 1 || jpeg_quality > 100) return "--quality must be in 1..100";
+    return Status::Error(fmt::format("image format '{}': expected jpg or png", format));
+  if (jpeg_quality < 1 || jpeg_quality > 100)
+    return Status::Error(fmt::format("JPEG quality {} must be in 1..100", jpeg_quality));
   return scene.Check();
 }
 
-Status ParseShard(const std::string& text, int* index, int* count) {
-  char slash = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", index, &slash, count, &extra) != 3 || slash != '/' ||
-      *count < 1 || *index < 0 || *index >= *count)
-    return Status::Error(fmt::format("--shard '{}': expected K/N with 0 <= K < N, e.g. 0/4", text));
-  return Status::Ok();
-}
-
-Status ParseRange4(const std::string& text, const std::string& flag, double* a, double* b,
-                   double* c, double* d) {
+StatusOr<std::array<double, 4>> ParseRange4(const std::string& text) {
   std::stringstream ss(text);
   std::string item;
   std::vector<double> v;
   while (std::getline(ss, item, ',')) {
     auto n = ParseNumber(item);
-    if (!n.ok()) return Status::Error(fmt::format("{} '{}': {}", flag, text, n.message()));
+    if (!n.ok()) return Status::Error(fmt::format("'{}': {}", text, n.message()));
     v.push_back(*n);
   }
   if (v.size() != 4)
-    return Status::Error(
-        fmt::format("{} '{}': expected four numbers P,Y,DP,DY in degrees", flag, text));
-  *a = v[0], *b = v[1], *c = v[2], *d = v[3];
-  return Status::Ok();
+    return Status::Error(fmt::format("'{}': expected four numbers P,Y,DP,DY in degrees", text));
+  return std::array<double, 4>{v[0], v[1], v[2], v[3]};
 }
 
 Status WriteImageAtomic(const fs::path& path, const cv::Mat& image, int jpeg_quality) {
@@ -72,29 +62,25 @@ Status WriteImageAtomic(const fs::path& path, const cv::Mat& image, int jpeg_qua
 StatusOr<RenderSetup> OpenRenderSetup(const std::string& assets_dir, const fs::path& hdr_dir,
                                       Preset preset) {
   RenderSetup s;
-  auto choice = FindEyeModelPack(assets_dir);
-  if (!choice.ok()) return choice.status();
-  s.pack_dir = choice->dir;
-  s.pack_why = choice->why;
-  auto pack = LoadEyeModelPack(s.pack_dir);
-  if (!pack.ok()) return pack.status();
-  s.pack = std::make_unique<EyeModelPack>(std::move(pack).value());
-  auto envs = LoadEnvironments(hdr_dir.empty() ? DefaultHdrDir() : hdr_dir);
-  if (!envs.ok()) return envs.status();
-  auto renderer = Renderer::Create(*s.pack, std::move(*envs), RenderOptions::FromPreset(preset));
-  if (!renderer.ok()) return renderer.status();
-  s.renderer = std::move(renderer).value();
+  GB_ASSIGN_OR_RETURN(auto choice, FindEyeModelPack(assets_dir));
+  s.pack_dir = choice.dir;
+  s.pack_why = choice.why;
+  GB_ASSIGN_OR_RETURN(auto pack, LoadEyeModelPack(s.pack_dir));
+  s.pack = std::make_unique<EyeModelPack>(std::move(pack));
+  GB_ASSIGN_OR_RETURN(auto envs, LoadEnvironments(hdr_dir.empty() ? DefaultHdrDir() : hdr_dir));
+  GB_ASSIGN_OR_RETURN(
+      auto renderer, Renderer::Create(*s.pack, std::move(envs), RenderOptions::FromPreset(preset)));
+  s.renderer = std::move(renderer);
   return s;
 }
 
 StatusOr<RenderJobResult> RunRenderJob(const RenderJobOptions& o) {
-  if (const std::string e = o.Check(); !e.empty()) return Status::Error(e);
+  GB_RETURN_IF_ERROR(o.Check());
   GB_RETURN_IF_ERROR(EnsureDirectory(o.out_dir));
-  auto setup = OpenRenderSetup(o.assets_dir, o.hdr_dir, o.preset);
-  if (!setup.ok()) return setup.status();
-  const EyeModelPack* pack = setup->pack.get();
-  Renderer& r = *setup->renderer;
-  GB_LOG_INFO("eye model pack: {} ({}): {}", pack->name, setup->pack_dir.string(), setup->pack_why);
+  GB_ASSIGN_OR_RETURN(auto setup, OpenRenderSetup(o.assets_dir, o.hdr_dir, o.preset));
+  const EyeModelPack* pack = setup.pack.get();
+  Renderer& r = *setup.renderer;
+  GB_LOG_INFO("eye model pack: {} ({}): {}", pack->name, setup.pack_dir.string(), setup.pack_why);
   GB_LOG_INFO("renderer: {}; preset {}", r.gl_description(), PresetName(o.preset));
   const std::vector<std::string> env_names = r.environment_names();
 
@@ -103,8 +89,8 @@ StatusOr<RenderJobResult> RunRenderJob(const RenderJobOptions& o) {
   ds["version"] = 1;
   ds["model_pack"] = pack->name;
   ds["seed"] = o.seed;
-  ds["start"] = o.start;
-  ds["count"] = o.count;
+  ds["start"] = o.indices.start;
+  ds["count"] = o.indices.count;
   ds["image_size"] = {o.size.width, o.size.height};
   ds["format"] = o.format;
   ds["preset"] = PresetName(o.preset);
@@ -133,15 +119,14 @@ StatusOr<RenderJobResult> RunRenderJob(const RenderJobOptions& o) {
     } else if (fs::is_regular_file(o.from_json, ec)) {
       files.push_back(o.from_json);
     } else {
-      return Status::Error(
-          fmt::format("--from-json {}: no such file or folder", o.from_json.string()));
+      return Status::Error(fmt::format("{}: no such file or folder of JSON samples to re-render",
+                                       o.from_json.string()));
     }
     const auto t0 = std::chrono::steady_clock::now();
     ProgressReporter progress(files.size(), {.label = "re-render", .enabled = o.progress});
     for (const fs::path& f : files) {
-      auto sample = ReadEyeSampleFile(f, o.from_json_size);
-      if (!sample.ok()) return sample.status();
-      auto scene = SceneFromSample(*sample, *pack, env_names);
+      GB_ASSIGN_OR_RETURN(auto sample, ReadEyeSampleFile(f, o.from_json_size));
+      auto scene = SceneFromSample(sample, *pack, env_names);
       if (!scene.ok()) return scene.status().WithContext(f.string());
       const EyeGeometry geo = BuildSceneGeometry(*pack, *scene, r.options().lashes);
       const EyeCamera cam = MakeCamera(scene->camera_pitch_deg, scene->camera_yaw_deg, o.size);
@@ -160,14 +145,10 @@ StatusOr<RenderJobResult> RunRenderJob(const RenderJobOptions& o) {
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return result;
   }
-  // How many indices of [start, start + count) fall in this shard (for the progress total).
-  uint64_t mine = 0;
-  for (uint64_t i = o.start; i < o.start + o.count; ++i)
-    mine += static_cast<int>(i % o.shard_count) == o.shard_index;
-  ProgressReporter progress(mine, {.label = "render", .enabled = o.progress});
+  ProgressReporter progress(o.indices.size(), {.label = "render", .enabled = o.progress});
   const auto t0 = std::chrono::steady_clock::now();
-  for (uint64_t i = o.start; i < o.start + o.count; ++i) {
-    if (static_cast<int>(i % o.shard_count) != o.shard_index) continue;
+  for (uint64_t i = o.indices.start; i < o.indices.end(); ++i) {
+    if (!o.indices.Contains(i)) continue;
     const fs::path json_path = o.out_dir / fmt::format("{}.json", i);
     const fs::path img_path = o.out_dir / fmt::format("{}.{}", i, o.format);
     std::error_code ec;

@@ -7,10 +7,12 @@
 // on resume; anything else is redone.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <string>
 
 #include "core/geometry.h"
+#include "core/index_set.h"
 #include "core/status.h"
 #include "synth/renderer.h"
 #include "synth/scene.h"
@@ -19,9 +21,7 @@ namespace gazebank::synth {
 
 struct RenderJobOptions {
   std::filesystem::path out_dir;
-  uint64_t count = 1;
-  uint64_t start = 1;  // UnityEyes numbers its files from 1
-  int shard_index = 0, shard_count = 1;
+  IndexSet indices{.start = 1, .count = 1};  // UnityEyes numbers its files from 1
   cv::Size size{400, 300};
   uint64_t seed = 1;
   SceneOptions scene;
@@ -36,7 +36,7 @@ struct RenderJobOptions {
   // not record their image size: `from_json_size` gives it (UnityEyes' default is 800x600).
   std::filesystem::path from_json;
   cv::Size from_json_size{800, 600};
-  std::string Check() const;
+  Status Check() const;  // OK, or what is wrong
 };
 
 struct RenderJobResult {
@@ -59,10 +59,10 @@ struct RenderSetup {
 StatusOr<RenderSetup> OpenRenderSetup(const std::string& assets_dir,
                                       const std::filesystem::path& hdr_dir, Preset preset);
 
-// Parses "0/4" and "P,Y,DP,DY" flag values; errors name the flag. (Sizes: core/geometry.h.)
-Status ParseShard(const std::string& text, int* index, int* count);
-Status ParseRange4(const std::string& text, const std::string& flag, double* a, double* b,
-                   double* c, double* d);
+// Parses "P,Y,DP,DY" (four numbers: a centre and spread of pitch and yaw, degrees). Errors quote
+// the text; the caller names where it came from. (Shards: core/index_set.h; sizes:
+// core/geometry.h.)
+StatusOr<std::array<double, 4>> ParseRange4(const std::string& text);
 
 // Encodes an image (by extension) and writes it atomically.
 Status WriteImageAtomic(const std::filesystem::path& path, const cv::Mat& image, int jpeg_quality);

@@ -16,8 +16,11 @@
 #include <fmt/format.h>
 
 #include "core/angles.h"
+#include "core/geometry.h"
 #include "core/log.h"
+#include "synth/environment.h"
 #include "synth/shaders.h"
+#include "synth/unity_frame.h"
 
 namespace gazebank::synth {
 namespace {
@@ -115,16 +118,14 @@ StatusOr<GLuint> Compile(GLenum kind, const char* src, const char* name) {
 }
 
 StatusOr<GLuint> Program(const char* vs, const char* fs, const char* name) {
-  auto v = Compile(GL_VERTEX_SHADER, vs, name);
-  if (!v.ok()) return v.status();
-  auto f = Compile(GL_FRAGMENT_SHADER, fs, name);
-  if (!f.ok()) return f.status();
+  GB_ASSIGN_OR_RETURN(auto v, Compile(GL_VERTEX_SHADER, vs, name));
+  GB_ASSIGN_OR_RETURN(auto f, Compile(GL_FRAGMENT_SHADER, fs, name));
   GLuint p = glCreateProgram();
-  glAttachShader(p, *v);
-  glAttachShader(p, *f);
+  glAttachShader(p, v);
+  glAttachShader(p, f);
   glLinkProgram(p);
-  glDeleteShader(*v);
-  glDeleteShader(*f);
+  glDeleteShader(v);
+  glDeleteShader(f);
   GLint ok = 0;
   glGetProgramiv(p, GL_LINK_STATUS, &ok);
   if (!ok) {
@@ -179,7 +180,7 @@ std::vector<Vertex> MakeVertices(const std::vector<glm::dvec3>& pos_m,
                                  const std::vector<glm::dvec2>* uvs) {
   std::vector<Vertex> out(pos_m.size());
   for (size_t i = 0; i < pos_m.size(); ++i) {
-    const glm::dvec3 p = 100.0 * pos_m[i];
+    const glm::dvec3 p = kWorldPerMetre * pos_m[i];
     out[i] = {{float(p.x), float(p.y), float(p.z)},
               {float(normals[i].x), float(normals[i].y), float(normals[i].z)},
               {uvs ? float((*uvs)[i].x) : 0.f, uvs ? float((*uvs)[i].y) : 0.f}};
@@ -195,7 +196,7 @@ StatusOr<Preset> ParsePreset(const std::string& name) {
   if (name == "fast") return Preset::kFast;
   if (name == "balanced") return Preset::kBalanced;
   if (name == "full") return Preset::kFull;
-  return Status::Error(fmt::format("--preset '{}': expected fast, balanced or full", name));
+  return Status::Error(fmt::format("'{}': expected fast, balanced or full", name));
 }
 
 const char* PresetName(Preset p) {
@@ -238,13 +239,14 @@ RenderOptions RenderOptions::FromPreset(Preset preset) {
   return o;
 }
 
-std::string RenderOptions::Check() const {
-  if (msaa_samples < 1 || msaa_samples > 16) return "msaa samples must be in 1..16";
-  if (shadow_map_size < 0 || shadow_map_size > 8192) return "shadow map size must be in 0..8192";
-  if (shadow_taps != 1 && shadow_taps != 4) return "shadow taps must be 1 or 4";
-  if (max_texture_size < 16) return "max texture size must be at least 16";
-  if (!(background >= 0 && background <= 1)) return "background must be in [0, 1]";
-  return {};
+Status RenderOptions::Check() const {
+  if (msaa_samples < 1 || msaa_samples > 16) return Status::Error("msaa samples must be in 1..16");
+  if (shadow_map_size < 0 || shadow_map_size > 8192)
+    return Status::Error("shadow map size must be in 0..8192");
+  if (shadow_taps != 1 && shadow_taps != 4) return Status::Error("shadow taps must be 1 or 4");
+  if (max_texture_size < 16) return Status::Error("max texture size must be at least 16");
+  if (!(background >= 0 && background <= 1)) return Status::Error("background must be in [0, 1]");
+  return Status::Ok();
 }
 
 struct Renderer::Impl {
@@ -274,18 +276,15 @@ struct Renderer::Impl {
     auto it = skins.find(index);
     if (it != skins.end()) return &it->second;
     const SkinTextureSet& set = pack->skins[index];
-    auto color = LoadImage(set.color, cv::IMREAD_COLOR, max_size);
-    if (!color.ok()) return color.status();
-    auto down = LoadImage(set.color_look_down, cv::IMREAD_COLOR, max_size);
-    if (!down.ok()) return down.status();
-    auto height = LoadImage(set.height, cv::IMREAD_GRAYSCALE, max_size);
-    if (!height.ok()) return height.status();
+    GB_ASSIGN_OR_RETURN(auto color, LoadImage(set.color, cv::IMREAD_COLOR, max_size));
+    GB_ASSIGN_OR_RETURN(auto down, LoadImage(set.color_look_down, cv::IMREAD_COLOR, max_size));
+    GB_ASSIGN_OR_RETURN(auto height, LoadImage(set.height, cv::IMREAD_GRAYSCALE, max_size));
     Skin s;
-    s.color = UploadTexture(*color, false, false);
-    s.down = UploadTexture(*down, false, false);
-    s.bump = UploadTexture(NormalMapFromHeight(*height, set.bumpiness), true, false);
+    s.color = UploadTexture(color, false, false);
+    s.down = UploadTexture(down, false, false);
+    s.bump = UploadTexture(NormalMapFromHeight(height, set.bumpiness), true, false);
     // The corner texel holds the average skin colour (SPEC.md 2.4); caruncle = lerp(it, pink, 0.4).
-    const cv::Vec3b c = color->at<cv::Vec3b>(0, 0);
+    const cv::Vec3b c = color.at<cv::Vec3b>(0, 0);
     const glm::vec3 avg(c[2] / 255.f, c[1] / 255.f, c[0] / 255.f);
     s.caruncle = glm::mix(avg, glm::vec3(172, 89, 89) / 255.f, 0.4f);
     return &skins.emplace(index, s).first->second;
@@ -343,17 +342,18 @@ struct Renderer::Impl {
     glUniform1i(glGetUniformLocation(prog, "uShadowMap"), 7);
     glUniform1i(glGetUniformLocation(prog, "uEnv"), 6);
     glUniform1f(glGetUniformLocation(prog, "uEnvRotation"), float(DegToRad(l.rotation_deg)));
-    const float env_scale = float(0.6627 * 2.0 * l.exposure);
+    // Unity's cubemap skybox shader (unityeyes/SPEC.md, lighting): HDR colour x the material's
+    // tint 0.6627 x 2 (its gamma-space doubling) x exposure.
+    constexpr double kSkyboxTint = 0.6627, kSkyboxGammaDoubling = 2.0;
+    const float env_scale = float(kSkyboxTint * kSkyboxGammaDoubling * l.exposure);
     glUniform1f(glGetUniformLocation(prog, "uEnvScale"), env_scale);
     glUniform1f(glGetUniformLocation(prog, "uEnvMaxLod"), 6.0f);
     std::array<glm::vec3, 9> sh{};
     if (l.environment >= 0 && l.environment < static_cast<int>(envs.size())) {
       // Ambient diffuse = irradiance / pi; the basis constants are folded in here.
       const auto& c = envs[l.environment].irradiance_sh;
-      const double k[9] = {0.282095, 0.488603, 0.488603, 0.488603, 1.092548,
-                           1.092548, 0.315392, 1.092548, 0.546274};
       for (int i = 0; i < 9; ++i)
-        sh[i] = glm::vec3(c[i] * (k[i] / kPi * env_scale * l.ambient_intensity));
+        sh[i] = glm::vec3(c[i] * (kShConstants[i] / kPi * env_scale * l.ambient_intensity));
     } else {
       sh[0] = glm::vec3(float(0.5 * l.ambient_intensity));
     }
@@ -379,11 +379,10 @@ std::vector<std::string> Renderer::environment_names() const {
 StatusOr<std::unique_ptr<Renderer>> Renderer::Create(const EyeModelPack& pack,
                                                      std::vector<Environment> environments,
                                                      const RenderOptions& options) {
-  if (const std::string e = options.Check(); !e.empty()) return Status::Error(e);
-  auto ctx = GlContext::Create();
-  if (!ctx.ok()) return ctx.status();
+  GB_RETURN_IF_ERROR(options.Check());
+  GB_ASSIGN_OR_RETURN(auto ctx, GlContext::Create());
   std::unique_ptr<Renderer> r(new Renderer());
-  r->context_ = std::move(*ctx);
+  r->context_ = std::move(ctx);
   r->options_ = options;
   r->impl_ = std::make_unique<Impl>();
   Impl& m = *r->impl_;
@@ -399,13 +398,11 @@ StatusOr<std::unique_ptr<Renderer>> Renderer::Create(const EyeModelPack& pack,
                      P{&m.eye_prog, shaders::kEyeballFragment, "eyeball"},
                      P{&m.wet_prog, shaders::kWetnessFragment, "wetness"},
                      P{&m.lash_prog, shaders::kLashFragment, "lashes"}}) {
-    auto prog = Program(shaders::kMeshVertex, p.fs, p.name);
-    if (!prog.ok()) return prog.status();
-    *p.out = *prog;
+    GB_ASSIGN_OR_RETURN(auto prog, Program(shaders::kMeshVertex, p.fs, p.name));
+    *p.out = prog;
   }
-  auto depth = Program(shaders::kDepthVertex, shaders::kDepthFragment, "depth");
-  if (!depth.ok()) return depth.status();
-  m.depth_prog = *depth;
+  GB_ASSIGN_OR_RETURN(auto depth, Program(shaders::kDepthVertex, shaders::kDepthFragment, "depth"));
+  m.depth_prog = depth;
 
   m.region.Create(pack.eye_region_subdivision.triangles);
   m.eyeball.Create(pack.eyeball.triangles);
@@ -427,30 +424,24 @@ StatusOr<std::unique_ptr<Renderer>> Renderer::Create(const EyeModelPack& pack,
 
   const int tmax = options.max_texture_size;
   for (const IrisTexture& t : pack.irises) {
-    auto img = LoadImage(t.path, cv::IMREAD_COLOR, tmax);
-    if (!img.ok()) return img.status();
-    m.iris_tex.push_back(UploadTexture(*img, false, false));
+    GB_ASSIGN_OR_RETURN(auto img, LoadImage(t.path, cv::IMREAD_COLOR, tmax));
+    m.iris_tex.push_back(UploadTexture(img, false, false));
   }
-  auto gloss = LoadImage(pack.eyeball_gloss, cv::IMREAD_GRAYSCALE, tmax);
-  if (!gloss.ok()) return gloss.status();
-  m.gloss_tex = UploadTexture(*gloss, false, false);
-  auto eh = LoadImage(pack.eyeball_height, cv::IMREAD_GRAYSCALE, tmax);
-  if (!eh.ok()) return eh.status();
-  m.eye_bump_tex = UploadTexture(NormalMapFromHeight(*eh, pack.eyeball_bumpiness), true, false);
-  auto lut = LoadImage(pack.skin_scatter_lut, cv::IMREAD_COLOR, 256);
-  if (!lut.ok()) return lut.status();
-  m.lut_tex = UploadTexture(*lut, false, true, false);
-  auto detail = LoadImage(pack.skin_detail_height, cv::IMREAD_GRAYSCALE, 512);
-  if (!detail.ok()) return detail.status();
+  GB_ASSIGN_OR_RETURN(auto gloss, LoadImage(pack.eyeball_gloss, cv::IMREAD_GRAYSCALE, tmax));
+  m.gloss_tex = UploadTexture(gloss, false, false);
+  GB_ASSIGN_OR_RETURN(auto eh, LoadImage(pack.eyeball_height, cv::IMREAD_GRAYSCALE, tmax));
+  m.eye_bump_tex = UploadTexture(NormalMapFromHeight(eh, pack.eyeball_bumpiness), true, false);
+  GB_ASSIGN_OR_RETURN(auto lut, LoadImage(pack.skin_scatter_lut, cv::IMREAD_COLOR, 256));
+  m.lut_tex = UploadTexture(lut, false, true, false);
+  GB_ASSIGN_OR_RETURN(auto detail, LoadImage(pack.skin_detail_height, cv::IMREAD_GRAYSCALE, 512));
   m.detail_tex =
-      UploadTexture(NormalMapFromHeight(*detail, pack.skin_detail_bumpiness), true, false);
-  auto margin = LoadImage(pack.margin_mask, cv::IMREAD_GRAYSCALE, std::min(tmax, 512));
-  if (!margin.ok()) return margin.status();
-  m.margin_tex = UploadTexture(*margin, false, false);
+      UploadTexture(NormalMapFromHeight(detail, pack.skin_detail_bumpiness), true, false);
+  GB_ASSIGN_OR_RETURN(auto margin,
+                      LoadImage(pack.margin_mask, cv::IMREAD_GRAYSCALE, std::min(tmax, 512)));
+  m.margin_tex = UploadTexture(margin, false, false);
   for (int i = 0; i < 4; ++i) {
-    auto lash = LoadImage(pack.lashes[i], cv::IMREAD_UNCHANGED, 0);
-    if (!lash.ok()) return lash.status();
-    cv::Mat l = *lash;
+    GB_ASSIGN_OR_RETURN(auto lash, LoadImage(pack.lashes[i], cv::IMREAD_UNCHANGED, 0));
+    cv::Mat l = lash;
     if (l.channels() == 2) {  // grey + alpha PNG
       std::vector<cv::Mat> ga;
       cv::split(l, ga);
@@ -494,12 +485,12 @@ StatusOr<std::unique_ptr<Renderer>> Renderer::Create(const EyeModelPack& pack,
 namespace {
 // Clip-space transform that maps the full image's normalised device coordinates onto a window's:
 // ndc -> image pixels -> (mirror for a right eye) -> window pixels -> window ndc.
-glm::dmat4 WindowTransform(const EyeCamera& cam, bool right_eye) {
+glm::dmat4 WindowTransform(const EyeCamera& cam, Eye eye) {
   const double w = cam.image_size.width, h = cam.image_size.height;
   const double wo = cam.window_size.width, ho = cam.window_size.height;
   const cv::Matx33d image_from_ndc(w / 2, 0, w / 2 - 0.5, 0, -h / 2, h / 2 - 0.5, 0, 0, 1);
   const cv::Matx33d mirror =
-      right_eye ? cv::Matx33d(-1, 0, w - 1, 0, 1, 0, 0, 0, 1) : cv::Matx33d::eye();
+      eye == Eye::kRight ? cv::Matx33d(-1, 0, w - 1, 0, 1, 0, 0, 0, 1) : cv::Matx33d::eye();
   const cv::Matx23d& m = *cam.window_from_image;
   const cv::Matx33d window_from_image(m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), 0, 0,
                                       1);
@@ -517,15 +508,15 @@ StatusOr<cv::Mat> Renderer::Render(const SceneParams& scene, const EyeGeometry& 
   Impl& m = *impl_;
   const EyeModelPack& pack = *m.pack;
   const cv::Size size = cam.window_from_image ? cam.window_size : cam.image_size;
-  if (size.width <= 0 || size.height <= 0 || size.width > 8192 || size.height > 8192)
+  if (size.width <= 0 || size.height <= 0 || size.width > kMaxImageSidePx ||
+      size.height > kMaxImageSidePx)
     return Status::Error(
-        fmt::format("image size {}x{} is not in 1..8192", size.width, size.height));
+        fmt::format("image size {}x{} is not in 1..{}", size.width, size.height, kMaxImageSidePx));
   if (scene.skin < 0 || scene.skin >= static_cast<int>(pack.skins.size()) || scene.iris < 0 ||
       scene.iris >= static_cast<int>(pack.irises.size()))
     return Status::Error("scene names a skin or iris texture the pack does not have");
   context_->MakeCurrent();
-  auto skin = m.GetSkin(scene.skin, options_.max_texture_size);
-  if (!skin.ok()) return skin.status();
+  GB_ASSIGN_OR_RETURN(auto skin, m.GetSkin(scene.skin, options_.max_texture_size));
 
   // Geometry into vertex buffers (world units, cm).
   const Subdivision& sub = pack.eye_region_subdivision;
@@ -553,7 +544,7 @@ StatusOr<cv::Mat> Renderer::Render(const SceneParams& scene, const EyeGeometry& 
   const double hh = cam.ortho_half_height_cm;
   const double hw_image = hh * cam.image_size.width / cam.image_size.height;
   glm::dmat4 proj = glm::ortho(-hw_image, hw_image, -hh, hh, 1.0, 30.0);
-  if (cam.window_from_image) proj = WindowTransform(cam, scene.right_eye) * proj;
+  if (cam.window_from_image) proj = WindowTransform(cam, scene.eye) * proj;
   const glm::mat4 view_proj = ToMat4(proj * view);
 
   // Shadow pass: skipped when the light cannot be seen.
@@ -609,17 +600,22 @@ StatusOr<cv::Mat> Renderer::Render(const SceneParams& scene, const EyeGeometry& 
   const glm::mat3 eye_rot(geo.eye_rotation);
   glUniformMatrix3fv(glGetUniformLocation(m.eye_prog, "uEyeRotation"), 1, GL_FALSE,
                      glm::value_ptr(eye_rot));
-  glUniform1f(glGetUniformLocation(m.eye_prog, "uRefractiveIndex"), 1.2f);
+  // The index of refraction of the iris look-up (paper eq. 1-2): lower than a real cornea's 1.376,
+  // as the look-up bends the view ray once and then walks to a flat iris plane. Set when the
+  // renderer was written (34b6e7c) by eye against the original's renders, not fitted since.
+  constexpr float kIrisLookupRefractiveIndex = 1.2f;
+  glUniform1f(glGetUniformLocation(m.eye_prog, "uRefractiveIndex"), kIrisLookupRefractiveIndex);
   glUniform1f(glGetUniformLocation(m.eye_prog, "uPupil"), float(scene.pupil));
-  glUniform1f(glGetUniformLocation(m.eye_prog, "uIrisPlane"), float(pack.iris_plane_m * 100.0));
+  glUniform1f(glGetUniformLocation(m.eye_prog, "uIrisPlane"),
+              float(pack.iris_plane_m * kWorldPerMetre));
   glUniform4f(glGetUniformLocation(m.eye_prog, "uMask"), 0, 1, 0, options_.segmentation ? 1 : 0);
   m.eyeball.Draw();
 
   // Skin.
   m.SetCommonUniforms(m.skin_prog, view_proj, light_vp, scene, cam, taps, options_.shadow_map_size);
-  bind(m.skin_prog, "uColor", 0, (*skin)->color);
-  bind(m.skin_prog, "uColorDown", 1, (*skin)->down);
-  bind(m.skin_prog, "uBump", 2, (*skin)->bump);
+  bind(m.skin_prog, "uColor", 0, skin->color);
+  bind(m.skin_prog, "uColorDown", 1, skin->down);
+  bind(m.skin_prog, "uBump", 2, skin->bump);
   bind(m.skin_prog, "uDetail", 3, m.detail_tex);
   bind(m.skin_prog, "uMargin", 4, m.margin_tex);
   bind(m.skin_prog, "uLut", 5, m.lut_tex);
@@ -627,7 +623,7 @@ StatusOr<cv::Mat> Renderer::Render(const SceneParams& scene, const EyeGeometry& 
   const double w = std::pow(std::clamp(theta / 30.0, 0.0, 1.0), 2.0);
   glUniform1f(glGetUniformLocation(m.skin_prog, "uLookDown"), float(w));
   glUniform3fv(glGetUniformLocation(m.skin_prog, "uCaruncleColor"), 1,
-               glm::value_ptr((*skin)->caruncle));
+               glm::value_ptr(skin->caruncle));
   glUniform1i(glGetUniformLocation(m.skin_prog, "uIndirectSpecular"),
               options_.indirect_specular ? 1 : 0);
   glUniform4f(glGetUniformLocation(m.skin_prog, "uMask"), 1, 0, 0, options_.segmentation ? 1 : 0);
@@ -643,11 +639,12 @@ StatusOr<cv::Mat> Renderer::Render(const SceneParams& scene, const EyeGeometry& 
     m.wetness.Draw();
     ++stats_.wetness_draws;
   }
-  // Lash strips wholly outside the frame (a crop window away from the lids) are not drawn.
+  // Lash strips wholly outside the frame (a crop window away from the lids) are not drawn. Their
+  // points are in metres, the view in world units (as MakeVertices converts them for drawing).
   auto outside = [&](const LashStrip& strip) {
     glm::vec2 lo(1e30f), hi(-1e30f);
     for (const auto& p : strip.points) {
-      const glm::vec4 c = view_proj * glm::vec4(glm::vec3(p), 1.0f);
+      const glm::vec4 c = view_proj * glm::vec4(glm::vec3(kWorldPerMetre * p), 1.0f);
       const glm::vec2 ndc = glm::vec2(c) / c.w;
       lo = glm::min(lo, ndc), hi = glm::max(hi, ndc);
     }
@@ -695,7 +692,7 @@ StatusOr<cv::Mat> Renderer::Render(const SceneParams& scene, const EyeGeometry& 
   cv::Mat bgr;
   cv::cvtColor(rgba, bgr, cv::COLOR_BGRA2BGR);
   // GL rows are bottom-up; right eyes are mirrored (a window's transform already includes it).
-  cv::flip(bgr, bgr, scene.right_eye && !cam.window_from_image ? -1 : 0);
+  cv::flip(bgr, bgr, scene.eye == Eye::kRight && !cam.window_from_image ? -1 : 0);
   return bgr;
 }
 

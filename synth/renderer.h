@@ -42,7 +42,7 @@ struct RenderOptions {
   // lashes or wetness. For analytic tests of the landmarks (and as a segmentation output).
   bool segmentation = false;
   static RenderOptions FromPreset(Preset preset);
-  std::string Check() const;  // empty when valid
+  Status Check() const;  // OK, or what is wrong
 };
 
 struct RenderStats {
@@ -64,7 +64,7 @@ class Renderer {
                                                     const RenderOptions& options);
 
   // Renders one scene at camera.image_size. Returns 8-bit BGR, top row first. A right eye
-  // (scene.right_eye) comes out mirrored, as DescribeScene's metadata expects.
+  // (scene.eye == Eye::kRight) comes out mirrored, as DescribeScene's metadata expects.
   StatusOr<cv::Mat> Render(const SceneParams& scene, const EyeGeometry& geometry,
                            const EyeCamera& camera);
 

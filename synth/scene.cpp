@@ -11,6 +11,7 @@
 #include "core/angles.h"
 #include "core/geometry.h"
 #include "core/random.h"
+#include "synth/unity_frame.h"
 
 namespace gazebank::synth {
 namespace {
@@ -35,30 +36,26 @@ glm::dvec3 HsvToRgb(double h, double s, double v) {
   }
 }
 
-double Wrap360(double deg) {
-  double w = std::fmod(deg, 360.0);
-  return w < 0 ? w + 360.0 : w;
-}
-
 }  // namespace
 
-std::string SceneOptions::Check() const {
-  auto range = [](const char* flag, double c, double spread, double limit) -> std::string {
+Status SceneOptions::Check() const {
+  auto range = [](const char* what, double c, double spread, double limit) -> Status {
     if (!std::isfinite(c) || !std::isfinite(spread))
-      return fmt::format("{}: values must be finite", flag);
-    if (spread < 0) return fmt::format("{}: the spread {} must not be negative", flag, spread);
+      return Status::Error(fmt::format("{}: values must be finite", what));
+    if (spread < 0)
+      return Status::Error(fmt::format("{}: the spread {} must not be negative", what, spread));
     if (std::abs(c) + spread > limit)
-      return fmt::format("{}: {} +- {} reaches past +-{} degrees", flag, c, spread, limit);
-    return {};
+      return Status::Error(
+          fmt::format("{}: {} +- {} reaches past +-{} degrees", what, c, spread, limit));
+    return Status::Ok();
   };
-  for (const std::string& e : {range("--gaze pitch", gaze_pitch_deg, gaze_dpitch_deg, 60),
-                               range("--gaze yaw", gaze_yaw_deg, gaze_dyaw_deg, 60),
-                               range("--camera pitch", camera_pitch_deg, camera_dpitch_deg, 90),
-                               range("--camera yaw", camera_yaw_deg, camera_dyaw_deg, 90)})
-    if (!e.empty()) return e;
+  GB_RETURN_IF_ERROR(range("gaze pitch", gaze_pitch_deg, gaze_dpitch_deg, 60));
+  GB_RETURN_IF_ERROR(range("gaze yaw", gaze_yaw_deg, gaze_dyaw_deg, 60));
+  GB_RETURN_IF_ERROR(range("camera pitch", camera_pitch_deg, camera_dpitch_deg, 90));
+  GB_RETURN_IF_ERROR(range("camera yaw", camera_yaw_deg, camera_dyaw_deg, 90));
   if (!std::isfinite(pca_scale) || pca_scale < 0 || pca_scale > 5)
-    return fmt::format("--pca-scale {} must be in [0, 5]", pca_scale);
-  return {};
+    return Status::Error(fmt::format("shape coefficient scale {} must be in [0, 5]", pca_scale));
+  return Status::Ok();
 }
 
 SceneParams SampleScene(const SceneOptions& o, const EyeModelPack& pack, uint64_t seed,
@@ -67,7 +64,9 @@ SceneParams SampleScene(const SceneOptions& o, const EyeModelPack& pack, uint64_
   s.seed = seed;
   s.index = index;
   RandomStream side(seed, index, "side");
-  s.right_eye = o.eye == EyeSide::kRight || (o.eye == EyeSide::kBoth && side.Uniform() < 0.5);
+  s.eye = o.eye == EyeSide::kRight || (o.eye == EyeSide::kBoth && side.Uniform() < 0.5)
+              ? Eye::kRight
+              : Eye::kLeft;
 
   RandomStream gaze(seed, index, "gaze");
   const double pitch =
@@ -80,7 +79,7 @@ SceneParams SampleScene(const SceneOptions& o, const EyeModelPack& pack, uint64_
   const double cy =
       cam.Uniform(o.camera_yaw_deg - o.camera_dyaw_deg, o.camera_yaw_deg + o.camera_dyaw_deg);
   // A right eye is rendered as the mirror image of a left eye: yaws change sign in the model.
-  const double mirror = s.right_eye ? -1.0 : 1.0;
+  const double mirror = s.eye == Eye::kRight ? -1.0 : 1.0;
   s.eye_euler_x_deg = -pitch;
   s.eye_euler_y_deg = mirror * yaw;
   s.camera_pitch_deg = cp;
@@ -124,7 +123,7 @@ SceneParams SampleScene(const SceneOptions& o, const EyeModelPack& pack, uint64_
 }
 
 glm::dvec3 EyeCamera::ToCameraUnity(const glm::dvec3& p_local_m) const {
-  return glm::transpose(rotation) * (100.0 * p_local_m - position_world);
+  return glm::transpose(rotation) * (kWorldPerMetre * p_local_m - position_world);
 }
 
 ImageLandmark EyeCamera::Project(const glm::dvec3& p_local_m) const {
@@ -176,8 +175,8 @@ EyeSample DescribeScene(const EyeModelPack& pack, const SceneParams& scene, cons
   s.lighting.skybox_exposure = l.exposure;
   s.lighting.skybox_rotation_deg = l.rotation_deg;
   s.lighting.ambient_intensity = l.ambient_intensity;
-  s.lighting.light_rotation_deg = {Wrap360(l.light_elevation_deg),
-                                   Wrap360(180.0 + l.light_azimuth_deg), 0.0};
+  s.lighting.light_rotation_deg = {Wrap360Deg(l.light_elevation_deg),
+                                   Wrap360Deg(180.0 + l.light_azimuth_deg), 0.0};
   s.lighting.light_intensity = l.light_intensity;
   s.pca_shape_coeffs = scene.shape_coeffs;
   s.primary_skin_texture = pack.skins[scene.skin].id + "_color";
@@ -187,7 +186,7 @@ EyeSample DescribeScene(const EyeModelPack& pack, const SceneParams& scene, cons
   SampleExtras e;
   e.seed = scene.seed;
   e.index = scene.index;
-  e.eye_side = "left";
+  e.eye_side = Eye::kLeft;
   e.model_pack = pack.name;
   auto to_cv_mm = [&](const glm::dvec3& p) {
     const glm::dvec3 pc = camera.ToCameraUnity(p);
@@ -235,7 +234,7 @@ EyeSample DescribeScene(const EyeModelPack& pack, const SceneParams& scene, cons
   e.details["light_direction_in_camera"] = {ld.x, ld.y, ld.z};
   e.details["interior_margin_rendered_px"] = rendered;
   s.extras = std::move(e);
-  if (scene.right_eye) MirrorSample(&s);
+  if (scene.eye == Eye::kRight) MirrorSample(&s);
   return s;
 }
 
@@ -248,7 +247,7 @@ void MirrorSample(EyeSample* s) {
   s->camera_yaw_rad = -s->camera_yaw_rad;
   if (s->extras) {
     SampleExtras& e = *s->extras;
-    e.eye_side = e.eye_side == "left" ? "right" : "left";
+    e.eye_side = OtherEye(e.eye_side);
     e.medial_corner_px = flip(e.medial_corner_px);
     e.lateral_corner_px = flip(e.lateral_corner_px);
     e.eyeball_center_px = flip(e.eyeball_center_px);
@@ -266,8 +265,8 @@ void MirrorSample(EyeSample* s) {
 StatusOr<SceneParams> SceneFromSample(const EyeSample& sample, const EyeModelPack& pack,
                                       const std::vector<std::string>& environment_names) {
   SceneParams s;
-  s.right_eye = sample.extras && sample.extras->eye_side == "right";
-  const double mirror = s.right_eye ? -1.0 : 1.0;
+  s.eye = sample.extras ? sample.extras->eye_side : Eye::kLeft;
+  const double mirror = s.eye == Eye::kRight ? -1.0 : 1.0;
   if (sample.extras) {
     s.seed = sample.extras->seed;
     s.index = sample.extras->index;

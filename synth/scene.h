@@ -37,7 +37,7 @@ struct SceneOptions {
   double camera_pitch_deg = 0, camera_yaw_deg = 0, camera_dpitch_deg = 20, camera_dyaw_deg = 40;
   double pca_scale = 1.0;  // kappa: PCA coefficients ~ N(0, (kappa sigma)^2)
   EyeSide eye = EyeSide::kLeft;
-  std::string Check() const;  // empty when valid, else what is wrong
+  Status Check() const;  // OK, or what is wrong
 };
 
 struct LightingParams {
@@ -55,7 +55,7 @@ struct LightingParams {
 struct SceneParams {
   uint64_t seed = 0;
   uint64_t index = 0;
-  bool right_eye = false;  // rendered as the mirror image of a left eye
+  Eye eye = Eye::kLeft;  // a right eye is rendered as the mirror image of a left eye
   // Eyeball and camera in the left-eye model's frame U (for a right eye, the mirrored values).
   double eye_euler_x_deg = 0, eye_euler_y_deg = 0;  // Unity Euler: x positive = looking down
   double camera_pitch_deg = 0, camera_yaw_deg = 0;  // theta_c, phi_c

@@ -18,6 +18,7 @@ namespace gazebank::synth::shaders {
   "uniform float uEnvMaxLod;\n"                                                                    \
   "uniform vec3 uSH[9];        // ambient irradiance / pi, scaled\n"                               \
   "const float PI = 3.14159265;\n"                                                                 \
+  "const float kWorldPerMetre = 100.0; // synth/unity_frame.h\n"                                   \
   "vec3 rotY(vec3 d, float a) { float c = cos(a), s = sin(a);\n"                                   \
   "  return vec3(c * d.x + s * d.z, d.y, -s * d.x + c * d.z); }\n"                                 \
   "vec3 envLookup(vec3 d, float lod) { d = normalize(rotY(d, uEnvRotation));\n"                    \
@@ -137,7 +138,7 @@ void main() {
   vec3 V = normalize(uCamPos - vPos);
   vec3 r = refract(-V, Ng, 1.0 / uRefractiveIndex);
   vec3 offsetWorld = (h / max(dot(F, -r), 1e-3)) * r;
-  vec3 off = clamp(transpose(uEyeRotation) * offsetWorld / 100.0, vec3(-0.006), vec3(0.006));
+  vec3 off = clamp(transpose(uEyeRotation) * offsetWorld / kWorldPerMetre, vec3(-0.006), vec3(0.006));
   vec2 uv1 = vUv + 24.0 * vec2(-off.x, off.y);
   vec2 uv2 = uv1 + 3.0 * uPupil * h * (vec2(0.5) - uv1);
   vec3 albedo = 0.85 * texture(uIris, uv2).rgb;

@@ -37,10 +37,11 @@ gazebank_test(core_test
   SOURCES core/angles_test.cpp core/geometry_test.cpp core/eye_sample_test.cpp
           core/random_test.cpp core/progress_test.cpp core/file_io_test.cpp core/status_test.cpp
           core/eye_crop_test.cpp core/bank_test.cpp
-  LIBS gazebank_core)
+  LIBS gazebank_core xxhash)
 
 gazebank_test(synth_geometry_test
-  SOURCES synth/geometry_test.cpp
+  SOURCES synth/model_pack_test.cpp synth/eye_geometry_test.cpp synth/scene_test.cpp
+          synth/mesh_test.cpp synth/environment_test.cpp
   LIBS gazebank_synth)
 
 gazebank_test(synth_builtin_pack_test
@@ -64,33 +65,39 @@ gazebank_test(tracker_eval_test NEEDS_BANK
   SOURCES tracker/eval_test.cpp
   LIBS gazebank_tracker gazebank_synth)
 
-# Bad input on the command line: a clear message and a non-zero exit, never a crash.
-function(gazebank_cli_failure name regex)
+# Bad input on the command line: a clear message and the documented exit code (core/exit_code.h:
+# 1 bad input or runtime failure, 2 bad flag value; CLI11's own parse errors exit with 100+),
+# never a crash.
+function(gazebank_cli_failure name code regex)
   add_test(NAME cli.${name}
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_failure.sh "${regex}" ${ARGN})
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_failure.sh "${regex}" ${code} ${ARGN})
 endfunction()
 set(tmp ${CMAKE_CURRENT_BINARY_DIR}/cli_tmp)
 file(MAKE_DIRECTORY ${tmp})
 file(WRITE ${tmp}/not_a_bank.bank "this is not a bank file, but it is long enough to hold a header? no")
-gazebank_cli_failure(bank_missing "no such file.*gazebank-synth bank" $<TARGET_FILE:gazebank> bank-info ${tmp}/missing.bank)
-gazebank_cli_failure(bank_foreign "too short|magic" $<TARGET_FILE:gazebank> bank-info ${tmp}/not_a_bank.bank)
-gazebank_cli_failure(eval_images_missing "no such (file|folder)" $<TARGET_FILE:gazebank> eval realism --bank ${tmp}/missing.bank --images ${tmp}/none)
-gazebank_cli_failure(eval_bad_index "index" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --index annoy)
-gazebank_cli_failure(bench_bad_list "--checks.*comma-separated" $<TARGET_FILE:gazebank> bench knn --bank ${tmp}/missing.bank --dataset ${tmp} --checks 1,x)
-gazebank_cli_failure(synth_bank_bad_crop "crop geometry" $<TARGET_FILE:gazebank-synth> bank --out ${tmp}/x.bank --crop 60x38:50,19,10,19)
-gazebank_cli_failure(synth_bank_out_is_folder "is a folder" $<TARGET_FILE:gazebank-synth> bank --out ${tmp} --assets ${tmp})
-gazebank_cli_failure(synth_merge_missing "bank .*missing.bank" $<TARGET_FILE:gazebank-synth> bank-merge ${tmp}/missing.bank --out ${tmp}/m.bank)
-gazebank_cli_failure(synth_pack_not_a_pack "not an eye model pack" $<TARGET_FILE:gazebank-synth> pack --assets ${tmp})
-gazebank_cli_failure(synth_render_bad_pack "not an eye model pack" $<TARGET_FILE:gazebank-synth> render --out ${tmp}/r --assets ${tmp}/nowhere)
-gazebank_cli_failure(make_pack_bad_size "skin-size" $<TARGET_FILE:gazebank-make-pack> --out ${tmp}/p --skin-size 3)
-gazebank_cli_failure(bank_build_empty "no UnityEyes .json samples" $<TARGET_FILE:gazebank> bank-build --images ${tmp} --out ${tmp}/b.bank)
+gazebank_cli_failure(bank_missing 1 "no such file.*gazebank-synth bank" $<TARGET_FILE:gazebank> bank-info ${tmp}/missing.bank)
+gazebank_cli_failure(bank_foreign 1 "too short|magic" $<TARGET_FILE:gazebank> bank-info ${tmp}/not_a_bank.bank)
+gazebank_cli_failure(eval_images_missing 1 "no such (file|folder)" $<TARGET_FILE:gazebank> eval realism --bank ${tmp}/missing.bank --images ${tmp}/none)
+gazebank_cli_failure(eval_bad_index 105 "index" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --index annoy)
+gazebank_cli_failure(bench_bad_list 105 "--checks.*Value x" $<TARGET_FILE:gazebank> bench knn --bank ${tmp}/missing.bank --dataset ${tmp} --checks 1,x)
+gazebank_cli_failure(bench_bad_size 2 "--size: '400': expected WIDTHxHEIGHT" $<TARGET_FILE:gazebank> bench knn --bank ${tmp}/missing.bank --dataset ${tmp} --size 400)
+gazebank_cli_failure(track_bad_camera_size 2 "--camera-size" $<TARGET_FILE:gazebank> track --input x --bank ${tmp}/missing.bank --camera-size 0x3)
+gazebank_cli_failure(synth_bank_bad_crop 2 "--crop: crop geometry" $<TARGET_FILE:gazebank-synth> bank --out ${tmp}/x.bank --crop 60x38:50,19,10,19)
+gazebank_cli_failure(synth_render_bad_shard 2 "--shard: '2/2'" $<TARGET_FILE:gazebank-synth> render --out ${tmp}/r --shard 2/2)
+gazebank_cli_failure(synth_render_bad_gaze 2 "--gaze: '0,0,30'" $<TARGET_FILE:gazebank-synth> render --out ${tmp}/r --gaze 0,0,30)
+gazebank_cli_failure(synth_bank_out_is_folder 1 "is a folder" $<TARGET_FILE:gazebank-synth> bank --out ${tmp} --assets ${tmp})
+gazebank_cli_failure(synth_merge_missing 1 "bank .*missing.bank" $<TARGET_FILE:gazebank-synth> bank-merge ${tmp}/missing.bank --out ${tmp}/m.bank)
+gazebank_cli_failure(synth_pack_not_a_pack 1 "not an eye model pack" $<TARGET_FILE:gazebank-synth> pack --assets ${tmp})
+gazebank_cli_failure(synth_render_bad_pack 1 "not an eye model pack" $<TARGET_FILE:gazebank-synth> render --out ${tmp}/r --assets ${tmp}/nowhere)
+gazebank_cli_failure(make_pack_bad_size any "skin-size" $<TARGET_FILE:gazebank-make-pack> --out ${tmp}/p --skin-size 3)
+gazebank_cli_failure(bank_build_empty 1 "no UnityEyes .json samples" $<TARGET_FILE:gazebank> bank-build --images ${tmp} --out ${tmp}/b.bank)
 
 gazebank_test(tracker_replay_test NEEDS_BANK
   SOURCES tracker/replay_test.cpp
   LIBS gazebank_tracker)
 
 gazebank_test(tracker_pipeline_test
-  SOURCES tracker/pipeline_test.cpp
+  SOURCES tracker/pipeline_test.cpp tracker/one_euro_test.cpp tracker/gaze_test.cpp
   LIBS gazebank_tracker)
 
 # The live window in a real X server (Xvfb), screenshot checked.

@@ -18,19 +18,17 @@ namespace gazebank::tracker {
 namespace fs = std::filesystem;
 
 StatusOr<BankBuildResult> BuildBankFromImages(const BankBuildOptions& o) {
-  if (std::string e = o.crop.Check(); !e.empty()) return Status::Error("--crop: " + e);
-  auto files = ListSamples(o.images_dir);
-  if (!files.ok()) return files.status();
-  if (files->empty())
+  GB_RETURN_IF_ERROR(o.crop.Check().WithContext("crop geometry"));
+  GB_ASSIGN_OR_RETURN(auto files, ListSamples(o.images_dir));
+  if (files.empty())
     return Status::Error(
         fmt::format("{}: no UnityEyes .json samples in it", o.images_dir.string()));
-  auto writer = BankWriter::Create(o.out, o.crop);
-  if (!writer.ok()) return writer.status();
+  GB_ASSIGN_OR_RETURN(auto writer, BankWriter::Create(o.out, o.crop));
   BankBuildResult result;
-  ProgressReporter progress(files->size(), {.label = "bank-build", .enabled = o.progress});
+  ProgressReporter progress(files.size(), {.label = "bank-build", .enabled = o.progress});
   uint64_t first = 0, last = 0, position = 0;
   bool contiguous = true;
-  for (const SampleFiles& f : *files) {
+  for (const SampleFiles& f : files) {
     progress.Add();
     ++position;
     auto eye = LoadLabelledEye(f.json, f.image, o.crop, o.image_size);
@@ -57,7 +55,7 @@ StatusOr<BankBuildResult> BuildBankFromImages(const BankBuildOptions& o) {
     last = index;
     const BankRecord r = MakeBankRecord(*sample, eye->prepared.transform,
                                         sample->extras ? sample->extras->seed : 0, index);
-    GB_RETURN_IF_ERROR((*writer)->Add(eye->prepared.descriptor, r));
+    GB_RETURN_IF_ERROR(writer->Add(eye->prepared.descriptor, r));
     ++result.added;
   }
   progress.Done();
@@ -68,7 +66,7 @@ StatusOr<BankBuildResult> BuildBankFromImages(const BankBuildOptions& o) {
                          {"source", fs::absolute(o.images_dir).string()},
                          {"crop", o.crop.ToString()}};
   if (contiguous) meta["indices"] = IndexSet{first, result.added, 0, 1}.ToJson();
-  GB_RETURN_IF_ERROR((*writer)->Finish(meta));
+  GB_RETURN_IF_ERROR(writer->Finish(meta));
   return result;
 }
 

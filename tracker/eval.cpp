@@ -131,13 +131,12 @@ cv::Mat RealismSheet(const Bank& bank, const RealismResult& result, int pairs, i
 
 StatusOr<GazeQueries> LoadGazeQueries(const fs::path& dataset, const CropGeometry& crop,
                                       const GazeEvalOptions& o) {
-  auto files = ListSamples(dataset);
-  if (!files.ok()) return files.status();
-  if (files->empty())
+  GB_ASSIGN_OR_RETURN(auto files, ListSamples(dataset));
+  if (files.empty())
     return Status::Error(fmt::format("{}: no UnityEyes .json samples in it", dataset.string()));
   GazeQueries q;
-  ProgressReporter progress(files->size(), {.label = "align", .enabled = o.progress});
-  for (const SampleFiles& f : *files) {
+  ProgressReporter progress(files.size(), {.label = "align", .enabled = o.progress});
+  for (const SampleFiles& f : files) {
     progress.Add();
     auto eye = LoadLabelledEye(f.json, f.image, crop, o.image_size);
     if (!eye.ok()) {
@@ -187,9 +186,8 @@ GazeEvalResult ScoreGaze(const Bank& bank, const KnnIndex& index, const GazeQuer
 StatusOr<GazeEvalResult> EvaluateGaze(const Bank& bank, const KnnIndex& index,
                                       const fs::path& dataset, const GazeEvalOptions& o) {
   if (bank.size() == 0) return Status::Error("the bank is empty");
-  auto q = LoadGazeQueries(dataset, bank.crop(), o);
-  if (!q.ok()) return q.status();
-  return ScoreGaze(bank, index, *q, o);
+  GB_ASSIGN_OR_RETURN(auto q, LoadGazeQueries(dataset, bank.crop(), o));
+  return ScoreGaze(bank, index, q, o);
 }
 
 }  // namespace gazebank::tracker

@@ -211,11 +211,10 @@ StatusOr<std::unique_ptr<FrameSource>> OpenVideoFile(const fs::path& path,
 }
 
 StatusOr<std::unique_ptr<FrameSource>> OpenImageFolder(const fs::path& dir) {
-  auto files = ListImages(dir);
-  if (!files.ok()) return files.status();
-  if (files->empty())
+  GB_ASSIGN_OR_RETURN(auto files, ListImages(dir));
+  if (files.empty())
     return Status::Error(fmt::format("{}: no .jpg or .png images in it", dir.string()));
-  return std::unique_ptr<FrameSource>(new ImageFolderSource(dir, std::move(files).value()));
+  return std::unique_ptr<FrameSource>(new ImageFolderSource(dir, std::move(files)));
 }
 
 StatusOr<std::unique_ptr<FrameSource>> OpenSource(const std::string& spec,

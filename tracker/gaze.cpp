@@ -29,14 +29,11 @@ StatusOr<PreparedEye> PrepareEye(const cv::Mat& image, const cv::Point2d& medial
                                  const cv::Point2d& lateral_px, Eye eye,
                                  const CropGeometry& geometry, const CropOptions& crop_options,
                                  const NormaliseOptions& normalise_options) {
-  auto t =
-      CropTransformFromCorners(medial_px, lateral_px, eye, geometry, image.size(), crop_options);
-  if (!t.ok()) return t.status();
-  auto crop = CutEyeCrop(image, *t, geometry);
-  if (!crop.ok()) return crop.status();
-  auto norm = NormaliseCrop(*crop, normalise_options);
-  if (!norm.ok()) return norm.status();
-  return Finish(std::move(crop).value(), std::move(norm).value(), *t, geometry);
+  GB_ASSIGN_OR_RETURN(auto t, CropTransformFromCorners(medial_px, lateral_px, eye, geometry,
+                                                       image.size(), crop_options));
+  GB_ASSIGN_OR_RETURN(auto crop, CutEyeCrop(image, t, geometry));
+  GB_ASSIGN_OR_RETURN(auto norm, NormaliseCrop(crop, normalise_options));
+  return Finish(std::move(crop), std::move(norm), t, geometry);
 }
 
 StatusOr<PreparedEye> PrepareCrop(const cv::Mat& crop, const CropGeometry& geometry,
@@ -53,9 +50,8 @@ StatusOr<PreparedEye> PrepareCrop(const cv::Mat& crop, const CropGeometry& geome
     cv::cvtColor(crop, grey, cv::COLOR_BGR2GRAY);
   else
     grey = crop.clone();
-  auto norm = NormaliseCrop(grey, normalise_options);
-  if (!norm.ok()) return norm.status();
-  return Finish(std::move(grey), std::move(norm).value(), CropTransform(), geometry);
+  GB_ASSIGN_OR_RETURN(auto norm, NormaliseCrop(grey, normalise_options));
+  return Finish(std::move(grey), std::move(norm), CropTransform(), geometry);
 }
 
 StatusOr<LabelledEye> LoadLabelledEye(const std::filesystem::path& json,
@@ -63,15 +59,13 @@ StatusOr<LabelledEye> LoadLabelledEye(const std::filesystem::path& json,
                                       const CropGeometry& geometry,
                                       std::optional<cv::Size> image_size) {
   if (image.empty()) return Status::Error("no image beside the JSON");
-  auto sample = ReadEyeSampleFile(json, image_size);
-  if (!sample.ok()) return sample.status();
+  GB_ASSIGN_OR_RETURN(auto sample, ReadEyeSampleFile(json, image_size));
   cv::Mat img = cv::imread(image.string(), cv::IMREAD_COLOR);
   if (img.empty()) return Status::Error("cannot read " + image.string());
-  auto corners = AlignmentCorners(*sample);
-  if (!corners.ok()) return corners.status();
-  auto eye = PrepareEye(img, corners->medial, corners->lateral, corners->eye, geometry);
-  if (!eye.ok()) return eye.status();
-  return LabelledEye{std::move(sample).value(), corners->eye, std::move(eye).value()};
+  GB_ASSIGN_OR_RETURN(auto corners, AlignmentCorners(sample));
+  GB_ASSIGN_OR_RETURN(auto eye,
+                      PrepareEye(img, corners.medial, corners.lateral, corners.eye, geometry));
+  return LabelledEye{std::move(sample), corners.eye, std::move(eye)};
 }
 
 PreparedEye MirrorPrepared(const PreparedEye& eye, const CropGeometry& geometry) {
@@ -87,7 +81,7 @@ glm::dvec3 BlendNeighborGaze(const Bank& bank, const std::vector<Neighbor>& neig
   for (const Neighbor& n : neighbors) {
     const BankRecord& r = bank.record(n.row);
     const glm::dvec3 g(r.gaze_in_crop[0], r.gaze_in_crop[1], r.gaze_in_crop[2]);
-    sum += g / (static_cast<double>(n.distance) + 0.01);
+    sum += g / (static_cast<double>(n.distance) + kBlendDistanceFloor);
   }
   const double len = glm::length(sum);
   return len > 0 ? sum / len : glm::dvec3(0, 0, -1);

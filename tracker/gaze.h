@@ -62,6 +62,9 @@ struct GazeEstimate {
   std::vector<Neighbor> neighbors;
 };
 
+// Added to each neighbour's distance before it is inverted into a weight, so that an exact match
+// (distance 0) weighs a finite 100 times a neighbour at distance 1, not infinitely more.
+inline constexpr double kBlendDistanceFloor = 0.01;
 glm::dvec3 BlendNeighborGaze(const Bank& bank, const std::vector<Neighbor>& neighbors);
 GazeEstimate EstimateGaze(const Bank& bank, const CropTransform& transform,
                           std::vector<Neighbor> neighbors);

@@ -136,13 +136,13 @@ void ExactIndex::Search(QueryBatch queries, int k, std::vector<std::vector<Neigh
 
 // ---------------------------------------------------------------------------------------------
 
-std::string FlannOptions::Check() const {
-  if (pca_dims < 1 || pca_dims > 4096) return "pca_dims must be in 1..4096";
-  if (trees < 1 || trees > 64) return "trees must be in 1..64";
-  if (checks != -1 && checks < 1) return "checks must be >= 1, or -1 for unlimited";
-  if (rerank < 1) return "rerank must be >= 1";
-  if (pca_sample < 2) return "pca_sample must be >= 2";
-  return {};
+Status FlannOptions::Check() const {
+  if (pca_dims < 1 || pca_dims > 4096) return Status::Error("pca_dims must be in 1..4096");
+  if (trees < 1 || trees > 64) return Status::Error("trees must be in 1..64");
+  if (checks != -1 && checks < 1) return Status::Error("checks must be >= 1, or -1 for unlimited");
+  if (rerank < 1) return Status::Error("rerank must be >= 1");
+  if (pca_sample < 2) return Status::Error("pca_sample must be >= 2");
+  return Status::Ok();
 }
 
 struct FlannIndex::Impl {
@@ -186,7 +186,7 @@ cv::Mat1f ReducedQueries(QueryBatch queries, cv::Size s) {
 
 StatusOr<std::unique_ptr<FlannIndex>> FlannIndex::Build(const Bank& bank,
                                                         const FlannOptions& options) {
-  if (std::string err = options.Check(); !err.empty()) return Status::Error("FLANN: " + err);
+  GB_RETURN_IF_ERROR(options.Check().WithContext("FLANN"));
   if (bank.size() < 2) return Status::Error("FLANN: the bank needs at least 2 samples");
   const auto t0 = std::chrono::steady_clock::now();
   std::unique_ptr<FlannIndex> self(new FlannIndex(bank, options));

@@ -63,13 +63,13 @@ class ExactIndex final : public KnnIndex {
 };
 
 struct FlannOptions {
-  int pca_dims = 64;          // descriptor dimensions kept
-  int trees = 4;              // randomised kd-trees
-  int checks = 128;           // leaves visited per query; -1 = unlimited (exact in PCA space)
-  int rerank = 32;            // candidates re-ranked by exact distance (>= k)
-  int pca_sample = 5000;      // bank rows the PCA basis is fitted on
-  int threads = 0;            // <= 0: all hardware threads
-  std::string Check() const;  // empty when valid
+  int pca_dims = 64;      // descriptor dimensions kept
+  int trees = 4;          // randomised kd-trees
+  int checks = 128;       // leaves visited per query; -1 = unlimited (exact in PCA space)
+  int rerank = 32;        // candidates re-ranked by exact distance (>= k)
+  int pca_sample = 5000;  // bank rows the PCA basis is fitted on
+  int threads = 0;        // <= 0: all hardware threads
+  Status Check() const;   // OK, or what is wrong
 };
 
 class FlannIndex final : public KnnIndex {

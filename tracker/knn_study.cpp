@@ -235,16 +235,15 @@ cv::Mat KnnStudyPlot(const std::vector<KnnStudyRow>& rows, const std::string& ti
 
 Status WriteTiledBank(const Bank& bank, uint64_t rows, const std::filesystem::path& path) {
   if (bank.size() == 0) return Status::Error("cannot tile an empty bank");
-  auto w = BankWriter::Create(path, bank.crop());
-  if (!w.ok()) return w.status();
+  GB_ASSIGN_OR_RETURN(auto w, BankWriter::Create(path, bank.crop()));
   for (uint64_t i = 0; i < rows; ++i) {
     const uint64_t src = i % bank.size();
     BankRecord r = bank.record(src);
     r.index = i;
-    GB_RETURN_IF_ERROR((*w)->Add({bank.descriptor(src), bank.stride()}, r));
+    GB_RETURN_IF_ERROR(w->Add({bank.descriptor(src), bank.stride()}, r));
   }
-  return (*w)->Finish({{"generator", "gazebank bench knn (tiled, timing only)"},
-                       {"tiled_from", bank.path().string()}});
+  return w->Finish({{"generator", "gazebank bench knn (tiled, timing only)"},
+                    {"tiled_from", bank.path().string()}});
 }
 
 }  // namespace gazebank::tracker

@@ -14,11 +14,11 @@
 
 namespace gazebank::tracker {
 
-std::string LandmarkOptions::Check() const {
-  if (detect_short_side < 80) return "detect_short_side must be >= 80";
-  if (redetect_every < 1) return "redetect_every must be >= 1";
-  if (max_faces < 1) return "max_faces must be >= 1";
-  return {};
+Status LandmarkOptions::Check() const {
+  if (detect_short_side < 80) return Status::Error("detect_short_side must be >= 80");
+  if (redetect_every < 1) return Status::Error("redetect_every must be >= 1");
+  if (max_faces < 1) return Status::Error("max_faces must be >= 1");
+  return Status::Ok();
 }
 
 double EyeAspectRatio(const std::array<cv::Point2f, 68>& p, int f) {
@@ -75,7 +75,7 @@ LandmarkTracker::LandmarkTracker(std::unique_ptr<Impl> impl) : impl_(std::move(i
 LandmarkTracker::~LandmarkTracker() = default;
 
 StatusOr<std::unique_ptr<LandmarkTracker>> LandmarkTracker::Create(const LandmarkOptions& o) {
-  if (std::string e = o.Check(); !e.empty()) return Status::Error("landmarks: " + e);
+  GB_RETURN_IF_ERROR(o.Check().WithContext("landmarks"));
   std::error_code ec;
   if (!std::filesystem::exists(o.model_path, ec))
     return Status::Error(fmt::format(

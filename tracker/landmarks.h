@@ -31,7 +31,7 @@ struct LandmarkOptions {
   int redetect_every = 10;  // frames between detections while faces are tracked
   int max_faces = 4;
   double min_face_px = 40;  // smaller detections (full-frame pixels) are ignored
-  std::string Check() const;
+  Status Check() const;     // OK, or what is wrong
 };
 
 struct FaceLandmarks {

@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "core/angles.h"
+
 namespace gazebank::tracker {
 
 namespace {
@@ -69,8 +71,7 @@ void DrawOverlay(cv::Mat* img, const GazeResult& r, const OverlayOptions& o,
     if (o.text && f.has_gaze)
       Label(img,
             fmt::format("face {} gaze x {:+.0f} y {:+.0f} deg  conf {:.2f}", f.id,
-                        f.gaze_angle_x_rad * 180 / M_PI, f.gaze_angle_y_rad * 180 / M_PI,
-                        f.confidence),
+                        RadToDeg(f.gaze_angle_x_rad), RadToDeg(f.gaze_angle_y_rad), f.confidence),
             {static_cast<int>(f.box.x), std::max(12, static_cast<int>(f.box.y) - 4)});
   }
   if (o.text && !status.empty()) Label(img, status, {4, img->rows - 6});

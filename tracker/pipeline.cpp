@@ -26,12 +26,34 @@ struct EyeLandmarks {
 constexpr EyeLandmarks kEyes[2] = {{36, 39, 36, Eye::kRight}, {42, 42, 45, Eye::kLeft}};
 }  // namespace
 
-std::string PipelineOptions::Check() const {
-  if (std::string e = landmarks.Check(); !e.empty()) return e;
-  if (k < 1) return "k must be >= 1";
+const char* EyeStatusName(EyeStatus status) {
+  switch (status) {
+    case EyeStatus::kOk:
+      return "ok";
+    case EyeStatus::kClosed:
+      return "closed";
+    case EyeStatus::kNoCrop:
+      return "no crop";
+    case EyeStatus::kNoNeighbour:
+      return "no neighbour";
+  }
+  return "?";
+}
+
+std::string EyeStatusText(const EyeResult& eye) {
+  if (eye.status == EyeStatus::kClosed) return EyeStatusName(eye.status);
+  const std::string what = eye.status == EyeStatus::kNoCrop && !eye.reason.empty()
+                               ? eye.reason
+                               : std::string(EyeStatusName(eye.status));
+  return eye.has_gaze && !eye.measured ? "held: " + what : what;
+}
+
+Status PipelineOptions::Check() const {
+  GB_RETURN_IF_ERROR(landmarks.Check());
+  if (k < 1) return Status::Error("k must be >= 1");
   if (!(closed_eye_ratio >= 0) || !(max_pixel_error > 0) || !(hold_s >= 0))
-    return "closed_eye_ratio, max_pixel_error and hold_s must be non-negative";
-  return {};
+    return Status::Error("closed_eye_ratio, max_pixel_error and hold_s must be non-negative");
+  return Status::Ok();
 }
 
 Pipeline::Pipeline(const Bank& bank, std::unique_ptr<KnnIndex> index,
@@ -42,13 +64,18 @@ Pipeline::~Pipeline() = default;
 StatusOr<std::unique_ptr<Pipeline>> Pipeline::Create(const Bank& bank,
                                                      std::unique_ptr<KnnIndex> index,
                                                      const PipelineOptions& options) {
-  if (std::string e = options.Check(); !e.empty()) return Status::Error("pipeline: " + e);
+  GB_RETURN_IF_ERROR(options.Check().WithContext("pipeline"));
   if (bank.size() == 0) return Status::Error("the bank is empty");
-  auto lm = LandmarkTracker::Create(options.landmarks);
-  if (!lm.ok()) return lm.status();
+  GB_ASSIGN_OR_RETURN(auto lm, LandmarkTracker::Create(options.landmarks));
   std::unique_ptr<Pipeline> p(new Pipeline(bank, std::move(index), options));
-  p->landmarks_ = std::move(lm).value();
+  p->landmarks_ = std::move(lm);
   return p;
+}
+
+std::unique_ptr<KnnIndex> Pipeline::SwapIndex(std::unique_ptr<KnnIndex> index) {
+  GB_CHECK(index != nullptr);
+  std::swap(index_, index);
+  return index;
 }
 
 void Pipeline::Reset() {
@@ -96,12 +123,13 @@ GazeResult Pipeline::ProcessFaces(const Frame& frame, const std::vector<FaceLand
       er.lateral = fr.landmarks[el.lateral];
       er.eye_aspect_ratio = EyeAspectRatio(fr.landmarks, el.first);
       if (er.eye_aspect_ratio < options_.closed_eye_ratio) {
-        er.status = "closed";
+        er.status = EyeStatus::kClosed;
         continue;
       }
       auto prepared = PrepareEye(frame.bgr, er.medial, er.lateral, el.eye, bank_.crop());
       if (!prepared.ok()) {
-        er.status = prepared.message();
+        er.status = EyeStatus::kNoCrop;
+        er.reason = prepared.message();
         continue;
       }
       pending.push_back({f, e, std::move(prepared).value()});
@@ -116,17 +144,22 @@ GazeResult Pipeline::ProcessFaces(const Frame& frame, const std::vector<FaceLand
   for (size_t i = 0; i < pending.size(); ++i) {
     EyeResult& er = out.faces[pending[i].face].eyes[pending[i].eye];
     if (found[i].empty()) {
-      er.status = "no neighbour";
+      er.status = EyeStatus::kNoNeighbour;
       continue;
     }
     const GazeEstimate est = EstimateGaze(bank_, pending[i].prepared.transform, found[i]);
     er.measured = true;
-    er.status = "ok";
+    er.status = EyeStatus::kOk;
     er.raw_gaze = est.gaze_in_camera;
     er.pixel_error = est.distance;
     er.neighbor_row = found[i][0].row;
-    er.confidence = static_cast<float>(std::clamp(
-        (options_.max_pixel_error - est.distance) / (options_.max_pixel_error * 0.5), 0.0, 1.0));
+    // Confidence ramps from 1 (a neighbour within the first part of max_pixel_error) down to 0
+    // (a neighbour at max_pixel_error): the ramp spans the last kConfidenceRampFraction of it.
+    constexpr double kConfidenceRampFraction = 0.5;
+    er.confidence =
+        static_cast<float>(std::clamp((options_.max_pixel_error - est.distance) /
+                                          (options_.max_pixel_error * kConfidenceRampFraction),
+                                      0.0, 1.0));
     if (options_.keep_crops) {
       er.crop = pending[i].prepared.crop;
       er.neighbor_crop = BankCropImage(bank_, er.neighbor_row);
@@ -155,7 +188,6 @@ GazeResult Pipeline::ProcessFaces(const Frame& frame, const std::vector<FaceLand
         er.gaze = st.last;
         er.has_gaze = true;
         er.confidence = 0;
-        if (er.status != "closed") er.status = "held: " + er.status;
       }
       if (er.has_gaze) {
         const PitchYaw py = PitchYawFromVector(er.gaze);

@@ -36,13 +36,24 @@ struct PipelineOptions {
   double max_pixel_error = 0.75;   // a nearest neighbour further than this gives confidence 0
   double hold_s = 0.5;             // how long a held gaze is reported for a closed eye
   bool keep_crops = false;         // keep each eye's crop and neighbour (for the window)
-  std::string Check() const;
+  Status Check() const;            // OK, or what is wrong
 };
+
+// What became of an eye this frame. Anything but kOk means no measurement this frame; the eye
+// may still report a held gaze (EyeResult::has_gaze without measured).
+enum class EyeStatus : uint8_t {
+  kOk,           // measured from this frame's crop
+  kClosed,       // eye aspect ratio under closed_eye_ratio
+  kNoCrop,       // no usable crop; EyeResult::reason says why (corners, flat or saturated crop)
+  kNoNeighbour,  // the index returned no neighbour
+};
+const char* EyeStatusName(EyeStatus status);  // "ok", "closed", "no crop", "no neighbour"
 
 struct EyeResult {
   bool has_gaze = false;  // a gaze is reported (measured this frame, or held)
   bool measured = false;  // from this frame's crop
-  std::string status;     // "ok", "closed", "held", or why there is no crop
+  EyeStatus status = EyeStatus::kNoCrop;
+  std::string reason;  // for kNoCrop: why (the crop stage's message); else empty
   cv::Point2f medial, lateral;
   double eye_aspect_ratio = 0;
   glm::dvec3 gaze{0, 0, -1};          // filtered, camera frame
@@ -53,6 +64,10 @@ struct EyeResult {
   uint64_t neighbor_row = 0;
   cv::Mat crop, neighbor_crop;  // with keep_crops: 8-bit grey
 };
+
+// The eye's status as one line for people and the JSONL output: "ok", "closed", the reason for
+// no crop, "no neighbour", each prefixed "held: " when a held gaze is reported (not for "closed").
+std::string EyeStatusText(const EyeResult& eye);
 
 struct FaceResult {
   int id = 0;
@@ -77,6 +92,8 @@ struct GazeResult {
   StageTimings timings;
 };
 
+// Lifetime: a Pipeline keeps a reference to `bank` (and its index searches it): the bank must
+// outlive the pipeline. The pipeline owns its index and landmark tracker.
 class Pipeline {
  public:
   ~Pipeline();
@@ -88,6 +105,9 @@ class Pipeline {
   GazeResult ProcessFaces(const Frame& frame, const std::vector<FaceLandmarks>& faces,
                           const LandmarkTimings& landmark_timings = {});
   void Reset();
+  // Searches with `index` (over the same bank) from the next frame on and hands back the one it
+  // replaces; the filters and tracked faces carry on. For switching searches without a rebuild.
+  std::unique_ptr<KnnIndex> SwapIndex(std::unique_ptr<KnnIndex> index);
   const KnnIndex& index() const { return *index_; }
   const Bank& bank() const { return bank_; }
 

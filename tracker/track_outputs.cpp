@@ -78,7 +78,7 @@ std::string JsonLine(const GazeResult& r) {
       const EyeResult& er = f.eyes[e];
       jf["eyes"].push_back({{"has_gaze", er.has_gaze},
                             {"measured", er.measured},
-                            {"status", er.status},
+                            {"status", EyeStatusText(er)},
                             {"medial", {er.medial.x, er.medial.y}},
                             {"lateral", {er.lateral.x, er.lateral.y}},
                             {"eye_aspect_ratio", er.eye_aspect_ratio},

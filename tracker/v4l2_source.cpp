@@ -67,14 +67,14 @@ std::string ErrnoText(int e) { return std::strerror(e); }
 
 std::unique_ptr<V4l2Device> MakeKernelV4l2Device() { return std::make_unique<KernelDevice>(); }
 
-std::string V4l2Options::Check() const {
-  if (size.width <= 0 || size.height <= 0) return "camera size must be positive";
-  if (!(fps > 0)) return "camera fps must be positive";
+Status V4l2Options::Check() const {
+  if (size.width <= 0 || size.height <= 0) return Status::Error("camera size must be positive");
+  if (!(fps > 0)) return Status::Error("camera fps must be positive");
   if (format != "auto" && format != "yuyv" && format != "mjpeg")
-    return "camera format must be auto, yuyv or mjpeg";
-  if (buffers < 2 || buffers > 32) return "camera buffers must be in 2..32";
-  if (timeout_ms < 1) return "camera timeout must be positive";
-  return {};
+    return Status::Error("camera format must be auto, yuyv or mjpeg");
+  if (buffers < 2 || buffers > 32) return Status::Error("camera buffers must be in 2..32");
+  if (timeout_ms < 1) return Status::Error("camera timeout must be positive");
+  return Status::Ok();
 }
 
 namespace {
@@ -147,15 +147,14 @@ class V4l2Source final : public FrameSource {
 
   Status Start() {
     if (device_->Open(path_) < 0) return OpenError(path_, errno);
-    auto info = Query(*device_, path_);
-    if (!info.ok()) return info.status();
-    if (!info->capture || !info->streaming)
+    GB_ASSIGN_OR_RETURN(auto info, Query(*device_, path_));
+    if (!info.capture || !info.streaming)
       return Status::Error(
-          fmt::format("{} ({}) is not a streaming capture device", path_, info->card));
+          fmt::format("{} ({}) is not a streaming capture device", path_, info.card));
     // The nearest offered size among the formats we decode.
     const V4l2Mode* best = nullptr;
     double best_cost = 1e300;
-    for (const V4l2Mode& m : info->modes) {
+    for (const V4l2Mode& m : info.modes) {
       const bool yuyv = m.format == "YUYV", mjpg = m.format == "MJPG";
       if (!yuyv && !mjpg) continue;
       if (options_.format == "yuyv" && !yuyv) continue;
@@ -166,10 +165,10 @@ class V4l2Source final : public FrameSource {
     }
     if (!best)
       return Status::Error(
-          fmt::format("{} ({}) offers no {} mode", path_, info->card,
+          fmt::format("{} ({}) offers no {} mode", path_, info.card,
                       options_.format == "auto" ? std::string("YUYV or MJPEG") : options_.format));
     mode_ = *best;
-    description_ = fmt::format("camera {} ({}), {} {}x{}", path_, info->card, mode_.format,
+    description_ = fmt::format("camera {} ({}), {} {}x{}", path_, info.card, mode_.format,
                                mode_.size.width, mode_.size.height);
     v4l2_format fmt{};
     fmt.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
@@ -339,7 +338,7 @@ StatusOr<V4l2Info> QueryV4l2Device(V4l2Device& device, const std::string& path) 
 StatusOr<std::unique_ptr<FrameSource>> OpenV4l2Camera(std::unique_ptr<V4l2Device> device,
                                                       const std::string& path,
                                                       const V4l2Options& options) {
-  if (std::string e = options.Check(); !e.empty()) return Status::Error(e);
+  GB_RETURN_IF_ERROR(options.Check());
   auto source = std::make_unique<V4l2Source>(std::move(device), path, options);
   GB_RETURN_IF_ERROR(source->Start());
   return std::unique_ptr<FrameSource>(std::move(source));

@@ -25,7 +25,7 @@ struct V4l2Options {
   int buffers = 4;
   int timeout_ms = 2000;       // no frame for this long is an error
   int reconnect_attempts = 0;  // after an unplug: reopen this many times, 500 ms apart
-  std::string Check() const;
+  Status Check() const;        // OK, or what is wrong
 };
 
 struct V4l2Mode {

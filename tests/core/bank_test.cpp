@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 #include <unistd.h>
+#include <xxhash.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -13,6 +15,10 @@
 namespace gazebank {
 namespace {
 namespace fs = std::filesystem;
+
+// Byte offsets of the quantisation fields in the version-1 header (core/bank.cpp, HeaderV1):
+// magic 8, version 4, header size 4, count 8, crop size 8, stride and record size 8.
+constexpr size_t kQuantScaleOffset = 40, kQuantOffsetOffset = 44;
 
 class BankTest : public ::testing::Test {
  protected:
@@ -124,6 +130,15 @@ TEST_F(BankTest, RefusesTruncatedCorruptForeignAndWrongVersionFiles) {
   version[8] = 9;
   EXPECT_NE(reopen(version).find("version 9"), std::string::npos);
   EXPECT_NE(reopen(bytes + "x").find("trailing"), std::string::npos);
+  // Another quantisation, with a header hash that matches it: refused, not misread.
+  for (const size_t field : {kQuantScaleOffset, kQuantOffsetOffset}) {
+    std::string quant = bytes;
+    const float other = 16.0f;
+    std::memcpy(&quant[field], &other, sizeof other);
+    const uint64_t hash = XXH3_64bits(quant.data(), kBankHeaderBytes - 8);
+    std::memcpy(&quant[kBankHeaderBytes - 8], &hash, sizeof hash);
+    EXPECT_NE(reopen(quant).find("quantised with"), std::string::npos) << field;
+  }
   auto missing = Bank::Open(dir_ / "nope.bank");
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.message().find("No such file"), std::string::npos);

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/angles.h"
+#include "core/eye_crop.h"
 #include "core/file_io.h"
 #include "tests/test_paths.h"
 
@@ -42,7 +43,7 @@ EyeSample MakeSample(bool with_extras) {
     SampleExtras e;
     e.seed = 42;
     e.index = (1ull << 40) + 7;  // beyond 32 bits: must survive exactly
-    e.eye_side = "right";
+    e.eye_side = Eye::kRight;
     e.model_pack = "unityeyes";
     e.medial_corner_px = {120, 151};
     e.lateral_corner_px = {280, 149};
@@ -84,8 +85,12 @@ TEST(EyeSampleTest, ReadsTheRealUnityEyesSampleAsGazeMLWould) {
   for (int i = 0; i < kIrisCount; ++i)
     if (sample->iris[i].px.y < min_y) min_y = sample->iris[i].px.y, top = i;
   EXPECT_EQ(top, 8);
-  // Without extras the corners follow GazeML's rule.
-  EXPECT_NEAR(sample->LateralCornerPx().x, 489.8072 - 0.5, 1e-9);
+  // Without extras a sample is aligned by its control-mesh corners, margin[0] and margin[8].
+  auto corners = AlignmentCorners(*sample);
+  ASSERT_TRUE(corners.ok());
+  EXPECT_NEAR(corners->lateral.x, 489.8072 - 0.5, 1e-9);
+  EXPECT_NEAR(corners->medial.x, 371.4855 - 0.5, 1e-9);
+  EXPECT_EQ(corners->eye, Eye::kLeft);
 }
 
 TEST(EyeSampleTest, RealSampleRoundTripsByteForByteInTheUnityEyesPart) {
@@ -119,9 +124,12 @@ TEST(EyeSampleTest, RoundTripWithExtras) {
   ASSERT_TRUE(back->extras.has_value());
   EXPECT_EQ(back->extras->seed, 42u);
   EXPECT_EQ(back->extras->index, (1ull << 40) + 7);
-  EXPECT_EQ(back->extras->eye_side, "right");
+  EXPECT_EQ(back->extras->eye_side, Eye::kRight);
   EXPECT_EQ(back->extras->details["preset"], "balanced");
-  EXPECT_EQ(back->MedialCornerPx(), glm::dvec2(120, 151));
+  auto corners = AlignmentCorners(*back);
+  ASSERT_TRUE(corners.ok());
+  EXPECT_EQ(corners->medial, cv::Point2d(120, 151));
+  EXPECT_EQ(corners->eye, Eye::kRight);
   // Writing what was read gives the same text: the format is a fixed point.
   EXPECT_EQ(EyeSampleToJson(*back),
             EyeSampleToJson(ParseEyeSampleJson(EyeSampleToJson(*back)).value()));

@@ -11,7 +11,7 @@ namespace {
 
 TEST(GeometryTest, IntrinsicsProjectUnprojectRoundTrip) {
   const CameraIntrinsics k = CameraIntrinsics::Approximate(640, 480);
-  EXPECT_EQ(k.Check(), "");
+  EXPECT_TRUE(k.Check().ok());
   const glm::dvec3 x(12.0, -30.0, 500.0);
   const auto px = k.Project(x);
   ASSERT_TRUE(px.has_value());
@@ -24,9 +24,9 @@ TEST(GeometryTest, IntrinsicsProjectUnprojectRoundTrip) {
 TEST(GeometryTest, IntrinsicsCheckNamesTheProblem) {
   CameraIntrinsics k = CameraIntrinsics::Approximate(640, 480);
   k.fx_px = -1;
-  EXPECT_NE(k.Check().find("focal"), std::string::npos);
+  EXPECT_NE(k.Check().message().find("focal"), std::string::npos);
   k = CameraIntrinsics::Approximate(0, 480);
-  EXPECT_NE(k.Check().find("size"), std::string::npos);
+  EXPECT_NE(k.Check().message().find("size"), std::string::npos);
 }
 
 TEST(GeometryTest, RigidTransformComposeAndInverse) {

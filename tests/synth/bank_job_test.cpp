@@ -81,8 +81,8 @@ class BankJobTest : public ::testing::Test {
     GB_REQUIRE_TEST_PACK();
     dir_ = TempDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
     o_.assets_dir = testing_support::TestPackAssets();
-    o_.count = 10;
-    o_.start = 3;
+    o_.indices.count = 10;
+    o_.indices.start = 3;
     o_.seed = 5;
     o_.chunk = 4;
     o_.progress = false;
@@ -103,8 +103,8 @@ TEST_F(BankJobTest, ShardsMergedEqualOneRunAndResumeKeepsFinishedChunks) {
   std::vector<fs::path> shards;
   for (int k = 0; k < 2; ++k) {
     BankJobOptions s = o_;
-    s.shard_index = k;
-    s.shard_count = 2;
+    s.indices.shard_index = k;
+    s.indices.shard_count = 2;
     s.out = dir_ / ("shard" + std::to_string(k) + ".bank");
     auto r = RunBankJob(s);
     ASSERT_TRUE(r.ok()) << r.message();

@@ -191,24 +191,63 @@ TEST_F(RenderTest, ExtremesRenderSomething) {
 TEST_F(RenderTest, RightEyeIsTheMirrorOfTheLeft) {
   SceneParams left = Scene(6, 5, 15);
   SceneParams right = left;
-  right.right_eye = true;
+  right.eye = Eye::kRight;
   const Shot l = Render(left), r = Render(right);
   cv::Mat flipped;
   cv::flip(l.image, flipped, 1);
   EXPECT_EQ(cv::norm(flipped, r.image, cv::NORM_INF), 0.0);
   EXPECT_NEAR(r.sample.gaze_in_camera.x, -l.sample.gaze_in_camera.x, 1e-12);
-  EXPECT_EQ(r.sample.extras->eye_side, "right");
+  EXPECT_EQ(r.sample.extras->eye_side, Eye::kRight);
   EXPECT_NEAR(r.sample.iris[0].px.x, 399 - l.sample.iris[0].px.x, 1e-9);
 }
 
+// The full preset draws a shadow map and lashes; each is skipped exactly when it cannot show: the
+// shadow pass when the directional light is off, the lashes when every strip is outside the frame.
 TEST_F(RenderTest, PassesThatCannotShowAreSkipped) {
+  auto envs = LoadEnvironments(DefaultHdrDir(), 64);
+  ASSERT_TRUE(envs.ok()) << envs.message();
+  RenderOptions ro = RenderOptions::FromPreset(Preset::kFull);
+  ro.max_texture_size = 256;
+  ro.shadow_map_size = 256;
+  ASSERT_GT(ro.shadow_map_size, 0);
+  ASSERT_TRUE(ro.lashes);
+  auto full = Renderer::Create(*pack_, std::move(*envs), ro);
+  ASSERT_TRUE(full.ok()) << full.message();
+  Renderer& r = **full;
   SceneParams s = Scene(7, 0, 0);
-  s.lighting.light_intensity = 0.0;
-  const int before = renderer_->stats().lash_skipped;
-  Render(s);
-  EXPECT_EQ(renderer_->stats().lash_skipped, before + 1);  // fast preset: no lashes
-  // A dark light and no shadow map: the shadow pass is never drawn.
-  EXPECT_EQ(renderer_->stats().shadow_passes, 0);
+  const EyeGeometry g = BuildSceneGeometry(*pack_, s, /*lashes=*/true);
+  ASSERT_FALSE(g.lashes.empty());
+  const EyeCamera whole = MakeCamera(0, 0, {200, 150});
+
+  s.lighting.light_intensity = 1.0;
+  ASSERT_TRUE(r.Render(s, g, whole).ok());
+  EXPECT_EQ(r.stats().shadow_passes, 1);
+  EXPECT_EQ(r.stats().shadow_skipped, 0);
+  EXPECT_EQ(r.stats().lash_draws, 1);
+  EXPECT_EQ(r.stats().lash_skipped, 0);
+
+  s.lighting.light_intensity = 0.0;  // the light is off: nothing to cast a shadow
+  ASSERT_TRUE(r.Render(s, g, whole).ok());
+  EXPECT_EQ(r.stats().shadow_passes, 1);
+  EXPECT_EQ(r.stats().shadow_skipped, 1);
+  EXPECT_EQ(r.stats().lash_draws, 2);
+
+  // A frame on the pupil between the lids, centred on the eyeball and shorter than the gap
+  // between the upper and lower lash strips: every strip is outside it, though the eyeball is in.
+  double gap_m = 1e9;  // the nearest strip edge to the eyeball's centre line
+  for (const LashStrip& strip : g.lashes) {
+    double lo = 1e9, hi = -1e9;
+    for (const glm::dvec3& p : strip.points) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
+    ASSERT_TRUE(lo > 0 || hi < 0) << "a lash strip crosses the eye's centre line";
+    gap_m = std::min(gap_m, lo > 0 ? lo : -hi);
+  }
+  s.lighting.light_intensity = 1.0;
+  const EyeCamera aside = MakeCamera(0, 0, {200, 150}, /*ortho_half_height_cm=*/50.0 * gap_m);
+  ASSERT_TRUE(r.Render(s, g, aside).ok());
+  EXPECT_EQ(r.stats().shadow_passes, 2);
+  EXPECT_EQ(r.stats().lash_draws, 2);
+  EXPECT_EQ(r.stats().lash_skipped, 1);
+  EXPECT_EQ(r.stats().lash_strips_culled, static_cast<int>(g.lashes.size()));
 }
 
 // The pupil radius written to the JSON is the pupil the image shows: head-on and zoomed in, the
@@ -293,7 +332,7 @@ class RenderJobTest : public RenderTest {
   RenderJobOptions Job(const fs::path& out) {
     RenderJobOptions o;
     o.out_dir = out;
-    o.count = 4;
+    o.indices.count = 4;
     o.size = {160, 120};
     o.preset = Preset::kFast;
     o.assets_dir = pack_->root.string();
@@ -309,8 +348,8 @@ TEST_F(RenderJobTest, TwoShardsEqualOneRunAndResumeRedoesOnlyWhatIsMissing) {
   ASSERT_TRUE(RunRenderJob(one).ok());
   for (int k = 0; k < 2; ++k) {
     RenderJobOptions sh = Job(dir_ / "sharded");
-    sh.shard_index = k;
-    sh.shard_count = 2;
+    sh.indices.shard_index = k;
+    sh.indices.shard_count = 2;
     auto r = RunRenderJob(sh);
     ASSERT_TRUE(r.ok()) << r.message();
     EXPECT_EQ(r->rendered, 2u);
@@ -346,7 +385,7 @@ TEST_F(RenderJobTest, BadInputIsRefusedWithAMessage) {
   o.scene.gaze_dpitch_deg = 200;
   r = RunRenderJob(o);
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.message().find("--gaze"), std::string::npos) << r.message();
+  EXPECT_NE(r.message().find("gaze pitch"), std::string::npos) << r.message();
 
   o = Job(dir_ / "out");
   o.size = {0, 300};
@@ -360,14 +399,21 @@ TEST_F(RenderJobTest, BadInputIsRefusedWithAMessage) {
   o.assets_dir = (dir_ / "no-assets").string();
   r = RunRenderJob(o);
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.message().find("--assets"), std::string::npos) << r.message();
+  EXPECT_NE(r.message().find("no-assets"), std::string::npos) << r.message();
 
-  EXPECT_FALSE(ParseImageSize("0x3", "--size").ok());
-  EXPECT_FALSE(ParseImageSize("400", "--size").ok());
-  int k, n;
-  EXPECT_FALSE(ParseShard("2/2", &k, &n).ok());
-  double a, b, c, d;
-  EXPECT_FALSE(ParseRange4("0,0,30", "--gaze", &a, &b, &c, &d).ok());
+  EXPECT_FALSE(ParseImageSize("0x3").ok());
+  EXPECT_FALSE(ParseImageSize("400").ok());
+  ASSERT_TRUE(ParseImageSize("400x300").ok());
+  EXPECT_EQ(*ParseImageSize("400x300"), cv::Size(400, 300));
+  IndexSet set;
+  EXPECT_FALSE(ParseShard("2/2", &set).ok());
+  ASSERT_TRUE(ParseShard("1/3", &set).ok());
+  EXPECT_EQ(set.shard_index, 1);
+  EXPECT_EQ(set.shard_count, 3);
+  EXPECT_FALSE(ParseRange4("0,0,30").ok());
+  auto range = ParseRange4("1,-2,30,40.5");
+  ASSERT_TRUE(range.ok());
+  EXPECT_EQ(*range, (std::array<double, 4>{1, -2, 30, 40.5}));
 }
 
 TEST_F(RenderJobTest, UnreadableHdrIsNamed) {

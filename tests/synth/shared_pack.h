@@ -56,3 +56,17 @@ inline std::string TestPackAssets() { return TestPack() ? TestPack()->root.strin
     if (!::gazebank::synth::testing_support::TestPack())                                   \
       GTEST_SKIP() << "needs an eye model pack (the build generates build/packs/builtin)"; \
   } while (false)
+
+namespace gazebank::synth::testing_support {
+
+// A fixture over TestPack(), skipped (visibly) when there is none.
+class PackTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    GB_REQUIRE_TEST_PACK();
+    pack_ = TestPack();
+  }
+  const EyeModelPack* pack_ = nullptr;
+};
+
+}  // namespace gazebank::synth::testing_support

@@ -37,7 +37,7 @@ class RenderedEval : public ::testing::Test {
     bank_ = full_bank_->Prefix(1500).release();
     synth::RenderJobOptions r;
     r.out_dir = dir_ / "heldout";
-    r.count = 40;
+    r.indices.count = 40;
     r.seed = 99;
     r.scene.eye = synth::EyeSide::kBoth;
     r.assets_dir = assets;
@@ -77,7 +77,7 @@ TEST_F(RenderedEval, HeldOutSetOfBothEyesIsMatchedWithSmallGazeError) {
   for (const auto& s : r->samples) {
     auto sample = ReadEyeSampleFile(s.json);
     ASSERT_TRUE(sample.ok());
-    (sample->extras->eye_side == "right" ? right : left).push_back(s.error_deg);
+    (sample->extras->eye_side == Eye::kRight ? right : left).push_back(s.error_deg);
   }
   ASSERT_GE(right.size(), 8u);
   ASSERT_GE(left.size(), 8u);

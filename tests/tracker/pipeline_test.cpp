@@ -1,52 +1,26 @@
 // SPDX-License-Identifier: MIT
-// The pipeline's parts that need no recording: the One Euro filter, the eye aspect ratio, bad
-// input to the pipeline, and the result files.
+// The pipeline's parts that need no recording: the eye aspect ratio, bad input to the pipeline,
+// the result files, and ProcessFaces on a tiny bank (measure, hold, closed eye, confidence).
 #include "tracker/pipeline.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
 
+#include "core/angles.h"
 #include "core/file_io.h"
+#include "tracker/gaze.h"
 #include "tracker/track_outputs.h"
 
 namespace gazebank::tracker {
 namespace {
 namespace fs = std::filesystem;
-
-TEST(OneEuro, SmoothsJitterOfAStillSignalAndFollowsAStep) {
-  OneEuroFilter f;
-  std::mt19937 rng(3);
-  std::normal_distribution<double> noise(0.0, 0.02);
-  double raw_var = 0, out_var = 0;
-  for (int i = 0; i < 300; ++i) {
-    const double x = 0.5 + noise(rng);
-    const double y = f.Filter(x, i / 30.0);
-    if (i > 30) raw_var += (x - 0.5) * (x - 0.5), out_var += (y - 0.5) * (y - 0.5);
-  }
-  EXPECT_LT(out_var, 0.25 * raw_var);  // at 30 Hz the default cutoff removes most jitter
-  // A step of 0.5: the filter gets most of the way within 0.2 s thanks to beta.
-  double y = 0;
-  for (int i = 300; i < 306; ++i) y = f.Filter(1.0, i / 30.0);
-  EXPECT_GT(y, 0.9);
-  // NaN does not poison the state; a reset makes the next sample pass unchanged.
-  EXPECT_TRUE(std::isfinite(f.Filter(std::nan(""), 11.0)));
-  f.Reset();
-  EXPECT_EQ(f.Filter(-3.0, 12.0), -3.0);
-}
-
-TEST(OneEuro, GazeFilterKeepsUnitLength) {
-  GazeFilter g;
-  for (int i = 0; i < 20; ++i) {
-    const glm::dvec3 out =
-        g.Filter(glm::normalize(glm::dvec3(0.1 * std::sin(i), 0.2, -1.0)), i / 30.0);
-    EXPECT_NEAR(glm::length(out), 1.0, 1e-9);
-  }
-}
 
 TEST(EyeAspectRatio, OpenClosedAndDegenerate) {
   std::array<cv::Point2f, 68> p{};
@@ -150,6 +124,199 @@ TEST_F(PipelineTest, OutputsAppearOnlyWhenFinished) {
   EXPECT_EQ(csv->rfind("frame,face_id,timestamp,confidence,success,gaze_0_x", 0), 0u);
   EXPECT_GT(fs::file_size(paths.video), 0u);
   EXPECT_FALSE(TrackOutputs::Open({dir_, {}, {}}, 25, {64, 48}).ok());  // a folder as output
+}
+
+// ProcessFaces with landmarks given: a textured frame, two eyes placed by hand, and a bank whose
+// rows 0 and 1 are exactly those eyes' crops with known gazes (rows 2.. are unrelated).
+class ProcessFacesTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::exists(kDefaultShapePredictor)) GTEST_SKIP() << "needs Debian libdlib-data";
+    dir_ = fs::temp_directory_path() / ("gazebank_process_faces_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    frame_.bgr = cv::Mat(240, 320, CV_8UC3);
+    cv::RNG rng(5);
+    rng.fill(frame_.bgr, cv::RNG::UNIFORM, 0, 255);
+    cv::GaussianBlur(frame_.bgr, frame_.bgr, {5, 5}, 1.5);
+    face_.id = 1;
+    face_.detected = true;
+    face_.box = {60, 60, 200, 150};
+    for (auto& p : face_.points) p = {160, 160};
+    OpenEyes(8.0f);
+    const CropGeometry crop = CropGeometry::Paper();
+    auto w = BankWriter::Create(dir_ / "eyes.bank", crop);
+    ASSERT_TRUE(w.ok()) << w.message();
+    const glm::dvec3 gaze_in_crop[2] = {glm::normalize(glm::dvec3(0.2, -0.1, -1)),
+                                        glm::normalize(glm::dvec3(-0.3, 0.15, -1))};
+    for (int e = 0; e < 2; ++e) {
+      const auto [medial, lateral, eye] = Corners(e);
+      auto prepared = PrepareEye(frame_.bgr, medial, lateral, eye, crop);
+      ASSERT_TRUE(prepared.ok()) << prepared.message();
+      transform_[e] = prepared->transform;
+      expected_in_camera_[e] = prepared->transform.GazeToCamera(gaze_in_crop[e]);
+      BankRecord r{};
+      for (int k = 0; k < 3; ++k) r.gaze_in_crop[k] = static_cast<float>(gaze_in_crop[e][k]);
+      r.index = e;
+      ASSERT_TRUE((*w)->Add(prepared->descriptor, r).ok());
+    }
+    std::vector<uint8_t> other(DescriptorStride(crop), 0);
+    for (int i = 2; i < 8; ++i) {
+      for (int j = 0; j < crop.descriptor_length(); ++j) other[j] = (i * 53 + j * 7) & 255;
+      BankRecord r{};
+      r.gaze_in_crop[2] = -1;
+      r.index = i;
+      ASSERT_TRUE((*w)->Add(other, r).ok());
+    }
+    ASSERT_TRUE((*w)->Finish({}).ok());
+    auto b = Bank::Open(dir_ / "eyes.bank");
+    ASSERT_TRUE(b.ok()) << b.message();
+    bank_ = std::move(b).value();
+  }
+  void TearDown() override {
+    if (!dir_.empty()) fs::remove_all(dir_);
+  }
+
+  // Eye e's six landmarks (OpenFace numbering: eye 0 = 36-41 on the image's left, the subject's
+  // right eye; eye 1 = 42-47), 40 px wide, lids `open` px above and below the corner line.
+  void OpenEyes(float open) {
+    for (int e = 0; e < 2; ++e) {
+      const int f = 36 + 6 * e;
+      const float x0 = e == 0 ? 100.0f : 180.0f, y = 120.0f;
+      face_.points[f] = {x0, y};
+      face_.points[f + 3] = {x0 + 40, y};
+      face_.points[f + 1] = {x0 + 13, y - open}, face_.points[f + 2] = {x0 + 27, y - open};
+      face_.points[f + 5] = {x0 + 13, y + open}, face_.points[f + 4] = {x0 + 27, y + open};
+    }
+  }
+  struct EyeCorners {
+    cv::Point2d medial, lateral;
+    Eye eye;
+  };
+  EyeCorners Corners(int e) const {
+    // Eye 0: medial 39, lateral 36, the subject's right; eye 1: medial 42, lateral 45, left.
+    return e == 0 ? EyeCorners{face_.points[39], face_.points[36], Eye::kRight}
+                  : EyeCorners{face_.points[42], face_.points[45], Eye::kLeft};
+  }
+  std::unique_ptr<Pipeline> Make(PipelineOptions o = {}) {
+    o.k = 1;
+    auto p = Pipeline::Create(*bank_, std::make_unique<ExactIndex>(*bank_, 1), o);
+    EXPECT_TRUE(p.ok()) << p.message();
+    return p.ok() ? std::move(p).value() : nullptr;
+  }
+  GazeResult At(Pipeline& p, double t_s) {
+    frame_.timestamp_s = t_s;
+    frame_.index = static_cast<int64_t>(std::lround(t_s * 30));
+    return p.ProcessFaces(frame_, {face_});
+  }
+
+  fs::path dir_;
+  Frame frame_;
+  FaceLandmarks face_;
+  std::unique_ptr<Bank> bank_;
+  CropTransform transform_[2];
+  glm::dvec3 expected_in_camera_[2];
+};
+
+TEST_F(ProcessFacesTest, BothEyesAreMeasuredFromTheirOwnCrops) {
+  auto p = Make();
+  ASSERT_TRUE(p);
+  const GazeResult r = At(*p, 0.0);
+  ASSERT_EQ(r.faces.size(), 1u);
+  const FaceResult& f = r.faces[0];
+  EXPECT_EQ(f.id, 1);
+  for (int e = 0; e < 2; ++e) {
+    const EyeResult& er = f.eyes[e];
+    EXPECT_EQ(er.status, EyeStatus::kOk);
+    EXPECT_EQ(EyeStatusText(er), "ok");
+    EXPECT_TRUE(er.measured && er.has_gaze);
+    EXPECT_EQ(er.neighbor_row, static_cast<uint64_t>(e));
+    EXPECT_LT(er.pixel_error, 1e-6f);  // the bank row is this very crop
+    EXPECT_EQ(er.confidence, 1.0f);
+    // The record's crop-frame gaze carried into the camera frame by this eye's transform (float
+    // records: about 1e-7 rad).
+    EXPECT_LT(AngularDistanceRad(er.raw_gaze, expected_in_camera_[e]), 1e-6);
+    EXPECT_LT(AngularDistanceRad(er.gaze, er.raw_gaze), 1e-9);  // a filter's first sample passes
+  }
+  EXPECT_TRUE(f.has_gaze);
+  EXPECT_EQ(f.confidence, 1.0f);
+  EXPECT_LT(AngularDistanceRad(f.gaze, glm::normalize(f.eyes[0].gaze + f.eyes[1].gaze)), 1e-9);
+}
+
+TEST_F(ProcessFacesTest, AClosedEyeHoldsItsLastGazeForHoldSecondsThenReportsNone) {
+  PipelineOptions o;
+  o.hold_s = 0.5;
+  auto p = Make(o);
+  ASSERT_TRUE(p);
+  const GazeResult open = At(*p, 0.0);
+  OpenEyes(1.0f);  // eye aspect ratio 2 / 40 = 0.05, under closed_eye_ratio 0.15
+  const GazeResult held = At(*p, 0.3);
+  for (int e = 0; e < 2; ++e) {
+    const EyeResult& er = held.faces[0].eyes[e];
+    EXPECT_LT(er.eye_aspect_ratio, o.closed_eye_ratio);
+    EXPECT_EQ(er.status, EyeStatus::kClosed);
+    EXPECT_EQ(EyeStatusText(er), "closed");
+    EXPECT_FALSE(er.measured);
+    EXPECT_TRUE(er.has_gaze);  // held
+    EXPECT_EQ(er.confidence, 0.0f);
+    EXPECT_EQ(er.gaze, open.faces[0].eyes[e].gaze);
+  }
+  EXPECT_TRUE(held.faces[0].has_gaze);
+  EXPECT_EQ(held.faces[0].confidence, 0.0f);
+  const GazeResult gone = At(*p, 0.0 + o.hold_s + 0.1);
+  for (int e = 0; e < 2; ++e) EXPECT_FALSE(gone.faces[0].eyes[e].has_gaze);
+  EXPECT_FALSE(gone.faces[0].has_gaze);
+}
+
+TEST_F(ProcessFacesTest, AnEyeWithoutACropSaysWhyAndIsHeldWithoutConfidence) {
+  auto p = Make();
+  ASSERT_TRUE(p);
+  At(*p, 0.0);
+  // Eye 1's corners one pixel apart (the lids still open): too small to match.
+  face_.points[45] = {face_.points[42].x + 1, face_.points[42].y};
+  face_.points[43].x = face_.points[44].x = face_.points[47].x = face_.points[46].x =
+      face_.points[42].x + 0.5f;
+  const GazeResult r = At(*p, 1.0 / 30);
+  const EyeResult& bad = r.faces[0].eyes[1];
+  if (bad.status == EyeStatus::kClosed) GTEST_FAIL() << "the test eye should count as open";
+  EXPECT_EQ(bad.status, EyeStatus::kNoCrop);
+  EXPECT_FALSE(bad.reason.empty());
+  EXPECT_EQ(EyeStatusText(bad), "held: " + bad.reason);
+  EXPECT_TRUE(bad.has_gaze);
+  EXPECT_EQ(bad.confidence, 0.0f);
+  EXPECT_EQ(r.faces[0].eyes[0].status, EyeStatus::kOk);
+  // The face's confidence averages both eyes, the unmeasured one as 0.
+  EXPECT_EQ(r.faces[0].confidence, 0.5f * r.faces[0].eyes[0].confidence);
+}
+
+TEST_F(ProcessFacesTest, ConfidenceFallsToZeroAtMaxPixelError) {
+  PipelineOptions o;
+  auto p = Make(o);
+  ASSERT_TRUE(p);
+  // Move the eyes onto another part of the texture: their crops are no longer in the bank.
+  for (auto& pt : face_.points) pt.y += 60;
+  const GazeResult far = At(*p, 0.0);
+  for (int e = 0; e < 2; ++e) {
+    const EyeResult& er = far.faces[0].eyes[e];
+    ASSERT_EQ(er.status, EyeStatus::kOk);
+    EXPECT_GT(er.pixel_error, o.max_pixel_error);
+    EXPECT_EQ(er.confidence, 0.0f);
+  }
+  // With a threshold twice the error the neighbour is within the full-confidence part.
+  o.max_pixel_error = 2.0 * far.faces[0].eyes[0].pixel_error + 1e-3;
+  auto lenient = Make(o);
+  ASSERT_TRUE(lenient);
+  EXPECT_EQ(At(*lenient, 0.0).faces[0].eyes[0].confidence, 1.0f);
+}
+
+TEST_F(ProcessFacesTest, ALostFaceStartsItsFiltersAfresh) {
+  auto p = Make();
+  ASSERT_TRUE(p);
+  At(*p, 0.0);
+  frame_.timestamp_s = 1.0 / 30;
+  p->ProcessFaces(frame_, {});  // the face is gone
+  OpenEyes(1.0f);               // back, eyes closed: nothing to hold any more
+  const GazeResult r = At(*p, 2.0 / 30);
+  for (int e = 0; e < 2; ++e) EXPECT_FALSE(r.faces[0].eyes[e].has_gaze);
 }
 
 }  // namespace

@@ -261,7 +261,7 @@ TEST_F(ReplayFrames, AClosedEyeHoldsItsGazeWithNoConfidenceThenReportsNone) {
     f.timestamp_s = frame_.timestamp_s + i / 25.0;
     const GazeResult r = p->ProcessFaces(f, {face});
     const EyeResult& closed = r.faces[0].eyes[1];
-    EXPECT_EQ(closed.status, "closed");
+    EXPECT_EQ(closed.status, tracker::EyeStatus::kClosed);
     EXPECT_FALSE(closed.measured);
     EXPECT_EQ(closed.confidence, 0.0f);
     const bool within_hold = i / 25.0 <= PipelineOptions{}.hold_s + 1e-9;

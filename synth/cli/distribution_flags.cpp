@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: MIT
+#include "core/geometry.h"
+#include "synth/cli/commands.h"
+#include "synth/render_job.h"
+
+namespace gazebank::synth::cli {
+
+void DistributionFlags::Add(CLI::App* cmd) {
+  cmd->add_option("--count", count, "number of samples")->capture_default_str();
+  cmd->add_option("--start", start, "first sample index (file number)")->capture_default_str();
+  cmd->add_option("--shard", shard, "only shard K of N (indices i with i mod N == K)")
+      ->capture_default_str();
+  cmd->add_option("--seed", seed, "random seed")->capture_default_str();
+  cmd->add_option("--gaze", gaze, "eyeball pitch,yaw centre and spread, degrees")
+      ->capture_default_str();
+  cmd->add_option("--camera", camera, "camera pitch,yaw centre and spread, degrees")
+      ->capture_default_str();
+  cmd->add_option("--pca-scale", pca_scale, "shape coefficient scale")->capture_default_str();
+  cmd->add_option("--hdr", hdr, "folder of .exr/.hdr panoramas (default: Debian blender-data)");
+  cmd->add_option("--assets", assets, kAssetsHelp);
+  cmd->add_option("--preset", preset, "fast, balanced or full")->capture_default_str();
+}
+
+Status DistributionFlags::Parse(IndexSet* indices, SceneOptions* so, Preset* p) const {
+  indices->start = start;
+  indices->count = count;
+  GB_RETURN_IF_ERROR(ParseShard(shard, indices).WithContext("--shard"));
+  GB_ASSIGN_OR_RETURN(const auto g, ParseRange4(gaze).WithContext("--gaze"));
+  so->gaze_pitch_deg = g[0], so->gaze_yaw_deg = g[1], so->gaze_dpitch_deg = g[2],
+  so->gaze_dyaw_deg = g[3];
+  GB_ASSIGN_OR_RETURN(const auto c, ParseRange4(camera).WithContext("--camera"));
+  so->camera_pitch_deg = c[0], so->camera_yaw_deg = c[1], so->camera_dpitch_deg = c[2],
+  so->camera_dyaw_deg = c[3];
+  so->pca_scale = pca_scale;
+  GB_ASSIGN_OR_RETURN(*p, ParsePreset(preset).WithContext("--preset"));
+  return Status::Ok();
+}
+
+StatusOr<cv::Size> ParseSizeFlag(const std::string& text, const std::string& flag) {
+  auto size = ParseImageSize(text);
+  if (!size.ok()) return size.status().WithContext(flag);
+  return size;
+}
+
+}  // namespace gazebank::synth::cli
