@@ -6,6 +6,8 @@
 #include <EGL/eglext.h>
 #include <GL/glcorearb.h>
 
+#include <map>
+#include <mutex>
 #include <vector>
 
 #include <fmt/format.h>
@@ -34,6 +36,28 @@ std::string EglErrorName(EGLint e) {
       return "EGL_BAD_ATTRIBUTE";
     default:
       return fmt::format("0x{:04X}", e);
+  }
+}
+
+// EGL displays are per device and process-wide: eglGetPlatformDisplay gives every caller the same
+// handle, and eglTerminate ends every context on it. So a display is terminated only when the
+// last GlContext on it goes (two renderers in one process, e.g. two presets, each keep theirs).
+std::mutex g_displays_mutex;
+std::map<EGLDisplay, int> g_contexts_per_display;
+
+void AcquireDisplay(EGLDisplay dpy) {
+  std::lock_guard<std::mutex> lock(g_displays_mutex);
+  ++g_contexts_per_display[dpy];
+}
+
+// Terminates `dpy` unless a live GlContext still uses it.
+void ReleaseDisplay(EGLDisplay dpy, bool acquired) {
+  std::lock_guard<std::mutex> lock(g_displays_mutex);
+  int& n = g_contexts_per_display[dpy];
+  if (acquired) --n;
+  if (n <= 0) {
+    g_contexts_per_display.erase(dpy);
+    eglTerminate(dpy);
   }
 }
 
@@ -66,7 +90,7 @@ EGLContext TryContext(EGLDisplay dpy, std::string* error) {
     if (ctx != EGL_NO_CONTEXT) return ctx;
   }
   *error = "eglCreateContext (OpenGL 3.3 core): " + EglErrorName(eglGetError());
-  eglTerminate(dpy);
+  ReleaseDisplay(dpy, /*acquired=*/false);
   return EGL_NO_CONTEXT;
 }
 
@@ -76,7 +100,7 @@ GlContext::~GlContext() {
   if (display_) {
     eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (context_) eglDestroyContext(display_, context_);
-    eglTerminate(display_);
+    ReleaseDisplay(display_, /*acquired=*/true);
   }
 }
 
@@ -133,6 +157,7 @@ StatusOr<std::unique_ptr<GlContext>> GlContext::Create(const GlContextOptions& o
       continue;
     }
     std::unique_ptr<GlContext> gl(new GlContext());
+    AcquireDisplay(c.display);
     gl->display_ = c.display;
     gl->context_ = ctx;
     gl->MakeCurrent();

@@ -5,6 +5,7 @@
 
 #include <chrono>
 
+#include "core/exit_code.h"
 #include "core/log.h"
 #include "synth/builtin_pack.h"
 
@@ -24,15 +25,12 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   const auto t0 = std::chrono::steady_clock::now();
   auto r = synth::WriteBuiltinPack(out, o);
-  if (!r.ok()) {
-    GB_LOG_ERROR("{}", r.message());
-    return 1;
-  }
+  if (!r.ok()) return Fail(r.status());
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   GB_LOG_INFO(
       "built-in pack v{} written to {} in {:.1f} s: {} vertices, {} triangles, {} shape "
       "components ({:.2f}% of variance), {} skins, {} irises, content {}",
       synth::kBuiltinPackVersion, out, s, r->vertices, r->triangles, r->components,
       100 * r->variance_explained, r->skins, r->irises, r->content_hash);
-  return 0;
+  return kExitOk;
 }

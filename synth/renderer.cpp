@@ -249,6 +249,29 @@ Status RenderOptions::Check() const {
   return Status::Ok();
 }
 
+// Texture units. Each program's material textures take units 0..5 (named per program below); the
+// environment and the shadow map, which every lit program samples, stay bound on 6 and 7.
+enum TextureUnit : int {
+  kUnitIris = 0,  // eyeball
+  kUnitGloss = 1,
+  kUnitEyeBump = 2,
+  kUnitSkinColor = 0,  // skin
+  kUnitSkinColorDown = 1,
+  kUnitSkinBump = 2,
+  kUnitSkinDetail = 3,
+  kUnitMarginMask = 4,
+  kUnitScatterLut = 5,
+  kUnitLash = 0,  // lashes
+  kUnitEnvironment = 6,
+  kUnitShadowMap = 7,
+};
+
+void BindTexture(GLuint prog, const char* uniform, TextureUnit unit, GLuint tex) {
+  glActiveTexture(GL_TEXTURE0 + unit);
+  glBindTexture(GL_TEXTURE_2D, tex);
+  glUniform1i(glGetUniformLocation(prog, uniform), unit);
+}
+
 struct Renderer::Impl {
   const EyeModelPack* pack = nullptr;
   std::vector<Environment> envs;
@@ -288,6 +311,169 @@ struct Renderer::Impl {
     const glm::vec3 avg(c[2] / 255.f, c[1] / 255.f, c[0] / 255.f);
     s.caruncle = glm::mix(avg, glm::vec3(172, 89, 89) / 255.f, 0.4f);
     return &skins.emplace(index, s).first->second;
+  }
+
+  // ---- Render's stages ----
+
+  // The deformed region (subdivided), the eyeball and the wetness strip into vertex buffers
+  // (world units, cm).
+  void UploadGeometry(const EyeGeometry& geo, bool with_wetness) {
+    const Subdivision& sub = pack->eye_region_subdivision;
+    const auto ctrl_normals = VertexNormals(geo.region, pack->eye_region.triangles, {0, 0, 1});
+    const auto pos = sub.Apply(geo.region);
+    const auto nrm = sub.Apply(ctrl_normals);
+    const auto uvs = sub.Apply(pack->eye_region.uvs);
+    region.Upload(MakeVertices(pos, nrm, &uvs));
+    const auto eye_normals = VertexNormals(geo.eyeball, pack->eyeball.triangles, {}, true);
+    eyeball.Upload(MakeVertices(geo.eyeball, eye_normals, &eyeball_uvs));
+    if (with_wetness) {
+      const auto wn = VertexNormals(geo.wetness, pack->wetness.triangles, {0, 0, 1});
+      wetness.Upload(MakeVertices(pack->wetness_subdivision.Apply(geo.wetness),
+                                  pack->wetness_subdivision.Apply(wn), nullptr));
+    }
+  }
+
+  // Depth from the directional light into the shadow map; returns the light's view-projection.
+  glm::mat4 ShadowPass(const LightingParams& l, int shadow_map_size) {
+    const glm::dvec3 ld = glm::normalize(l.light_dir_u);
+    const glm::dvec3 up = std::abs(ld.y) > 0.99 ? glm::dvec3(0, 0, 1) : glm::dvec3(0, 1, 0);
+    const glm::mat4 light_vp = ToMat4(glm::ortho(-5.0, 5.0, -5.0, 5.0, 1.0, 40.0) *
+                                      glm::lookAt(ld * 20.0, glm::dvec3(0.0), up));
+    glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbo);
+    glViewport(0, 0, shadow_map_size, shadow_map_size);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    glUseProgram(depth_prog);
+    glUniformMatrix4fv(glGetUniformLocation(depth_prog, "uLightViewProj"), 1, GL_FALSE,
+                       glm::value_ptr(light_vp));
+    region.Draw();
+    eyeball.Draw();
+    return light_vp;
+  }
+
+  // The multisampled target cleared to the background; the shadow map and the environment bound
+  // on their shared units.
+  void BeginColourPass(cv::Size size, const RenderOptions& o, const LightingParams& l,
+                       bool shadows) {
+    EnsureFramebuffer(size, o.msaa_samples);
+    glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
+    glViewport(0, 0, size.width, size.height);
+    const float bg = static_cast<float>(o.background);
+    glClearColor(bg, bg, bg, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glActiveTexture(GL_TEXTURE0 + kUnitShadowMap);
+    glBindTexture(GL_TEXTURE_2D, shadows ? shadow_tex : 0);
+    glActiveTexture(GL_TEXTURE0 + kUnitEnvironment);
+    const bool has_env =
+        l.environment >= 0 && l.environment < static_cast<int>(env_textures.size());
+    glBindTexture(GL_TEXTURE_2D, has_env ? env_textures[l.environment] : neutral_env);
+  }
+
+  // What every colour program's common uniforms are set from.
+  struct Pass {
+    const glm::mat4& view_proj;
+    const glm::mat4& light_vp;
+    const SceneParams& scene;
+    const EyeCamera& cam;
+    int shadow_taps;  // 0: no shadows
+    int shadow_map_size;
+  };
+  void SetCommon(GLuint prog, const Pass& p, int shadow_taps) {
+    SetCommonUniforms(prog, p.view_proj, p.light_vp, p.scene, p.cam, shadow_taps,
+                      p.shadow_map_size);
+  }
+
+  void DrawEyeball(const Pass& p, const EyeGeometry& geo, bool segmentation) {
+    SetCommon(eye_prog, p, p.shadow_taps);
+    BindTexture(eye_prog, "uIris", kUnitIris, iris_tex[p.scene.iris]);
+    BindTexture(eye_prog, "uGloss", kUnitGloss, gloss_tex);
+    BindTexture(eye_prog, "uEyeBump", kUnitEyeBump, eye_bump_tex);
+    const glm::mat3 eye_rot(geo.eye_rotation);
+    glUniformMatrix3fv(glGetUniformLocation(eye_prog, "uEyeRotation"), 1, GL_FALSE,
+                       glm::value_ptr(eye_rot));
+    // The index of refraction of the iris look-up (paper eq. 1-2): lower than a real cornea's
+    // 1.376, as the look-up bends the view ray once and then walks to a flat iris plane. Set when
+    // the renderer was written (34b6e7c) by eye against the original's renders, not fitted since.
+    constexpr float kIrisLookupRefractiveIndex = 1.2f;
+    glUniform1f(glGetUniformLocation(eye_prog, "uRefractiveIndex"), kIrisLookupRefractiveIndex);
+    glUniform1f(glGetUniformLocation(eye_prog, "uPupil"), float(p.scene.pupil));
+    glUniform1f(glGetUniformLocation(eye_prog, "uIrisPlane"),
+                float(pack->iris_plane_m * kWorldPerMetre));
+    glUniform4f(glGetUniformLocation(eye_prog, "uMask"), 0, 1, 0, segmentation ? 1 : 0);
+    eyeball.Draw();
+  }
+
+  void DrawSkin(const Pass& p, const Skin& skin, const RenderOptions& o) {
+    SetCommon(skin_prog, p, p.shadow_taps);
+    BindTexture(skin_prog, "uColor", kUnitSkinColor, skin.color);
+    BindTexture(skin_prog, "uColorDown", kUnitSkinColorDown, skin.down);
+    BindTexture(skin_prog, "uBump", kUnitSkinBump, skin.bump);
+    BindTexture(skin_prog, "uDetail", kUnitSkinDetail, detail_tex);
+    BindTexture(skin_prog, "uMargin", kUnitMarginMask, margin_tex);
+    BindTexture(skin_prog, "uLut", kUnitScatterLut, lut_tex);
+    // The look-down albedo fades in with downward gaze, fully at 30 degrees.
+    const double theta = WrapAngleDeg(p.scene.eye_euler_x_deg);
+    const double w = std::pow(std::clamp(theta / 30.0, 0.0, 1.0), 2.0);
+    glUniform1f(glGetUniformLocation(skin_prog, "uLookDown"), float(w));
+    glUniform3fv(glGetUniformLocation(skin_prog, "uCaruncleColor"), 1,
+                 glm::value_ptr(skin.caruncle));
+    glUniform1i(glGetUniformLocation(skin_prog, "uIndirectSpecular"), o.indirect_specular ? 1 : 0);
+    glUniform4f(glGetUniformLocation(skin_prog, "uMask"), 1, 0, 0, o.segmentation ? 1 : 0);
+    region.Draw();
+  }
+
+  void DrawWetness(const Pass& p) {
+    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    SetCommon(wet_prog, p, p.shadow_taps);
+    wetness.Draw();
+  }
+
+  // The lash strips that can show; false when none could (all wholly outside the frame). Strip
+  // points are in metres, the view in world units (as MakeVertices converts them for drawing).
+  bool DrawLashes(const Pass& p, const EyeGeometry& geo, RenderStats* stats) {
+    auto outside = [&](const LashStrip& strip) {
+      glm::vec2 lo(1e30f), hi(-1e30f);
+      for (const auto& pt : strip.points) {
+        const glm::vec4 c = p.view_proj * glm::vec4(glm::vec3(kWorldPerMetre * pt), 1.0f);
+        const glm::vec2 ndc = glm::vec2(c) / c.w;
+        lo = glm::min(lo, ndc), hi = glm::max(hi, ndc);
+      }
+      return hi.x < -1.0f || lo.x > 1.0f || hi.y < -1.0f || lo.y > 1.0f;
+    };
+    std::vector<const LashStrip*> visible;
+    for (const LashStrip& strip : geo.lashes) {
+      if (outside(strip))
+        ++stats->lash_strips_culled;
+      else
+        visible.push_back(&strip);
+    }
+    if (visible.empty()) return false;
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    SetCommon(lash_prog, p, /*shadow_taps=*/0);
+    for (const LashStrip* strip : visible) {
+      std::vector<glm::dvec3> pts(strip->points.begin(), strip->points.end());
+      const auto n = VertexNormals(pts, lash_tris, {0, 0, 1});
+      lash.Upload(MakeVertices(pts, n, &lash_uvs));
+      BindTexture(lash_prog, "uLash", kUnitLash, lash_tex[strip->texture]);
+      lash.Draw();
+    }
+    return true;
+  }
+
+  // Resolves the multisampled target and reads it back as 8-bit BGR (GL's bottom-up rows).
+  StatusOr<cv::Mat> ReadBack(cv::Size size) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo);
+    glBlitFramebuffer(0, 0, size.width, size.height, 0, 0, size.width, size.height,
+                      GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo);
+    cv::Mat rgba(size, CV_8UC4);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, size.width, size.height, GL_BGRA, GL_UNSIGNED_BYTE, rgba.data);
+    if (GLenum err = glGetError(); err != GL_NO_ERROR)
+      return Status::Error(fmt::format("OpenGL error 0x{:04X} while rendering", err));
+    cv::Mat bgr;
+    cv::cvtColor(rgba, bgr, cv::COLOR_BGRA2BGR);
+    return bgr;
   }
 
   void EnsureFramebuffer(cv::Size size, int samples) {
@@ -339,8 +525,8 @@ struct Renderer::Impl {
     glUniform1i(glGetUniformLocation(prog, "uShadowTaps"), shadow_taps);
     glUniform1f(glGetUniformLocation(prog, "uShadowTexel"),
                 shadow_size > 0 ? 1.0f / shadow_size : 0.f);
-    glUniform1i(glGetUniformLocation(prog, "uShadowMap"), 7);
-    glUniform1i(glGetUniformLocation(prog, "uEnv"), 6);
+    glUniform1i(glGetUniformLocation(prog, "uShadowMap"), kUnitShadowMap);
+    glUniform1i(glGetUniformLocation(prog, "uEnv"), kUnitEnvironment);
     glUniform1f(glGetUniformLocation(prog, "uEnvRotation"), float(DegToRad(l.rotation_deg)));
     // Unity's cubemap skybox shader (unityeyes/SPEC.md, lighting): HDR colour x the material's
     // tint 0.6627 x 2 (its gamma-space doubling) x exposure.
@@ -501,6 +687,22 @@ glm::dmat4 WindowTransform(const EyeCamera& cam, Eye eye) {
   a[0][1] = t(1, 0), a[1][1] = t(1, 1), a[3][1] = t(1, 2);
   return a;
 }
+
+// The camera's view-projection: Unity camera space (x right, y up, z forward) -> GL eye space
+// (z backward), orthographic over the image, then onto the window when the camera renders one.
+glm::mat4 ViewProjection(const EyeCamera& cam, Eye eye) {
+  glm::dmat4 view(1.0);
+  const glm::dmat3 rt = glm::transpose(cam.rotation);
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) view[c][r] = rt[c][r] * (r == 2 ? -1.0 : 1.0);
+  const glm::dvec3 t = -(rt * cam.position_world);
+  view[3] = glm::dvec4(t.x, t.y, -t.z, 1.0);
+  const double hh = cam.ortho_half_height_cm;
+  const double hw_image = hh * cam.image_size.width / cam.image_size.height;
+  glm::dmat4 proj = glm::ortho(-hw_image, hw_image, -hh, hh, 1.0, 30.0);
+  if (cam.window_from_image) proj = WindowTransform(cam, eye) * proj;
+  return ToMat4(proj * view);
+}
 }  // namespace
 
 StatusOr<cv::Mat> Renderer::Render(const SceneParams& scene, const EyeGeometry& geo,
@@ -518,179 +720,45 @@ StatusOr<cv::Mat> Renderer::Render(const SceneParams& scene, const EyeGeometry& 
   context_->MakeCurrent();
   GB_ASSIGN_OR_RETURN(auto skin, m.GetSkin(scene.skin, options_.max_texture_size));
 
-  // Geometry into vertex buffers (world units, cm).
-  const Subdivision& sub = pack.eye_region_subdivision;
-  const auto ctrl_normals = VertexNormals(geo.region, pack.eye_region.triangles, {0, 0, 1});
-  const auto pos = sub.Apply(geo.region);
-  const auto nrm = sub.Apply(ctrl_normals);
-  const auto uvs = sub.Apply(pack.eye_region.uvs);
-  m.region.Upload(MakeVertices(pos, nrm, &uvs));
-  const auto eye_normals = VertexNormals(geo.eyeball, pack.eyeball.triangles, {}, true);
-  m.eyeball.Upload(MakeVertices(geo.eyeball, eye_normals, &m.eyeball_uvs));
+  // Stages: geometry, shadow map, eyeball, skin, transparent layers (wetness, lashes), read-back.
   const bool draw_wetness = options_.wetness && !options_.segmentation;
-  if (draw_wetness) {
-    const auto wn = VertexNormals(geo.wetness, pack.wetness.triangles, {0, 0, 1});
-    m.wetness.Upload(MakeVertices(pack.wetness_subdivision.Apply(geo.wetness),
-                                  pack.wetness_subdivision.Apply(wn), nullptr));
-  }
-
-  // Camera: Unity camera space (x right, y up, z forward) -> GL eye space (z backward).
-  glm::dmat4 view(1.0);
-  const glm::dmat3 rt = glm::transpose(cam.rotation);
-  for (int c = 0; c < 3; ++c)
-    for (int r = 0; r < 3; ++r) view[c][r] = rt[c][r] * (r == 2 ? -1.0 : 1.0);
-  const glm::dvec3 t = -(rt * cam.position_world);
-  view[3] = glm::dvec4(t.x, t.y, -t.z, 1.0);
-  const double hh = cam.ortho_half_height_cm;
-  const double hw_image = hh * cam.image_size.width / cam.image_size.height;
-  glm::dmat4 proj = glm::ortho(-hw_image, hw_image, -hh, hh, 1.0, 30.0);
-  if (cam.window_from_image) proj = WindowTransform(cam, scene.eye) * proj;
-  const glm::mat4 view_proj = ToMat4(proj * view);
-
-  // Shadow pass: skipped when the light cannot be seen.
-  const bool light_on = scene.lighting.light_intensity > 0.0;
-  const bool shadows = options_.shadow_map_size > 0 && light_on;
+  m.UploadGeometry(geo, draw_wetness);
+  const glm::mat4 view_proj = ViewProjection(cam, scene.eye);
+  // The shadow pass is skipped when the light cannot be seen.
+  const bool shadows = options_.shadow_map_size > 0 && scene.lighting.light_intensity > 0.0;
   glm::mat4 light_vp(1.0f);
   glEnable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);
   if (shadows) {
-    const glm::dvec3 ld = glm::normalize(scene.lighting.light_dir_u);
-    const glm::dvec3 up = std::abs(ld.y) > 0.99 ? glm::dvec3(0, 0, 1) : glm::dvec3(0, 1, 0);
-    light_vp = ToMat4(glm::ortho(-5.0, 5.0, -5.0, 5.0, 1.0, 40.0) *
-                      glm::lookAt(ld * 20.0, glm::dvec3(0.0), up));
-    glBindFramebuffer(GL_FRAMEBUFFER, m.shadow_fbo);
-    glViewport(0, 0, options_.shadow_map_size, options_.shadow_map_size);
-    glClear(GL_DEPTH_BUFFER_BIT);
-    glUseProgram(m.depth_prog);
-    glUniformMatrix4fv(glGetUniformLocation(m.depth_prog, "uLightViewProj"), 1, GL_FALSE,
-                       glm::value_ptr(light_vp));
-    m.region.Draw();
-    m.eyeball.Draw();
+    light_vp = m.ShadowPass(scene.lighting, options_.shadow_map_size);
     ++stats_.shadow_passes;
   } else {
     ++stats_.shadow_skipped;
   }
-
-  m.EnsureFramebuffer(size, options_.msaa_samples);
-  glBindFramebuffer(GL_FRAMEBUFFER, m.msaa_fbo);
-  glViewport(0, 0, size.width, size.height);
-  const float bg = static_cast<float>(options_.background);
-  glClearColor(bg, bg, bg, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glActiveTexture(GL_TEXTURE7);
-  glBindTexture(GL_TEXTURE_2D, shadows ? m.shadow_tex : 0);
-  glActiveTexture(GL_TEXTURE6);
-  const bool has_env = scene.lighting.environment >= 0 &&
-                       scene.lighting.environment < static_cast<int>(m.env_textures.size());
-  glBindTexture(GL_TEXTURE_2D,
-                has_env ? m.env_textures[scene.lighting.environment] : m.neutral_env);
-  const int taps = shadows ? options_.shadow_taps : 0;
-
-  auto bind = [](GLuint prog, const char* name, int unit, GLuint tex) {
-    glActiveTexture(GL_TEXTURE0 + unit);
-    glBindTexture(GL_TEXTURE_2D, tex);
-    glUniform1i(glGetUniformLocation(prog, name), unit);
-  };
-
-  // Eyeball.
-  m.SetCommonUniforms(m.eye_prog, view_proj, light_vp, scene, cam, taps, options_.shadow_map_size);
-  bind(m.eye_prog, "uIris", 0, m.iris_tex[scene.iris]);
-  bind(m.eye_prog, "uGloss", 1, m.gloss_tex);
-  bind(m.eye_prog, "uEyeBump", 2, m.eye_bump_tex);
-  const glm::mat3 eye_rot(geo.eye_rotation);
-  glUniformMatrix3fv(glGetUniformLocation(m.eye_prog, "uEyeRotation"), 1, GL_FALSE,
-                     glm::value_ptr(eye_rot));
-  // The index of refraction of the iris look-up (paper eq. 1-2): lower than a real cornea's 1.376,
-  // as the look-up bends the view ray once and then walks to a flat iris plane. Set when the
-  // renderer was written (34b6e7c) by eye against the original's renders, not fitted since.
-  constexpr float kIrisLookupRefractiveIndex = 1.2f;
-  glUniform1f(glGetUniformLocation(m.eye_prog, "uRefractiveIndex"), kIrisLookupRefractiveIndex);
-  glUniform1f(glGetUniformLocation(m.eye_prog, "uPupil"), float(scene.pupil));
-  glUniform1f(glGetUniformLocation(m.eye_prog, "uIrisPlane"),
-              float(pack.iris_plane_m * kWorldPerMetre));
-  glUniform4f(glGetUniformLocation(m.eye_prog, "uMask"), 0, 1, 0, options_.segmentation ? 1 : 0);
-  m.eyeball.Draw();
-
-  // Skin.
-  m.SetCommonUniforms(m.skin_prog, view_proj, light_vp, scene, cam, taps, options_.shadow_map_size);
-  bind(m.skin_prog, "uColor", 0, skin->color);
-  bind(m.skin_prog, "uColorDown", 1, skin->down);
-  bind(m.skin_prog, "uBump", 2, skin->bump);
-  bind(m.skin_prog, "uDetail", 3, m.detail_tex);
-  bind(m.skin_prog, "uMargin", 4, m.margin_tex);
-  bind(m.skin_prog, "uLut", 5, m.lut_tex);
-  const double theta = WrapAngleDeg(scene.eye_euler_x_deg);
-  const double w = std::pow(std::clamp(theta / 30.0, 0.0, 1.0), 2.0);
-  glUniform1f(glGetUniformLocation(m.skin_prog, "uLookDown"), float(w));
-  glUniform3fv(glGetUniformLocation(m.skin_prog, "uCaruncleColor"), 1,
-               glm::value_ptr(skin->caruncle));
-  glUniform1i(glGetUniformLocation(m.skin_prog, "uIndirectSpecular"),
-              options_.indirect_specular ? 1 : 0);
-  glUniform4f(glGetUniformLocation(m.skin_prog, "uMask"), 1, 0, 0, options_.segmentation ? 1 : 0);
-  m.region.Draw();
-
+  m.BeginColourPass(size, options_, scene.lighting, shadows);
+  const Impl::Pass pass{view_proj,
+                        light_vp,
+                        scene,
+                        cam,
+                        shadows ? options_.shadow_taps : 0,
+                        options_.shadow_map_size};
+  m.DrawEyeball(pass, geo, options_.segmentation);
+  m.DrawSkin(pass, *skin, options_);
   // Transparent layers: no depth writes.
   glEnable(GL_BLEND);
   glDepthMask(GL_FALSE);
   if (draw_wetness) {
-    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    m.SetCommonUniforms(m.wet_prog, view_proj, light_vp, scene, cam, taps,
-                        options_.shadow_map_size);
-    m.wetness.Draw();
+    m.DrawWetness(pass);
     ++stats_.wetness_draws;
   }
-  // Lash strips wholly outside the frame (a crop window away from the lids) are not drawn. Their
-  // points are in metres, the view in world units (as MakeVertices converts them for drawing).
-  auto outside = [&](const LashStrip& strip) {
-    glm::vec2 lo(1e30f), hi(-1e30f);
-    for (const auto& p : strip.points) {
-      const glm::vec4 c = view_proj * glm::vec4(glm::vec3(kWorldPerMetre * p), 1.0f);
-      const glm::vec2 ndc = glm::vec2(c) / c.w;
-      lo = glm::min(lo, ndc), hi = glm::max(hi, ndc);
-    }
-    return hi.x < -1.0f || lo.x > 1.0f || hi.y < -1.0f || lo.y > 1.0f;
-  };
-  std::vector<const LashStrip*> visible;
-  if (options_.lashes && !options_.segmentation) {
-    for (const LashStrip& strip : geo.lashes) {
-      if (outside(strip)) {
-        ++stats_.lash_strips_culled;
-      } else {
-        visible.push_back(&strip);
-      }
-    }
-  }
-  if (!visible.empty()) {
-    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-    m.SetCommonUniforms(m.lash_prog, view_proj, light_vp, scene, cam, 0, options_.shadow_map_size);
-    for (const LashStrip* strip_ptr : visible) {
-      const LashStrip& strip = *strip_ptr;
-      std::vector<glm::dvec3> pts(strip.points.begin(), strip.points.end());
-      const auto n = VertexNormals(pts, m.lash_tris, {0, 0, 1});
-      m.lash.Upload(MakeVertices(pts, n, &m.lash_uvs));
-      bind(m.lash_prog, "uLash", 0, m.lash_tex[strip.texture]);
-      m.lash.Draw();
-    }
+  const bool lashes = options_.lashes && !options_.segmentation;
+  if (lashes && m.DrawLashes(pass, geo, &stats_))
     ++stats_.lash_draws;
-  } else {
+  else
     ++stats_.lash_skipped;
-  }
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
-
-  // Resolve and read back.
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, m.msaa_fbo);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.resolve_fbo);
-  glBlitFramebuffer(0, 0, size.width, size.height, 0, 0, size.width, size.height,
-                    GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, m.resolve_fbo);
-  cv::Mat rgba(size, CV_8UC4);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, size.width, size.height, GL_BGRA, GL_UNSIGNED_BYTE, rgba.data);
-  if (GLenum err = glGetError(); err != GL_NO_ERROR)
-    return Status::Error(fmt::format("OpenGL error 0x{:04X} while rendering", err));
-  cv::Mat bgr;
-  cv::cvtColor(rgba, bgr, cv::COLOR_BGRA2BGR);
+  GB_ASSIGN_OR_RETURN(cv::Mat bgr, m.ReadBack(size));
   // GL rows are bottom-up; right eyes are mirrored (a window's transform already includes it).
   cv::flip(bgr, bgr, scene.eye == Eye::kRight && !cam.window_from_image ? -1 : 0);
   return bgr;

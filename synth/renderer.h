@@ -52,6 +52,9 @@ struct RenderStats {
   int wetness_draws = 0;
 };
 
+// Lifetime: a Renderer keeps a pointer to the pack it was created with (its meshes and texture
+// ids are read per render): the pack must outlive the renderer. It owns its GL context, the
+// environments and every GL object; one thread uses it at a time.
 class Renderer {
  public:
   ~Renderer();

@@ -16,5 +16,7 @@ inline constexpr double kWorldPerMetre = 100.0;  // Unity world units (cm) per m
 
 // Pack file axes to frame U: x_U = -x_file, y_U = z_file, z_U = -y_file.
 inline glm::dvec3 FileToUnity(const glm::dvec3& p) { return {-p.x, p.z, -p.y}; }
+// Its inverse, for writing packs.
+inline glm::dvec3 UnityToFile(const glm::dvec3& u) { return {-u.x, -u.z, u.y}; }
 
 }  // namespace gazebank::synth

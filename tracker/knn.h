@@ -49,6 +49,7 @@ uint32_t DescriptorSad(const uint8_t* a, const uint8_t* b, size_t bytes);
 // Which SIMD path DescriptorSad uses ("avx2" or "sse2").
 const char* SadKernelName();
 
+// Lifetime: keeps a reference to `bank`, which must outlive the index (as for FlannIndex).
 class ExactIndex final : public KnnIndex {
  public:
   // threads <= 0: all hardware threads.
@@ -72,6 +73,7 @@ struct FlannOptions {
   Status Check() const;   // OK, or what is wrong
 };
 
+// Lifetime: keeps a reference to `bank` (and searches its mapped rows): the bank must outlive it.
 class FlannIndex final : public KnnIndex {
  public:
   ~FlannIndex() override;

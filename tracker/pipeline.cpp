@@ -100,18 +100,26 @@ GazeResult Pipeline::ProcessFaces(const Frame& frame, const std::vector<FaceLand
   out.timestamp_s = frame.timestamp_s;
   out.timings.landmarks_detect_ms = lt.detect_ms;
   out.timings.landmarks_shape_ms = lt.shape_ms;
-
-  // Align every eye, then match them in one batch.
+  // Align every eye, match them all in one batch, then filter, hold and combine per face.
   const auto t1 = Clock::now();
-  struct Pending {
-    size_t face;
-    int eye;
-    PreparedEye prepared;
-  };
-  std::vector<Pending> pending;
-  out.faces.resize(faces.size());
+  std::vector<PendingEye> pending = AlignEyes(frame, faces, &out);
+  const auto t2 = Clock::now();
+  MatchEyes(pending, &out);
+  const auto t3 = Clock::now();
+  SmoothAndCombine(frame.timestamp_s, &out);
+  out.timings.align_ms = Ms(t1, t2);
+  out.timings.knn_ms = Ms(t2, t3);
+  out.timings.total_ms = lt.detect_ms + lt.shape_ms + Ms(t0, Clock::now());
+  return out;
+}
+
+std::vector<Pipeline::PendingEye> Pipeline::AlignEyes(const Frame& frame,
+                                                      const std::vector<FaceLandmarks>& faces,
+                                                      GazeResult* out) const {
+  std::vector<PendingEye> pending;
+  out->faces.resize(faces.size());
   for (size_t f = 0; f < faces.size(); ++f) {
-    FaceResult& fr = out.faces[f];
+    FaceResult& fr = out->faces[f];
     fr.id = faces[f].id;
     fr.box = faces[f].box;
     fr.landmarks = faces[f].points;
@@ -135,14 +143,16 @@ GazeResult Pipeline::ProcessFaces(const Frame& frame, const std::vector<FaceLand
       pending.push_back({f, e, std::move(prepared).value()});
     }
   }
-  const auto t2 = Clock::now();
+  return pending;
+}
+
+void Pipeline::MatchEyes(const std::vector<PendingEye>& pending, GazeResult* out) const {
   std::vector<const uint8_t*> batch;
   for (const auto& p : pending) batch.push_back(p.prepared.descriptor.data());
   std::vector<std::vector<Neighbor>> found;
   if (!batch.empty()) index_->Search(batch, options_.k, &found);
-  const auto t3 = Clock::now();
   for (size_t i = 0; i < pending.size(); ++i) {
-    EyeResult& er = out.faces[pending[i].face].eyes[pending[i].eye];
+    EyeResult& er = out->faces[pending[i].face].eyes[pending[i].eye];
     if (found[i].empty()) {
       er.status = EyeStatus::kNoNeighbour;
       continue;
@@ -165,10 +175,11 @@ GazeResult Pipeline::ProcessFaces(const Frame& frame, const std::vector<FaceLand
       er.neighbor_crop = BankCropImage(bank_, er.neighbor_row);
     }
   }
+}
 
-  // Filter, hold, and combine.
+void Pipeline::SmoothAndCombine(double timestamp_s, GazeResult* out) {
   std::set<std::pair<int, int>> seen;
-  for (FaceResult& fr : out.faces) {
+  for (FaceResult& fr : out->faces) {
     glm::dvec3 sum(0.0);
     float conf = 0;
     int n = 0;
@@ -179,12 +190,12 @@ GazeResult Pipeline::ProcessFaces(const Frame& frame, const std::vector<FaceLand
       EyeState& st =
           eye_state_.try_emplace(key, EyeState{GazeFilter(options_.filter)}).first->second;
       if (er.measured) {
-        er.gaze = options_.smooth ? st.filter.Filter(er.raw_gaze, frame.timestamp_s) : er.raw_gaze;
+        er.gaze = options_.smooth ? st.filter.Filter(er.raw_gaze, timestamp_s) : er.raw_gaze;
         st.last = er.gaze;
-        st.last_t = frame.timestamp_s;
+        st.last_t = timestamp_s;
         st.has_last = true;
         er.has_gaze = true;
-      } else if (st.has_last && frame.timestamp_s - st.last_t <= options_.hold_s) {
+      } else if (st.has_last && timestamp_s - st.last_t <= options_.hold_s) {
         er.gaze = st.last;
         er.has_gaze = true;
         er.confidence = 0;
@@ -210,10 +221,6 @@ GazeResult Pipeline::ProcessFaces(const Frame& frame, const std::vector<FaceLand
   // Faces that were lost: their filters start afresh if they come back.
   for (auto it = eye_state_.begin(); it != eye_state_.end();)
     it = seen.count(it->first) ? std::next(it) : eye_state_.erase(it);
-  out.timings.align_ms = Ms(t1, t2);
-  out.timings.knn_ms = Ms(t2, t3);
-  out.timings.total_ms = lt.detect_ms + lt.shape_ms + Ms(t0, Clock::now());
-  return out;
 }
 
 }  // namespace gazebank::tracker

@@ -21,6 +21,7 @@
 
 #include "core/bank.h"
 #include "tracker/frame_source.h"
+#include "tracker/gaze.h"
 #include "tracker/knn.h"
 #include "tracker/landmarks.h"
 #include "tracker/one_euro.h"
@@ -113,6 +114,19 @@ class Pipeline {
 
  private:
   Pipeline(const Bank& bank, std::unique_ptr<KnnIndex> index, const PipelineOptions& options);
+  // ProcessFaces' stages.
+  struct PendingEye {  // an eye with a usable crop, waiting for its neighbours
+    size_t face;
+    int eye;
+    PreparedEye prepared;
+  };
+  // Fills each face's landmarks and eyes' corners and status; returns the eyes to match.
+  std::vector<PendingEye> AlignEyes(const Frame& frame, const std::vector<FaceLandmarks>& faces,
+                                    GazeResult* out) const;
+  // Searches all pending eyes in one batch; sets their raw gaze, pixel error and confidence.
+  void MatchEyes(const std::vector<PendingEye>& pending, GazeResult* out) const;
+  // Filters measured eyes, holds unmeasured ones, combines each face's eyes, forgets lost faces.
+  void SmoothAndCombine(double timestamp_s, GazeResult* out);
   struct EyeState {
     GazeFilter filter;
     glm::dvec3 last{0, 0, -1};

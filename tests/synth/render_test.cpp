@@ -23,20 +23,27 @@ namespace fs = std::filesystem;
 
 class RenderTest : public ::testing::Test {
  protected:
+  // A renderer of the test pack with small textures and panoramas (tests need no detail).
+  static std::unique_ptr<Renderer> NewRenderer(Preset preset, int max_texture_size,
+                                               int panorama_width) {
+    auto envs = LoadEnvironments(DefaultHdrDir(), panorama_width);
+    EXPECT_TRUE(envs.ok()) << envs.message();
+    if (!envs.ok()) return nullptr;
+    RenderOptions ro = RenderOptions::FromPreset(preset);
+    ro.max_texture_size = max_texture_size;
+    auto r = Renderer::Create(*pack_, std::move(*envs), ro);
+    EXPECT_TRUE(r.ok()) << r.message();
+    return r.ok() ? std::move(r).value() : nullptr;
+  }
   static void SetUpTestSuite() {
     pack_ = testing_support::TestPack();
     if (!pack_) return;
-    auto envs = LoadEnvironments(DefaultHdrDir(), 64);
-    ASSERT_TRUE(envs.ok()) << envs.message();
-    RenderOptions ro = RenderOptions::FromPreset(Preset::kFast);
-    ro.max_texture_size = 256;
-    auto r = Renderer::Create(*pack_, std::move(*envs), ro);
-    ASSERT_TRUE(r.ok()) << r.message();
-    renderer_ = r->release();
+    renderer_ = NewRenderer(Preset::kFast, 256, 64).release();
   }
   static void TearDownTestSuite() { delete renderer_; }
   void SetUp() override {
     if (!pack_) GTEST_SKIP() << "needs an eye model pack (the build generates build/packs/builtin)";
+    ASSERT_NE(renderer_, nullptr) << "the renderer could not be created (see above)";
   }
 
   struct Shot {
@@ -199,6 +206,17 @@ TEST_F(RenderTest, RightEyeIsTheMirrorOfTheLeft) {
   EXPECT_NEAR(r.sample.gaze_in_camera.x, -l.sample.gaze_in_camera.x, 1e-12);
   EXPECT_EQ(r.sample.extras->eye_side, Eye::kRight);
   EXPECT_NEAR(r.sample.iris[0].px.x, 399 - l.sample.iris[0].px.x, 1e-9);
+}
+
+// Renderers share the process's EGL display: destroying one must leave the others working
+// (it used to terminate the display under them, and their renders came back blank or stale).
+TEST_F(RenderTest, ARendererOutlivesAnotherOnTheSameDisplay) {
+  const SceneParams s = Scene(5, 10, -10);
+  const cv::Mat before = Render(s, {200, 150}).image.clone();
+  ASSERT_NE(NewRenderer(Preset::kFast, 64, 32), nullptr);  // made and destroyed
+  const cv::Mat after = Render(s, {200, 150}).image;
+  EXPECT_EQ(cv::norm(before, after, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(after, cv::NORM_INF), 0.0);
 }
 
 // The full preset draws a shadow map and lashes; each is skipped exactly when it cannot show: the
