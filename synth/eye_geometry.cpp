@@ -100,19 +100,19 @@ double CastEyeball(const EyeModelPack& pack, const glm::dmat3& eye_rotation,
   return best;
 }
 
-EyeGeometry BuildEyeGeometry(const EyeModelPack& pack, const EyeGeometryParams& params) {
+namespace {
+
+// Eyelid rotation (SPEC.md section 5, E1-E2; paper eq. 6): the inner loops turn about the
+// pivot with the eyeball's pitch. Returns the downness d that later stages scale by.
+double RotateEyelids(const EyeModelPack& pack, double eye_euler_x_deg,
+                     std::vector<glm::dvec3>* P_out) {
   const EyeTopology& topo = pack.topology;
-  EyeGeometry g;
-  g.eye_rotation = EulerXYToMatrix(params.eye_euler_x_deg, params.eye_euler_y_deg);
-  std::vector<glm::dvec3>& P = g.region;
-  P = pack.shape.Shape(params.shape_coeffs);
+  std::vector<glm::dvec3>& P = *P_out;
   std::vector<glm::dvec3> delta(P.size(), glm::dvec3(0.0));
   const auto& L = topo.loops;
-
-  // Eyelid rotation (SPEC.md section 5, E1-E2; paper eq. 6). theta > 0 = looking down.
-  const double theta = WrapAngleDeg(params.eye_euler_x_deg);
+  // theta > 0 = looking down.
+  const double theta = WrapAngleDeg(eye_euler_x_deg);
   const double d = 0.4 + 0.6 * Clamp01((theta + 20.0) / 40.0);
-  g.downness = d;
   const glm::dvec3 p16 = P[topo.upper_lid_apex_vertex];
   const double kappa = UnsignedAngleDeg(p16, p16 - glm::dvec3(0, 0.0062, 0)) / 20.0;
   const int pivot = topo.pivot_vertex;
@@ -137,22 +137,34 @@ EyeGeometry BuildEyeGeometry(const EyeModelPack& pack, const EyeGeometryParams& 
       P[L[i + 1][j]] += delta[L[i + 1][j]];
     }
 
-  // Shrink-wrap (S1-S5).
-  std::fill(delta.begin(), delta.end(), glm::dvec3(0.0));
-  const glm::dmat3& R = g.eye_rotation;
-  auto cast_radial = [&](const glm::dvec3& p_local, glm::dvec3* hit_world, double* t_out) {
-    const glm::dvec3 n = glm::normalize(p_local);
-    const glm::dvec3 o = kWorldPerMetre * p_local + n;
-    const double t = CastEyeball(pack, R, o, -n);
-    if (t < 0) return false;
-    *hit_world = o - n * t;
-    *t_out = t;
-    return true;
-  };
+  return d;
+}
+
+// A ray from just outside `p_local` (metres, U) towards the eyeball centre: where it meets the
+// rotated eyeball (world units) and after how far; false on a miss.
+bool CastRadial(const EyeModelPack& pack, const glm::dmat3& R, const glm::dvec3& p_local,
+                glm::dvec3* hit_world, double* t_out) {
+  const glm::dvec3 n = glm::normalize(p_local);
+  const glm::dvec3 o = kWorldPerMetre * p_local + n;
+  const double t = CastEyeball(pack, R, o, -n);
+  if (t < 0) return false;
+  *hit_world = o - n * t;
+  *t_out = t;
+  return true;
+}
+
+// Shrink-wrap (S1-S5): the margin onto the eyeball, the medial corner and caruncle after it, the
+// skin held off the eyeball, and the margin's motion propagated outwards. d: the downness.
+void ShrinkWrap(const EyeModelPack& pack, const glm::dmat3& R, double d,
+                std::vector<glm::dvec3>* P_out) {
+  const EyeTopology& topo = pack.topology;
+  std::vector<glm::dvec3>& P = *P_out;
+  const auto& L = topo.loops;
+  std::vector<glm::dvec3> delta(P.size(), glm::dvec3(0.0));
   for (int v : topo.interior_margin) {  // S1
     glm::dvec3 hit;
     double t;
-    if (cast_radial(P[v], &hit, &t)) {
+    if (CastRadial(pack, R, P[v], &hit, &t)) {
       delta[v] = -glm::normalize(P[v]) * (t - 1.0) / kWorldPerMetre;
       P[v] += delta[v];
     }
@@ -188,24 +200,34 @@ EyeGeometry BuildEyeGeometry(const EyeModelPack& pack, const EyeGeometryParams& 
       glm::dvec3 hit;
       double t;
       glm::dvec3 next = P[v];  // a miss keeps the vertex (the original moved it to the origin)
-      if (cast_radial(P[v], &hit, &t) && t - 1.0 < tau)
+      if (CastRadial(pack, R, P[v], &hit, &t) && t - 1.0 < tau)
         next = (hit + tau * glm::normalize(P[v])) / kWorldPerMetre;
       delta[v] = next - P[v];
       P[v] = next;
     }
   for (int i = 1; i <= 5; ++i)  // S5: propagate the margin's motion outwards
     for (int j = 0; j < 20; ++j) P[L[i][j]] += topo.ring_weights[i] * delta[L[0][j]];
+}
 
-  // Eyeball: iris scale about the limbus centroid, then the eye rotation.
-  g.eyeball = pack.eyeball.positions;
+// The eyeball: iris scale about the limbus centroid, then the eye rotation.
+std::vector<glm::dvec3> PlaceEyeball(const EyeModelPack& pack, double iris_scale,
+                                     const glm::dmat3& R) {
+  const EyeTopology& topo = pack.topology;
+  std::vector<glm::dvec3> eyeball = pack.eyeball.positions;
   glm::dvec3 centroid(0.0);
-  for (int i : topo.iris) centroid += g.eyeball[i];
+  for (int i : topo.iris) centroid += eyeball[i];
   centroid /= static_cast<double>(topo.iris.size());
-  for (int i : topo.iris) g.eyeball[i] = centroid + params.iris_scale * (g.eyeball[i] - centroid);
-  for (auto& p : g.eyeball) p = R * p;
+  for (int i : topo.iris) eyeball[i] = centroid + iris_scale * (eyeball[i] - centroid);
+  for (auto& p : eyeball) p = R * p;
 
-  // Wetness strip (SPEC.md section 8).
-  g.wetness.assign(pack.wetness.positions.size(), glm::dvec3(0.0));
+  return eyeball;
+}
+
+// The wetness strip (SPEC.md section 8) along the deformed margin.
+std::vector<glm::dvec3> BuildWetness(const EyeModelPack& pack, const std::vector<glm::dvec3>& P,
+                                     const glm::dmat3& R) {
+  const EyeTopology& topo = pack.topology;
+  std::vector<glm::dvec3> wetness(pack.wetness.positions.size(), glm::dvec3(0.0));
   for (int i = 0; i < 16; ++i) {
     const glm::dvec3 pm = P[topo.interior_margin[i]];
     const glm::dvec3 po = P[topo.anterior_margin[i]];
@@ -214,17 +236,23 @@ EyeGeometry BuildEyeGeometry(const EyeModelPack& pack, const EyeGeometryParams& 
     glm::dvec3 hit;
     double t;
     // The original put a missed cast at the origin; keep the offset point instead.
-    const glm::dvec3 e = cast_radial(q, &hit, &t) ? hit / kWorldPerMetre : q;
+    const glm::dvec3 e = CastRadial(pack, R, q, &hit, &t) ? hit / kWorldPerMetre : q;
     const glm::dvec3 a = Lerp(pm, po, topo.wetness_weights[i]);
     // The original offset this ring along the normal of eye-region vertex `i` (a wetness index
     // used as a vertex index); the intended vertex is margin element i.
     const glm::dvec3 b = 0.5 * (e + a) + 0.0005 * inward;
-    g.wetness[topo.wetness_eyeball_ring[i]] = e;
-    g.wetness[topo.wetness_anterior_ring[i]] = a;
-    g.wetness[topo.wetness_middle_ring[i]] = b;
+    wetness[topo.wetness_eyeball_ring[i]] = e;
+    wetness[topo.wetness_anterior_ring[i]] = a;
+    wetness[topo.wetness_middle_ring[i]] = b;
   }
 
-  if (!params.lashes) return g;
+  return wetness;
+}
+
+std::vector<LashStrip> BuildLashes(const EyeModelPack& pack, const std::vector<glm::dvec3>& P,
+                                   const glm::dmat3& R) {
+  const auto& L = pack.topology.loops;
+  std::vector<LashStrip> lashes;
   // Eyelashes (SPEC.md section 8): seven guide hairs per strip, five segments each, bent per
   // segment and deflected off the eye-region mesh and the eyeball.
   const auto& tris = pack.eye_region.triangles;
@@ -283,8 +311,22 @@ EyeGeometry BuildEyeGeometry(const EyeModelPack& pack, const EyeGeometryParams& 
       for (int x = 0; x < LashStrip::kColumns; ++x)
         strip.points[row * LashStrip::kColumns + x] = col[x] / kWorldPerMetre;
     }
-    g.lashes.push_back(strip);
+    lashes.push_back(strip);
   }
+  return lashes;
+}
+
+}  // namespace
+
+EyeGeometry BuildEyeGeometry(const EyeModelPack& pack, const EyeGeometryParams& params) {
+  EyeGeometry g;
+  g.eye_rotation = EulerXYToMatrix(params.eye_euler_x_deg, params.eye_euler_y_deg);
+  g.region = pack.shape.Shape(params.shape_coeffs);
+  g.downness = RotateEyelids(pack, params.eye_euler_x_deg, &g.region);
+  ShrinkWrap(pack, g.eye_rotation, g.downness, &g.region);
+  g.eyeball = PlaceEyeball(pack, params.iris_scale, g.eye_rotation);
+  g.wetness = BuildWetness(pack, g.region, g.eye_rotation);
+  if (params.lashes) g.lashes = BuildLashes(pack, g.region, g.eye_rotation);
   return g;
 }
 
