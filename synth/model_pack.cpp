@@ -311,24 +311,12 @@ StatusOr<PackDescription> ReadPackJson(const fs::path& path) {
 
 }  // namespace
 
-StatusOr<EyeModelPack> LoadEyeModelPack(const fs::path& dir) {
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec))
-    return Status::Error(fmt::format("eye model pack {}: no such folder", dir.string()));
-  PackDescription desc;
-  if (fs::exists(dir / "pack.json", ec)) {
-    GB_ASSIGN_OR_RETURN(auto d, ReadPackJson(dir / "pack.json"));
-    desc = std::move(d);
-  } else {
-    desc = UnityEyesDescription();
-  }
-  EyeModelPack pack;
-  pack.name = desc.name;
-  pack.root = dir;
-  pack.topology = desc.topology;
-  const fs::path pca = dir / "ShapePCA";
+namespace {
 
-  // Shape model.
+// The PCA shape model (ShapePCA/*.txt), positions turned into frame U.
+Status LoadShapeModel(const fs::path& dir, EyeModelPack* pack_out) {
+  EyeModelPack& pack = *pack_out;
+  const fs::path pca = dir / "ShapePCA";
   GB_ASSIGN_OR_RETURN(auto mean, ReadNumbers(pca / "mesh_mean.txt"));
   GB_ASSIGN_OR_RETURN(auto comps, ReadNumbers(pca / "pca_components.txt"));
   GB_ASSIGN_OR_RETURN(auto cmean, ReadNumbers(pca / "transformed_mean.txt"));
@@ -351,7 +339,14 @@ StatusOr<EyeModelPack> LoadEyeModelPack(const fs::path& dir) {
       pack.shape.components[j][i] = FileToUnity(
           {comps[(3 * i) * k + j], comps[(3 * i + 1) * k + j], comps[(3 * i + 2) * k + j]});
 
-  // Meshes.
+  return Status::Ok();
+}
+
+// The region, eyeball, wetness and lash meshes, and the region's and wetness strip's
+// subdivision tables.
+Status LoadMeshes(const fs::path& dir, EyeModelPack* pack_out) {
+  EyeModelPack& pack = *pack_out;
+  const size_t v = pack.shape.mean.size();
   GB_ASSIGN_OR_RETURN(auto region, ReadSingleMesh(dir / "eye_region.3ds"));
   pack.eye_region = std::move(region);
   if (pack.eye_region.positions.size() != v || pack.eye_region.uvs.size() != v)
@@ -370,7 +365,12 @@ StatusOr<EyeModelPack> LoadEyeModelPack(const fs::path& dir) {
       auto wsub, ReadSubdivision(dir / "SubdivData", "eye_wetness", pack.wetness.positions.size()));
   pack.wetness_subdivision = std::move(wsub);
 
-  // Validate topology indices against the meshes.
+  return Status::Ok();
+}
+
+// Every topology index the pack description names lies inside the mesh it indexes.
+Status CheckTopology(const fs::path& dir, const EyeModelPack& pack) {
+  const size_t v = pack.shape.mean.size();
   const EyeTopology& topo = pack.topology;
   std::vector<int> region_indices = {topo.pivot_vertex, topo.upper_lid_apex_vertex};
   for (const auto& loop : topo.loops)
@@ -391,7 +391,12 @@ StatusOr<EyeModelPack> LoadEyeModelPack(const fs::path& dir) {
     if (i < 0 || static_cast<size_t>(i) >= pack.eyeball.positions.size())
       return Status::Error("iris index out of range for this pack's eyeball mesh");
 
-  // Textures (located and checked, loaded on demand by the renderer).
+  return Status::Ok();
+}
+
+// The textures: located and checked here, loaded on demand by the renderer.
+Status FindTextures(const fs::path& dir, const PackDescription& desc, EyeModelPack* pack_out) {
+  EyeModelPack& pack = *pack_out;
   const fs::path skin_dir = dir / "SkinTextures";
   for (const auto& [id, bump] : desc.skins) {
     SkinTextureSet s;
@@ -422,6 +427,29 @@ StatusOr<EyeModelPack> LoadEyeModelPack(const fs::path& dir) {
                         pack.skin_detail_height, pack.margin_mask})
     GB_RETURN_IF_ERROR(RequireFile(p));
   for (const auto& p : pack.lashes) GB_RETURN_IF_ERROR(RequireFile(p));
+  return Status::Ok();
+}
+
+}  // namespace
+
+StatusOr<EyeModelPack> LoadEyeModelPack(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    return Status::Error(fmt::format("eye model pack {}: no such folder", dir.string()));
+  PackDescription desc;
+  if (fs::exists(dir / "pack.json", ec)) {
+    GB_ASSIGN_OR_RETURN(desc, ReadPackJson(dir / "pack.json"));
+  } else {
+    desc = UnityEyesDescription();
+  }
+  EyeModelPack pack;
+  pack.name = desc.name;
+  pack.root = dir;
+  pack.topology = desc.topology;
+  GB_RETURN_IF_ERROR(LoadShapeModel(dir, &pack));
+  GB_RETURN_IF_ERROR(LoadMeshes(dir, &pack));
+  GB_RETURN_IF_ERROR(CheckTopology(dir, pack));
+  GB_RETURN_IF_ERROR(FindTextures(dir, desc, &pack));
   return pack;
 }
 

@@ -74,20 +74,16 @@ StatusOr<RenderSetup> OpenRenderSetup(const std::string& assets_dir, const fs::p
   return s;
 }
 
-StatusOr<RenderJobResult> RunRenderJob(const RenderJobOptions& o) {
-  GB_RETURN_IF_ERROR(o.Check());
-  GB_RETURN_IF_ERROR(EnsureDirectory(o.out_dir));
-  GB_ASSIGN_OR_RETURN(auto setup, OpenRenderSetup(o.assets_dir, o.hdr_dir, o.preset));
-  const EyeModelPack* pack = setup.pack.get();
-  Renderer& r = *setup.renderer;
-  GB_LOG_INFO("eye model pack: {} ({}): {}", pack->name, setup.pack_dir.string(), setup.pack_why);
-  GB_LOG_INFO("renderer: {}; preset {}", r.gl_description(), PresetName(o.preset));
-  const std::vector<std::string> env_names = r.environment_names();
+namespace {
 
+// dataset.json: how the folder was made.
+nlohmann::ordered_json DatasetDescription(const RenderJobOptions& o, const std::string& pack_name,
+                                          const std::vector<std::string>& env_names,
+                                          const std::string& gl_description) {
   nlohmann::ordered_json ds;
   ds["generator"] = "gazebank-synth";
   ds["version"] = 1;
-  ds["model_pack"] = pack->name;
+  ds["model_pack"] = pack_name;
   ds["seed"] = o.seed;
   ds["start"] = o.indices.start;
   ds["count"] = o.indices.count;
@@ -103,73 +99,105 @@ StatusOr<RenderJobResult> RunRenderJob(const RenderJobOptions& o) {
               : o.scene.eye == EyeSide::kRight ? "right"
                                                : "both";
   ds["environments"] = env_names;
-  ds["renderer"] = r.gl_description();
-  GB_RETURN_IF_ERROR(WriteFileAtomic(o.out_dir / "dataset.json", ds.dump(2) + "\n"));
+  ds["renderer"] = gl_description;
+  return ds;
+}
 
-  RenderJobResult result;
-  result.gl_description = r.gl_description();
-  if (!o.from_json.empty()) {
-    std::vector<fs::path> files;
-    std::error_code ec;
-    if (fs::is_directory(o.from_json, ec)) {
-      for (const auto& e : fs::directory_iterator(o.from_json, ec))
-        if (e.path().extension() == ".json" && e.path().filename() != "dataset.json")
-          files.push_back(e.path());
-      std::sort(files.begin(), files.end());
-    } else if (fs::is_regular_file(o.from_json, ec)) {
-      files.push_back(o.from_json);
-    } else {
-      return Status::Error(fmt::format("{}: no such file or folder of JSON samples to re-render",
-                                       o.from_json.string()));
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    ProgressReporter progress(files.size(), {.label = "re-render", .enabled = o.progress});
-    for (const fs::path& f : files) {
-      GB_ASSIGN_OR_RETURN(auto sample, ReadEyeSampleFile(f, o.from_json_size));
-      auto scene = SceneFromSample(sample, *pack, env_names);
-      if (!scene.ok()) return scene.status().WithContext(f.string());
-      const EyeGeometry geo = BuildSceneGeometry(*pack, *scene, r.options().lashes);
-      const EyeCamera cam = MakeCamera(scene->camera_pitch_deg, scene->camera_yaw_deg, o.size);
-      auto image = r.Render(*scene, geo, cam);
-      if (!image.ok()) return image.status().WithContext(f.string());
-      const std::string stem = f.stem().string();
-      GB_RETURN_IF_ERROR(
-          WriteImageAtomic(o.out_dir / (stem + "." + o.format), *image, o.jpeg_quality));
-      EyeSample out = DescribeScene(*pack, *scene, geo, cam);
-      out.extras->details["re_rendered_from"] = f.string();
-      GB_RETURN_IF_ERROR(WriteEyeSampleFile(o.out_dir / (stem + ".json"), out));
-      ++result.rendered;
-      progress.Add();
-    }
-    progress.Done();
-    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return result;
+// The JSON files `o.from_json` names: one file, or every sample of a folder (sorted).
+StatusOr<std::vector<fs::path>> FromJsonFiles(const RenderJobOptions& o) {
+  std::vector<fs::path> files;
+  std::error_code ec;
+  if (fs::is_directory(o.from_json, ec)) {
+    for (const auto& e : fs::directory_iterator(o.from_json, ec))
+      if (e.path().extension() == ".json" && e.path().filename() != "dataset.json")
+        files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+  } else if (fs::is_regular_file(o.from_json, ec)) {
+    files.push_back(o.from_json);
+  } else {
+    return Status::Error(fmt::format("{}: no such file or folder of JSON samples to re-render",
+                                     o.from_json.string()));
   }
+  return files;
+}
+
+// Re-renders the scenes existing JSON files describe, keeping their stems.
+Status ReRenderFromJson(const RenderJobOptions& o, const EyeModelPack& pack, Renderer& r,
+                        const std::vector<std::string>& env_names, RenderJobResult* result) {
+  GB_ASSIGN_OR_RETURN(const std::vector<fs::path> files, FromJsonFiles(o));
+  ProgressReporter progress(files.size(), {.label = "re-render", .enabled = o.progress});
+  for (const fs::path& f : files) {
+    GB_ASSIGN_OR_RETURN(auto sample, ReadEyeSampleFile(f, o.from_json_size));
+    GB_ASSIGN_OR_RETURN(const SceneParams scene,
+                        SceneFromSample(sample, pack, env_names).WithContext(f.string()));
+    const EyeGeometry geo = BuildSceneGeometry(pack, scene, r.options().lashes);
+    const EyeCamera cam = MakeCamera(scene.camera_pitch_deg, scene.camera_yaw_deg, o.size);
+    GB_ASSIGN_OR_RETURN(const cv::Mat image, r.Render(scene, geo, cam).WithContext(f.string()));
+    const std::string stem = f.stem().string();
+    GB_RETURN_IF_ERROR(
+        WriteImageAtomic(o.out_dir / (stem + "." + o.format), image, o.jpeg_quality));
+    EyeSample out = DescribeScene(pack, scene, geo, cam);
+    out.extras->details["re_rendered_from"] = f.string();
+    GB_RETURN_IF_ERROR(WriteEyeSampleFile(o.out_dir / (stem + ".json"), out));
+    ++result->rendered;
+    progress.Add();
+  }
+  progress.Done();
+  return Status::Ok();
+}
+
+// Samples the shard's indices, skipping those whose image and JSON are already there (resume).
+Status RenderSampledScenes(const RenderJobOptions& o, const EyeModelPack& pack, Renderer& r,
+                           const std::vector<std::string>& env_names, RenderJobResult* result) {
   ProgressReporter progress(o.indices.size(), {.label = "render", .enabled = o.progress});
-  const auto t0 = std::chrono::steady_clock::now();
   for (uint64_t i = o.indices.start; i < o.indices.end(); ++i) {
     if (!o.indices.Contains(i)) continue;
     const fs::path json_path = o.out_dir / fmt::format("{}.json", i);
     const fs::path img_path = o.out_dir / fmt::format("{}.{}", i, o.format);
     std::error_code ec;
     if (fs::exists(json_path, ec) && fs::exists(img_path, ec)) {
-      ++result.skipped;
+      ++result->skipped;
       progress.Add();
       continue;
     }
-    const SceneParams scene = SampleScene(o.scene, *pack, o.seed, i, env_names);
-    const EyeGeometry geo = BuildSceneGeometry(*pack, scene, r.options().lashes);
+    const SceneParams scene = SampleScene(o.scene, pack, o.seed, i, env_names);
+    const EyeGeometry geo = BuildSceneGeometry(pack, scene, r.options().lashes);
     const EyeCamera cam = MakeCamera(scene.camera_pitch_deg, scene.camera_yaw_deg, o.size);
-    auto image = r.Render(scene, geo, cam);
-    if (!image.ok()) return image.status().WithContext(fmt::format("sample {}", i));
-    GB_RETURN_IF_ERROR(WriteImageAtomic(img_path, *image, o.jpeg_quality));
-    EyeSample sample = DescribeScene(*pack, scene, geo, cam);
+    GB_ASSIGN_OR_RETURN(const cv::Mat image,
+                        r.Render(scene, geo, cam).WithContext(fmt::format("sample {}", i)));
+    GB_RETURN_IF_ERROR(WriteImageAtomic(img_path, image, o.jpeg_quality));
+    EyeSample sample = DescribeScene(pack, scene, geo, cam);
     sample.extras->details["preset"] = PresetName(o.preset);
     GB_RETURN_IF_ERROR(WriteEyeSampleFile(json_path, sample));
-    ++result.rendered;
+    ++result->rendered;
     progress.Add();
   }
   progress.Done();
+  return Status::Ok();
+}
+
+}  // namespace
+
+StatusOr<RenderJobResult> RunRenderJob(const RenderJobOptions& o) {
+  GB_RETURN_IF_ERROR(o.Check());
+  GB_RETURN_IF_ERROR(EnsureDirectory(o.out_dir));
+  GB_ASSIGN_OR_RETURN(auto setup, OpenRenderSetup(o.assets_dir, o.hdr_dir, o.preset));
+  const EyeModelPack& pack = *setup.pack;
+  Renderer& r = *setup.renderer;
+  GB_LOG_INFO("eye model pack: {} ({}): {}", pack.name, setup.pack_dir.string(), setup.pack_why);
+  GB_LOG_INFO("renderer: {}; preset {}", r.gl_description(), PresetName(o.preset));
+  const std::vector<std::string> env_names = r.environment_names();
+  GB_RETURN_IF_ERROR(WriteFileAtomic(
+      o.out_dir / "dataset.json",
+      DatasetDescription(o, pack.name, env_names, r.gl_description()).dump(2) + "\n"));
+
+  RenderJobResult result;
+  result.gl_description = r.gl_description();
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!o.from_json.empty())
+    GB_RETURN_IF_ERROR(ReRenderFromJson(o, pack, r, env_names, &result));
+  else
+    GB_RETURN_IF_ERROR(RenderSampledScenes(o, pack, r, env_names, &result));
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }
