@@ -313,6 +313,115 @@ struct Renderer::Impl {
     return &skins.emplace(index, s).first->second;
   }
 
+  // ---- Create's stages ----
+
+  Status CompilePrograms() {
+    struct P {
+      GLuint* out;
+      const char* fs;
+      const char* name;
+    };
+    for (const P& p : {P{&skin_prog, shaders::kSkinFragment, "skin"},
+                       P{&eye_prog, shaders::kEyeballFragment, "eyeball"},
+                       P{&wet_prog, shaders::kWetnessFragment, "wetness"},
+                       P{&lash_prog, shaders::kLashFragment, "lashes"}}) {
+      GB_ASSIGN_OR_RETURN(auto prog, Program(shaders::kMeshVertex, p.fs, p.name));
+      *p.out = prog;
+    }
+    GB_ASSIGN_OR_RETURN(auto depth,
+                        Program(shaders::kDepthVertex, shaders::kDepthFragment, "depth"));
+    depth_prog = depth;
+
+    return Status::Ok();
+  }
+
+  // Index buffers of the meshes (positions come per render) and the lash strips' grid.
+  void CreateMeshes() {
+    region.Create(pack->eye_region_subdivision.triangles);
+    eyeball.Create(pack->eyeball.triangles);
+    wetness.Create(pack->wetness_subdivision.triangles);
+    // Lash strips: our own 13 x 6 grid (the template's node layout of SPEC.md section 8, drawn
+    // two-sided with culling off instead of duplicated vertices).
+    for (int row = 0; row + 1 < LashStrip::kRows; ++row)
+      for (int x = 0; x + 1 < LashStrip::kColumns; ++x) {
+        const uint32_t a = row * LashStrip::kColumns + x, b = a + 1, c = a + LashStrip::kColumns,
+                       d = c + 1;
+        lash_tris.push_back({a, b, d});
+        lash_tris.push_back({a, d, c});
+      }
+    for (int row = 0; row < LashStrip::kRows; ++row)
+      for (int x = 0; x < LashStrip::kColumns; ++x)
+        lash_uvs.push_back({1.0 - x / 12.0, (5 - row) / 10.0});  // no multiply-add to fuse
+    lash.Create(lash_tris);
+    eyeball_uvs = pack->eyeball.uvs;
+  }
+
+  // The pack's shared textures (skins are loaded on first use, GetSkin).
+  Status UploadPackTextures(int tmax) {
+    for (const IrisTexture& t : pack->irises) {
+      GB_ASSIGN_OR_RETURN(auto img, LoadImage(t.path, cv::IMREAD_COLOR, tmax));
+      iris_tex.push_back(UploadTexture(img, false, false));
+    }
+    GB_ASSIGN_OR_RETURN(auto gloss, LoadImage(pack->eyeball_gloss, cv::IMREAD_GRAYSCALE, tmax));
+    gloss_tex = UploadTexture(gloss, false, false);
+    GB_ASSIGN_OR_RETURN(auto eh, LoadImage(pack->eyeball_height, cv::IMREAD_GRAYSCALE, tmax));
+    eye_bump_tex = UploadTexture(NormalMapFromHeight(eh, pack->eyeball_bumpiness), true, false);
+    GB_ASSIGN_OR_RETURN(auto lut, LoadImage(pack->skin_scatter_lut, cv::IMREAD_COLOR, 256));
+    lut_tex = UploadTexture(lut, false, true, false);
+    GB_ASSIGN_OR_RETURN(auto detail,
+                        LoadImage(pack->skin_detail_height, cv::IMREAD_GRAYSCALE, 512));
+    detail_tex =
+        UploadTexture(NormalMapFromHeight(detail, pack->skin_detail_bumpiness), true, false);
+    GB_ASSIGN_OR_RETURN(auto margin,
+                        LoadImage(pack->margin_mask, cv::IMREAD_GRAYSCALE, std::min(tmax, 512)));
+    margin_tex = UploadTexture(margin, false, false);
+    for (int i = 0; i < 4; ++i) {
+      GB_ASSIGN_OR_RETURN(cv::Mat l, LoadImage(pack->lashes[i], cv::IMREAD_UNCHANGED, 0));
+      if (l.channels() == 2) {  // grey + alpha PNG
+        std::vector<cv::Mat> ga;
+        cv::split(l, ga);
+        cv::merge(std::vector<cv::Mat>{ga[0], ga[0], ga[0], ga[1]}, l);
+      } else if (l.channels() == 1) {
+        cv::cvtColor(l, l, cv::COLOR_GRAY2BGRA);
+      } else if (l.channels() == 3) {
+        cv::cvtColor(l, l, cv::COLOR_BGR2BGRA);
+      }
+      cv::resize(l, l, cv::Size(std::min(tmax, 1024), std::min(tmax, 1024)), 0, 0, cv::INTER_AREA);
+      lash_tex[i] = UploadTexture(l, false, true);
+    }
+    return Status::Ok();
+  }
+
+  // The panoramas, and a neutral grey one for scenes that name none.
+  void UploadEnvironments() {
+    for (const Environment& e : envs)
+      env_textures.push_back(UploadTexture(e.panorama, true, false));
+    {
+      cv::Mat grey(8, 16, CV_32FC3, cv::Scalar(0.5, 0.5, 0.5));
+      neutral_env = UploadTexture(grey, true, false);
+    }
+  }
+
+  void CreateShadowMap(int size) {
+    {
+      glGenTextures(1, &shadow_tex);
+      glBindTexture(GL_TEXTURE_2D, shadow_tex);
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, size, size, 0, GL_DEPTH_COMPONENT,
+                   GL_FLOAT, nullptr);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+      glGenFramebuffers(1, &shadow_fbo);
+      glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbo);
+      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, shadow_tex, 0);
+      glDrawBuffer(GL_NONE);
+      glReadBuffer(GL_NONE);
+    }
+  }
+
   // ---- Render's stages ----
 
   // The deformed region (subdivided), the eyeball and the wetness strip into vertex buffers
@@ -574,95 +683,11 @@ StatusOr<std::unique_ptr<Renderer>> Renderer::Create(const EyeModelPack& pack,
   Impl& m = *r->impl_;
   m.pack = &pack;
   m.envs = std::move(environments);
-
-  struct P {
-    GLuint* out;
-    const char* fs;
-    const char* name;
-  };
-  for (const P& p : {P{&m.skin_prog, shaders::kSkinFragment, "skin"},
-                     P{&m.eye_prog, shaders::kEyeballFragment, "eyeball"},
-                     P{&m.wet_prog, shaders::kWetnessFragment, "wetness"},
-                     P{&m.lash_prog, shaders::kLashFragment, "lashes"}}) {
-    GB_ASSIGN_OR_RETURN(auto prog, Program(shaders::kMeshVertex, p.fs, p.name));
-    *p.out = prog;
-  }
-  GB_ASSIGN_OR_RETURN(auto depth, Program(shaders::kDepthVertex, shaders::kDepthFragment, "depth"));
-  m.depth_prog = depth;
-
-  m.region.Create(pack.eye_region_subdivision.triangles);
-  m.eyeball.Create(pack.eyeball.triangles);
-  m.wetness.Create(pack.wetness_subdivision.triangles);
-  // Lash strips: our own 13 x 6 grid (the template's node layout of SPEC.md section 8, drawn
-  // two-sided with culling off instead of duplicated vertices).
-  for (int row = 0; row + 1 < LashStrip::kRows; ++row)
-    for (int x = 0; x + 1 < LashStrip::kColumns; ++x) {
-      const uint32_t a = row * LashStrip::kColumns + x, b = a + 1, c = a + LashStrip::kColumns,
-                     d = c + 1;
-      m.lash_tris.push_back({a, b, d});
-      m.lash_tris.push_back({a, d, c});
-    }
-  for (int row = 0; row < LashStrip::kRows; ++row)
-    for (int x = 0; x < LashStrip::kColumns; ++x)
-      m.lash_uvs.push_back({1.0 - x / 12.0, 0.5 - 0.1 * row});
-  m.lash.Create(m.lash_tris);
-  m.eyeball_uvs = pack.eyeball.uvs;
-
-  const int tmax = options.max_texture_size;
-  for (const IrisTexture& t : pack.irises) {
-    GB_ASSIGN_OR_RETURN(auto img, LoadImage(t.path, cv::IMREAD_COLOR, tmax));
-    m.iris_tex.push_back(UploadTexture(img, false, false));
-  }
-  GB_ASSIGN_OR_RETURN(auto gloss, LoadImage(pack.eyeball_gloss, cv::IMREAD_GRAYSCALE, tmax));
-  m.gloss_tex = UploadTexture(gloss, false, false);
-  GB_ASSIGN_OR_RETURN(auto eh, LoadImage(pack.eyeball_height, cv::IMREAD_GRAYSCALE, tmax));
-  m.eye_bump_tex = UploadTexture(NormalMapFromHeight(eh, pack.eyeball_bumpiness), true, false);
-  GB_ASSIGN_OR_RETURN(auto lut, LoadImage(pack.skin_scatter_lut, cv::IMREAD_COLOR, 256));
-  m.lut_tex = UploadTexture(lut, false, true, false);
-  GB_ASSIGN_OR_RETURN(auto detail, LoadImage(pack.skin_detail_height, cv::IMREAD_GRAYSCALE, 512));
-  m.detail_tex =
-      UploadTexture(NormalMapFromHeight(detail, pack.skin_detail_bumpiness), true, false);
-  GB_ASSIGN_OR_RETURN(auto margin,
-                      LoadImage(pack.margin_mask, cv::IMREAD_GRAYSCALE, std::min(tmax, 512)));
-  m.margin_tex = UploadTexture(margin, false, false);
-  for (int i = 0; i < 4; ++i) {
-    GB_ASSIGN_OR_RETURN(auto lash, LoadImage(pack.lashes[i], cv::IMREAD_UNCHANGED, 0));
-    cv::Mat l = lash;
-    if (l.channels() == 2) {  // grey + alpha PNG
-      std::vector<cv::Mat> ga;
-      cv::split(l, ga);
-      cv::merge(std::vector<cv::Mat>{ga[0], ga[0], ga[0], ga[1]}, l);
-    } else if (l.channels() == 1) {
-      cv::cvtColor(l, l, cv::COLOR_GRAY2BGRA);
-    } else if (l.channels() == 3) {
-      cv::cvtColor(l, l, cv::COLOR_BGR2BGRA);
-    }
-    cv::resize(l, l, cv::Size(std::min(tmax, 1024), std::min(tmax, 1024)), 0, 0, cv::INTER_AREA);
-    m.lash_tex[i] = UploadTexture(l, false, true);
-  }
-  for (const Environment& e : m.envs)
-    m.env_textures.push_back(UploadTexture(e.panorama, true, false));
-  {
-    cv::Mat grey(8, 16, CV_32FC3, cv::Scalar(0.5, 0.5, 0.5));
-    m.neutral_env = UploadTexture(grey, true, false);
-  }
-  if (options.shadow_map_size > 0) {
-    glGenTextures(1, &m.shadow_tex);
-    glBindTexture(GL_TEXTURE_2D, m.shadow_tex);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, options.shadow_map_size,
-                 options.shadow_map_size, 0, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
-    glGenFramebuffers(1, &m.shadow_fbo);
-    glBindFramebuffer(GL_FRAMEBUFFER, m.shadow_fbo);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, m.shadow_tex, 0);
-    glDrawBuffer(GL_NONE);
-    glReadBuffer(GL_NONE);
-  }
+  GB_RETURN_IF_ERROR(m.CompilePrograms());
+  m.CreateMeshes();
+  GB_RETURN_IF_ERROR(m.UploadPackTextures(options.max_texture_size));
+  m.UploadEnvironments();
+  if (options.shadow_map_size > 0) m.CreateShadowMap(options.shadow_map_size);
   if (GLenum err = glGetError(); err != GL_NO_ERROR)
     return Status::Error(fmt::format("OpenGL error 0x{:04X} while setting up the renderer", err));
   return r;
