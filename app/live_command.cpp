@@ -35,6 +35,7 @@ struct LiveFlags {
   std::string input, bank, screenshot, landmarks = tracker::kDefaultShapePredictor;
   int frames = 0;  // with --screenshot: frames before the shot
   int k = 5;
+  std::string keys;  // pressed at start, one a frame (for scripts and tests)
   bool no_pacing = false;
   IndexFlags index;
 };
@@ -167,22 +168,26 @@ struct LiveState {
   }
 };
 
-void HandleKeys(LiveWindow& window, LiveState& st, tracker::Pipeline& pipeline, Searches& s) {
+// Keys pressed this frame, on the keyboard or scripted (`scripted`, an upper-case letter or 0).
+void HandleKeys(LiveWindow& window, char scripted, LiveState& st, tracker::Pipeline& pipeline,
+                Searches& s) {
   if (ImGui::GetIO().WantCaptureKeyboard) return;
-  if (window.Pressed(GLFW_KEY_SPACE)) st.paused = !st.paused;
-  if (window.Pressed(GLFW_KEY_L)) st.overlay.landmarks = !st.overlay.landmarks;
-  if (window.Pressed(GLFW_KEY_A)) st.overlay.arrows = !st.overlay.arrows;
-  if (window.Pressed(GLFW_KEY_C)) st.overlay.crops = !st.overlay.crops;
-  if (window.Pressed(GLFW_KEY_T)) st.overlay.text = !st.overlay.text;
-  if (window.Pressed(GLFW_KEY_S)) st.want_shot = true;
-  if (window.Pressed(GLFW_KEY_Q) || window.Pressed(GLFW_KEY_ESCAPE)) st.quit = true;
-  if (window.Pressed(GLFW_KEY_I)) {
+  auto pressed = [&](int key) { return window.Pressed(key) || scripted == key; };
+  if (pressed(GLFW_KEY_SPACE)) st.paused = !st.paused;
+  if (pressed(GLFW_KEY_L)) st.overlay.landmarks = !st.overlay.landmarks;
+  if (pressed(GLFW_KEY_A)) st.overlay.arrows = !st.overlay.arrows;
+  if (pressed(GLFW_KEY_C)) st.overlay.crops = !st.overlay.crops;
+  if (pressed(GLFW_KEY_T)) st.overlay.text = !st.overlay.text;
+  if (pressed(GLFW_KEY_S)) st.want_shot = true;
+  if (pressed(GLFW_KEY_Q) || pressed(GLFW_KEY_ESCAPE)) st.quit = true;
+  if (pressed(GLFW_KEY_I)) {
     if (s.standby) {
       s.standby = pipeline.SwapIndex(std::move(s.standby));
       s.message = "switched to " + pipeline.index().Describe();
     } else {
       s.message = "cannot switch: " + s.standby_error;
     }
+    GB_LOG_INFO("{}", s.message);
   }
 }
 
@@ -252,13 +257,16 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
   GB_ASSIGN_OR_RETURN(auto window, LiveWindow::Open(frame.bgr.size(), f.screenshot.empty()));
 
   LiveState st;
+  std::string pending_keys = f.keys;
   ExitCode rc = kExitOk;
   const auto start = Clock::now();
   const double first_ts = frame.timestamp_s;
   // Dear ImGui's frame loop: poll, new frame, widgets, render, swap.
   while (!window->ShouldClose()) {
     glfwPollEvents();
-    HandleKeys(*window, st, *pipeline, searches);
+    char scripted = 0;
+    if (!pending_keys.empty()) scripted = pending_keys[0], pending_keys.erase(0, 1);
+    HandleKeys(*window, scripted, st, *pipeline, searches);
     if (st.quit) break;
     if (!st.paused && !st.ended) {
       // Files play at their own rate unless --no-pacing.
@@ -312,8 +320,9 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
 
 Runner RegisterLive(CLI::App& app) {
   auto f = std::make_shared<LiveFlags>();
-  auto* cmd = app.add_subcommand("live", "track gaze in a window (video file or image folder)");
-  cmd->add_option("--input", f->input, "video file or folder of images")->required();
+  auto* cmd = app.add_subcommand("live", "track gaze in a window (camera, video file or images)");
+  cmd->add_option("--input", f->input, "/dev/videoN camera, video file or folder of images")
+      ->required();
   cmd->add_option("--bank", f->bank, "bank file")->required();
   cmd->add_option("--k", f->k, "neighbours blended per eye")->capture_default_str();
   cmd->add_option("--landmarks", f->landmarks, "dlib 68-point shape predictor")
@@ -321,6 +330,12 @@ Runner RegisterLive(CLI::App& app) {
   cmd->add_flag("--no-pacing", f->no_pacing, "process files as fast as possible");
   cmd->add_option("--screenshot", f->screenshot, "save the window as PNG after --frames and exit");
   cmd->add_option("--frames", f->frames, "frames before --screenshot")->capture_default_str();
+  cmd->add_option("--keys", f->keys, "keys pressed at start, one a frame, e.g. I (for scripts)")
+      ->check([](const std::string& k) {
+        return k.find_first_not_of("LACTSIQ ") == std::string::npos
+                   ? std::string()
+                   : std::string("expected keys among L A C T S I Q and space");
+      });
   f->index = IndexFlags::ForTracking();
   f->index.Add(cmd);
   return [f] { return ExitCodeOf(RunLive(*f)); };
