@@ -8,6 +8,7 @@ add_library(gazebank_synth
   scene.cpp
   environment.cpp
   gl_context.cpp
+  gl_resources.cpp
   renderer.cpp
   shaders.cpp
   render_job.cpp
