@@ -6,6 +6,7 @@ add_executable(gazebank
   devices_command.cpp
   eval_command.cpp
   index_flags.cpp
+  input_mode.cpp
   inspect_command.cpp
   track_command.cpp
 )

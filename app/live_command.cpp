@@ -21,6 +21,7 @@
 
 #include "app/commands.h"
 #include "app/index_flags.h"
+#include "app/input_mode.h"
 #include "core/angles.h"
 #include "core/exit_code.h"
 #include "core/log.h"
@@ -36,7 +37,7 @@ struct LiveFlags {
   int frames = 0;  // with --screenshot: frames before the shot
   int k = 5;
   std::string keys;  // pressed at start, one a frame (for scripts and tests)
-  bool no_pacing = false;
+  bool no_pacing = false, stills = false;
   IndexFlags index;
 };
 
@@ -249,7 +250,9 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
   po.k = f.k;
   po.keep_crops = true;
   po.landmarks.model_path = f.landmarks;
+  po.stills = f.stills;
   GB_ASSIGN_OR_RETURN(auto pipeline, tracker::Pipeline::Create(*bank, std::move(index), po));
+  LogInputMode(f.input, f.stills);
 
   tracker::Frame frame;
   GB_ASSIGN_OR_RETURN(const bool first, source->Next(&frame));
@@ -328,6 +331,7 @@ Runner RegisterLive(CLI::App& app) {
   cmd->add_option("--landmarks", f->landmarks, "dlib 68-point shape predictor")
       ->capture_default_str();
   cmd->add_flag("--no-pacing", f->no_pacing, "process files as fast as possible");
+  AddStillsFlag(cmd, &f->stills);
   cmd->add_option("--screenshot", f->screenshot, "save the window as PNG after --frames and exit");
   cmd->add_option("--frames", f->frames, "frames before --screenshot")->capture_default_str();
   cmd->add_option("--keys", f->keys, "keys pressed at start, one a frame, e.g. I (for scripts)")

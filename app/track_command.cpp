@@ -10,6 +10,7 @@
 
 #include "app/commands.h"
 #include "app/index_flags.h"
+#include "app/input_mode.h"
 #include "core/exit_code.h"
 #include "core/log.h"
 #include "core/progress.h"
@@ -32,7 +33,7 @@ struct TrackFlags {
   std::string camera_size = "640x480";
   double camera_fps = 30;
   int reconnect = 0;
-  bool no_smooth = false, live = false;
+  bool no_smooth = false, live = false, stills = false;
   IndexFlags index;
 };
 
@@ -53,10 +54,12 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
   tracker::PipelineOptions po;
   po.k = f.k;
   po.smooth = !f.no_smooth;
+  po.stills = f.stills;
   po.landmarks.model_path = f.landmarks;
   po.keep_crops = !f.video.empty();
   GB_ASSIGN_OR_RETURN(auto pipeline, tracker::Pipeline::Create(*bank, std::move(index), po));
   GB_LOG_INFO("input: {}", source->Describe());
+  LogInputMode(f.input, f.stills);
   GB_LOG_INFO("bank: {} samples, crop {}; {}; k={}", bank->size(), bank->crop().ToString(),
               pipeline->index().Describe(), f.k);
 
@@ -139,6 +142,7 @@ Runner RegisterTrack(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--max-frames", f->max_frames, "stop after this many frames (0 = all)");
   cmd->add_flag("--no-smooth", f->no_smooth, "report raw per-frame gaze (no One Euro filter)");
+  AddStillsFlag(cmd, &f->stills);
   cmd->add_flag("--live", f->live,
                 "files and FIFOs: read in real time and drop stale frames, as from a camera");
   f->index = IndexFlags::ForTracking();

@@ -100,6 +100,17 @@ gazebank_test(tracker_pipeline_test
   SOURCES tracker/pipeline_test.cpp tracker/one_euro_test.cpp tracker/gaze_test.cpp
   LIBS gazebank_tracker)
 
+# A folder of images as a frame sequence and, with --stills, as unrelated photos.
+if(TARGET gazebank)
+  add_test(NAME cli.track_stills
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/stills_test.sh $<TARGET_FILE:gazebank>
+                   ${GAZEBANK_TEST_BANK} ${GAZEBANK_SHARED_DIR}
+                   ${GAZEBANK_ROOT}/.cache/recordings/cap12.mp4
+                   ${CMAKE_CURRENT_BINARY_DIR}/stills_test)
+  set_tests_properties(cli.track_stills PROPERTIES SKIP_RETURN_CODE 77
+                       FIXTURES_REQUIRED test_bank)
+endif()
+
 # The live window in a real X server (Xvfb), screenshot checked.
 if(TARGET gazebank AND GAZEBANK_HAVE_WINDOW)
   add_test(NAME window.live_screenshot

@@ -86,6 +86,7 @@ void Pipeline::Reset() {
 GazeResult Pipeline::Process(const Frame& frame) {
   const auto t0 = Clock::now();
   LandmarkTimings lt;
+  if (options_.stills) landmarks_->Reset();  // no face carried over from the last photo
   const std::vector<FaceLandmarks> faces = landmarks_->Process(frame.bgr, &lt);
   GazeResult out = ProcessFaces(frame, faces, lt);
   out.timings.total_ms = Ms(t0, Clock::now());
@@ -100,6 +101,7 @@ GazeResult Pipeline::ProcessFaces(const Frame& frame, const std::vector<FaceLand
   out.timestamp_s = frame.timestamp_s;
   out.timings.landmarks_detect_ms = lt.detect_ms;
   out.timings.landmarks_shape_ms = lt.shape_ms;
+  if (options_.stills) eye_state_.clear();  // no filter or held gaze from the last photo
   // Align every eye, match them all in one batch, then filter, hold and combine per face.
   const auto t1 = Clock::now();
   std::vector<PendingEye> pending = AlignEyes(frame, faces, &out);

@@ -37,7 +37,10 @@ struct PipelineOptions {
   double max_pixel_error = 0.75;   // a nearest neighbour further than this gives confidence 0
   double hold_s = 0.5;             // how long a held gaze is reported for a closed eye
   bool keep_crops = false;         // keep each eye's crop and neighbour (for the window)
-  Status Check() const;            // OK, or what is wrong
+  // Every frame is an unrelated photo (a folder of stills, not a frame sequence): faces are
+  // detected afresh in each and nothing is smoothed or held from one frame to the next.
+  bool stills = false;
+  Status Check() const;  // OK, or what is wrong
 };
 
 // What became of an eye this frame. Anything but kOk means no measurement this frame; the eye

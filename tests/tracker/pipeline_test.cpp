@@ -308,6 +308,30 @@ TEST_F(ProcessFacesTest, ConfidenceFallsToZeroAtMaxPixelError) {
   EXPECT_EQ(At(*lenient, 0.0).faces[0].eyes[0].confidence, 1.0f);
 }
 
+// Stills (#11, item 8): unrelated photos share nothing. A closed eye in the next photo reports no
+// gaze instead of the last photo's, and every measurement is raw (no filter state to carry).
+TEST_F(ProcessFacesTest, StillsHoldAndSmoothNothingAcrossImages) {
+  PipelineOptions o;
+  o.stills = true;
+  auto p = Make(o);
+  ASSERT_TRUE(p);
+  const GazeResult first = At(*p, 0.0);
+  ASSERT_TRUE(first.faces[0].eyes[0].measured);
+  OpenEyes(1.0f);  // closed in the next image
+  const GazeResult closed = At(*p, 1.0 / 30);
+  for (int e = 0; e < 2; ++e) {
+    EXPECT_EQ(closed.faces[0].eyes[e].status, EyeStatus::kClosed);
+    EXPECT_FALSE(closed.faces[0].eyes[e].has_gaze) << "held from an unrelated photo";
+  }
+  // The same pipeline as a sequence holds it.
+  auto seq = Make();
+  ASSERT_TRUE(seq);
+  OpenEyes(8.0f);
+  At(*seq, 0.0);
+  OpenEyes(1.0f);
+  EXPECT_TRUE(At(*seq, 1.0 / 30).faces[0].eyes[0].has_gaze);
+}
+
 TEST_F(ProcessFacesTest, ALostFaceStartsItsFiltersAfresh) {
   auto p = Make();
   ASSERT_TRUE(p);
