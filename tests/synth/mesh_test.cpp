@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "core/file_io.h"
 
@@ -32,14 +33,14 @@ std::string Bytes(T v) {
   return s;
 }
 
-// One object "quad": 4 vertices, 2 faces, 4 UVs.
-std::string QuadFile() {
+// One object "quad": 4 vertices, 2 faces (a, b, c, flags each), 4 UVs.
+std::string QuadFile(const std::vector<uint16_t>& face_words = {0, 1, 2, 0, 0, 2, 3, 0}) {
   std::string verts = Bytes<uint16_t>(4), uvs = Bytes<uint16_t>(4), faces = Bytes<uint16_t>(2);
   const float p[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
   for (const auto& v : p)
     for (float x : v) verts += Bytes(x);
   for (const auto& v : p) uvs += Bytes(v[0]) + Bytes(v[1]);
-  for (uint16_t f : {0, 1, 2, 0, 0, 2, 3, 0}) faces += Bytes(f);  // a, b, c, flags
+  for (uint16_t f : face_words) faces += Bytes(f);
   const std::string mesh = Chunk(0x4100, Chunk(0x4110, verts) + Chunk(0x4120, faces) +
                                              Chunk(0x4140, uvs) + Chunk(0x4171, "skip me"));
   return Chunk(0x4D4D, Chunk(0x3D3D, Chunk(0x4000, std::string("quad") + '\0' + mesh)));
@@ -87,14 +88,10 @@ TEST_F(MeshTest, TruncatedForeignAndMissingFilesAreNamed) {
 }
 
 TEST_F(MeshTest, AFaceIndexPastTheVerticesIsRefused) {
-  std::string file = QuadFile();
-  // The last face's first index (3 -> 9): find the faces chunk's body and patch it.
-  const size_t faces = file.find(std::string("\x20\x41", 2));
-  ASSERT_NE(faces, std::string::npos);
-  const uint16_t bad = 9;
-  std::memcpy(&file[faces + 6 + 2 + 8], &bad, 2);
-  auto r = Read3ds(Write("bad.3ds", file));
-  EXPECT_FALSE(r.ok());
+  // The second face's last index is 9, of 4 vertices.
+  auto r = Read3ds(Write("bad.3ds", QuadFile({0, 1, 2, 0, 0, 2, 9, 0})));
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("face index 9"), std::string::npos) << r.message();
 }
 
 TEST(VertexNormals, FlatQuadFacesTheWayAsked) {
