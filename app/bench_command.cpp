@@ -114,7 +114,7 @@ StatusOr<ExitCode> RunKnnBench(const KnnBenchFlags& f) {
 }
 
 // `bench track` stamps frames as a 30 FPS camera would (the One Euro filter sees real rates) and
-// leaves the first frames untimed (the landmark model's and the index's first touches).
+// leaves the first frames untimed (first-use costs: caches, allocations).
 constexpr double kBenchFps = 30.0;
 constexpr int kBenchWarmupFrames = 10;
 

@@ -20,8 +20,8 @@ struct IndexFlags {
   int threads = 0;
   tracker::FlannOptions flann;
 
-  // The tracking commands' default (`track`, `live`, `bench track`): FLANN with more checks than
-  // the library's default, the setting the README's speed/accuracy table picks for 30 FPS.
+  // The tracking commands' default (`track`, `live`, `bench track`; README, "gazebank bench knn"):
+  // FLANN with more checks than the library's default of 128.
   static constexpr int kTrackingFlannChecks = 256;
   static IndexFlags ForTracking() {
     IndexFlags f;

@@ -341,9 +341,9 @@ struct Renderer::Impl {
     const glm::mat3 eye_rot(geo.eye_rotation);
     glUniformMatrix3fv(glGetUniformLocation(eye_prog, "uEyeRotation"), 1, GL_FALSE,
                        glm::value_ptr(eye_rot));
-    // The index of refraction of the iris look-up (paper eq. 1-2): lower than a real cornea's
-    // 1.376, as the look-up bends the view ray once and then walks to a flat iris plane. Set when
-    // the renderer was written (34b6e7c) by eye against the original's renders, not fitted since.
+    // The index of refraction of the iris look-up (paper eq. 1-2), lower than a real cornea's
+    // 1.376. It dates from the renderer's first commit (34b6e7c), which records no source for it;
+    // it has not been fitted.
     constexpr float kIrisLookupRefractiveIndex = 1.2f;
     glUniform1f(glGetUniformLocation(eye_prog, "uRefractiveIndex"), kIrisLookupRefractiveIndex);
     glUniform1f(glGetUniformLocation(eye_prog, "uPupil"), float(p.scene.pupil));
