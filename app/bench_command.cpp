@@ -11,6 +11,7 @@
 #include <thread>
 
 #include <opencv2/imgproc.hpp>
+#include "app/camera_flags.h"
 #include "app/commands.h"
 #include "app/index_flags.h"
 #include "core/exit_code.h"
@@ -31,6 +32,7 @@ struct KnnBenchFlags {
   std::string csv = "out/bench/knn.csv", plot = "out/bench/knn.png", size;
   int trees = 4, rerank = 32, threads = 0, timed = 60;
   uint64_t tile_to = 0;
+  IndexFlags matching;  // only its --descriptor
 };
 
 std::string Table(const std::vector<tracker::KnnStudyRow>& rows) {
@@ -78,8 +80,9 @@ StatusOr<ExitCode> RunKnnBench(const KnnBenchFlags& f) {
   auto size = ParseSizeFlag(f.size, "--size");
   if (!size.ok()) return UsageError(size.status());
   go.image_size = *size;
-  GB_ASSIGN_OR_RETURN(auto bank, OpenBank(f.bank));
-  GB_ASSIGN_OR_RETURN(auto queries, tracker::LoadGazeQueries(f.dataset, bank->crop(), go));
+  GB_ASSIGN_OR_RETURN(auto bank, f.matching.OpenForMatching(f.bank));
+  GB_ASSIGN_OR_RETURN(
+      auto queries, tracker::LoadGazeQueries(f.dataset, bank->crop(), bank->descriptor_spec(), go));
   if (queries.eyes.empty())
     return Status::Error(fmt::format("{}: no usable held-out sample", f.dataset));
   const std::string machine = fmt::format("{} threads, {} SAD", std::thread::hardware_concurrency(),
@@ -123,6 +126,7 @@ struct TrackBenchFlags {
   int frames = 300, k = 5;
   uint64_t tile_to = 0;
   IndexFlags index;
+  CameraFlags camera;
 };
 
 StatusOr<ExitCode> RunTrackBench(const TrackBenchFlags& f) {
@@ -140,8 +144,12 @@ StatusOr<ExitCode> RunTrackBench(const TrackBenchFlags& f) {
     GB_ASSIGN_OR_RETURN(auto big, Bank::Open(tiled, false));
     bank = std::move(big);
   }
+  GB_ASSIGN_OR_RETURN(bank, f.index.ForMatching(*bank));
   GB_ASSIGN_OR_RETURN(auto index, f.index.Build(*bank));
   tracker::PipelineOptions po;
+  auto camera = f.camera.Options();
+  if (!camera.ok()) return UsageError(camera.status());
+  po.camera = *camera;
   po.k = f.k;
   GB_ASSIGN_OR_RETURN(auto pipeline, tracker::Pipeline::Create(*bank, std::move(index), po));
   GB_ASSIGN_OR_RETURN(auto source, tracker::OpenSource(f.input));
@@ -247,6 +255,8 @@ Runner RegisterBench(CLI::App& app) {
   knn->add_option("--rerank", f->rerank, "FLANN candidates re-ranked")->capture_default_str();
   knn->add_option("--threads", f->threads, "search threads (0 = all)")->capture_default_str();
   knn->add_option("--timed", f->timed, "queries timed per setting")->capture_default_str();
+  knn->add_option("--descriptor", f->matching.descriptor,
+                  "what is matched: raw, bandpass:H or bandpass:L,H; default: the bank's own");
   knn->add_option("--tile-to", f->tile_to,
                   "also time a bank of this many rows made by repeating the bank (timing only)");
   knn->add_option("--size", f->size, "image size WxH of original UnityEyes files");
@@ -267,6 +277,7 @@ Runner RegisterBench(CLI::App& app) {
                     "time with a bank of this many rows made by repeating the bank");
   t->index = IndexFlags::ForTracking();
   t->index.Add(track);
+  t->camera.Add(track);
   return [f, t, knn] { return ExitCodeOf(knn->parsed() ? RunKnnBench(*f) : RunTrackBench(*t)); };
 }
 

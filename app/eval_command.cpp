@@ -1,26 +1,36 @@
 // SPDX-License-Identifier: MIT
 // `gazebank eval realism --bank FILE --images DIR`: the paper's pixel error of real eyes.
 // `gazebank eval gaze --bank FILE --dataset DIR`: gaze error on a labelled rendered set.
+// `gazebank eval video --input CLIP --bank FILE [--looks-at camera]`: label-free measures of
+// gaze on real video (tracker/video_eval.h).
 // Each ends with one machine-readable line (key=value, or a JSON object with --json).
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <string>
 
+#include "app/camera_flags.h"
 #include "app/commands.h"
 #include "app/index_flags.h"
+#include "core/angles.h"
 #include "core/exit_code.h"
+#include "core/file_io.h"
 #include "core/log.h"
+#include "core/progress.h"
 #include "tracker/dataset.h"
 #include "tracker/eval.h"
+#include "tracker/frame_source.h"
+#include "tracker/pipeline.h"
+#include "tracker/video_eval.h"
 
 namespace gazebank::app {
 namespace {
 
 struct RealismFlags {
-  std::string bank, images, sheet;
+  std::string bank, images, sheet, csv;
   uint64_t limit = 0;
   bool json = false, no_mirror = false;
   IndexFlags index;
@@ -47,14 +57,15 @@ void PrintHistogram(const tracker::RealismResult& r) {
 }
 
 // The bank, or its first `limit` samples (0 = all).
-StatusOr<std::unique_ptr<Bank>> OpenLimited(const std::string& path, uint64_t limit) {
-  auto bank = OpenBank(path);
-  if (!bank.ok() || limit == 0 || limit >= (*bank)->size()) return bank;
-  return (*bank)->Prefix(limit);
+StatusOr<std::unique_ptr<Bank>> OpenLimited(const std::string& path, uint64_t limit,
+                                            const IndexFlags& index) {
+  GB_ASSIGN_OR_RETURN(auto bank, index.OpenForMatching(path));
+  if (limit == 0 || limit >= bank->size()) return bank;
+  return bank->Prefix(limit);
 }
 
 StatusOr<ExitCode> RunRealism(const RealismFlags& f) {
-  GB_ASSIGN_OR_RETURN(auto bank, OpenLimited(f.bank, f.limit));
+  GB_ASSIGN_OR_RETURN(auto bank, OpenLimited(f.bank, f.limit, f.index));
   GB_ASSIGN_OR_RETURN(auto images, tracker::ListImages(f.images));
   if (images.empty())
     return Status::Error(fmt::format("{}: no .jpg or .png images in it", f.images));
@@ -66,6 +77,21 @@ StatusOr<ExitCode> RunRealism(const RealismFlags& f) {
   GB_ASSIGN_OR_RETURN(auto r, tracker::EvaluateRealism(*bank, *index, images, o));
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (const auto& [file, why] : r.invalid) GB_LOG_WARN("{}: {}", file.string(), why);
+  if (!f.csv.empty()) {
+    // Each eye's nearest crop and its gaze in the crop frame (a left eye's; mirrored = the image
+    // matched as a right eye), for reading the gaze distribution of real eyes.
+    std::string text = "image,pixel_error,row,mirrored,neighbour_pitch_deg,neighbour_yaw_deg\n";
+    for (const auto& p : r.pairs) {
+      const BankRecord& rec = bank->record(p.row);
+      const PitchYaw py = PitchYawFromVector(
+          glm::dvec3(rec.gaze_in_crop[0], rec.gaze_in_crop[1], rec.gaze_in_crop[2]));
+      text +=
+          fmt::format("{},{:.4f},{},{},{:.3f},{:.3f}\n", p.image.filename().string(), p.pixel_error,
+                      p.row, p.mirrored ? 1 : 0, RadToDeg(py.pitch_rad), RadToDeg(py.yaw_rad));
+    }
+    GB_RETURN_IF_ERROR(WriteFileAtomic(f.csv, text));
+    GB_LOG_INFO("wrote {}", f.csv);
+  }
   if (!f.sheet.empty()) {
     if (!cv::imwrite(f.sheet, tracker::RealismSheet(*bank, r)))
       return Status::Error(fmt::format("cannot write {}", f.sheet));
@@ -112,7 +138,7 @@ StatusOr<ExitCode> RunGaze(const GazeFlags& f) {
   auto size = ParseSizeFlag(f.size, "--size");
   if (!size.ok()) return UsageError(size.status());
   o.image_size = *size;
-  GB_ASSIGN_OR_RETURN(auto bank, OpenLimited(f.bank, f.limit));
+  GB_ASSIGN_OR_RETURN(auto bank, OpenLimited(f.bank, f.limit, f.index));
   GB_ASSIGN_OR_RETURN(auto index, f.index.Build(*bank));
   const auto t0 = std::chrono::steady_clock::now();
   GB_ASSIGN_OR_RETURN(auto r, tracker::EvaluateGaze(*bank, *index, f.dataset, o));
@@ -150,6 +176,171 @@ StatusOr<ExitCode> RunGaze(const GazeFlags& f) {
   return kExitOk;
 }
 
+struct VideoFlags {
+  std::string input, bank, looks_at, sheet, csv, landmarks = tracker::kDefaultShapePredictor;
+  int k = 5, sheet_pairs = 24;
+  int64_t max_frames = 0;
+  bool json = false, no_smooth = false;
+  IndexFlags index;
+  CameraFlags camera;
+};
+
+std::string Num(double v, int decimals) {
+  return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : std::string("nan");
+}
+nlohmann::json JsonNum(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+StatusOr<ExitCode> RunVideo(const VideoFlags& f) {
+  if (!f.looks_at.empty() && f.looks_at != "camera")
+    return UsageError(
+        Status::Error("--looks-at: expected 'camera' (the camera or the screen "
+                      "around it)"));
+  if (f.k < 1) return UsageError(Status::Error("--k must be at least 1"));
+  auto camera = f.camera.Options();
+  if (!camera.ok()) return UsageError(camera.status());
+  GB_ASSIGN_OR_RETURN(auto bank, f.index.OpenForMatching(f.bank));
+  // Realism is the paper's measure: the nearest crop in raw pixels, searched exactly.
+  GB_ASSIGN_OR_RETURN(auto raw_bank, bank->WithDescriptor(DescriptorSpec::Raw()));
+  const tracker::ExactIndex realism_index(*raw_bank, f.index.threads);
+  GB_ASSIGN_OR_RETURN(auto source, tracker::OpenSource(f.input));
+  GB_ASSIGN_OR_RETURN(auto index, f.index.Build(*bank));
+  tracker::PipelineOptions po;
+  po.k = f.k;
+  po.smooth = !f.no_smooth;
+  po.keep_crops = true;
+  po.landmarks.model_path = f.landmarks;
+  po.camera = *camera;
+  GB_ASSIGN_OR_RETURN(auto pipeline, tracker::Pipeline::Create(*bank, std::move(index), po));
+  GB_LOG_INFO("input: {}; bank: {} samples, {}; k={}", source->Describe(), bank->size(),
+              pipeline->index().Describe(), f.k);
+  tracker::VideoEvalOptions vo;
+  vo.looks_at_camera = f.looks_at == "camera";
+  tracker::VideoEvaluator evaluator(vo);
+  std::vector<tracker::CropPair> pairs;
+  const auto count = source->frame_count();
+  ProgressReporter progress(count ? static_cast<uint64_t>(*count) : 0,
+                            {.label = "eval video", .enabled = !f.json});
+  const auto t0 = std::chrono::steady_clock::now();
+  tracker::Frame frame;
+  Status stream_error;
+  for (int64_t n = 0; f.max_frames <= 0 || n < f.max_frames; ++n) {
+    auto next = source->Next(&frame);
+    if (!next.ok()) {
+      stream_error = next.status();
+      break;
+    }
+    if (!*next) break;
+    const tracker::GazeResult r = pipeline->Process(frame);
+    std::array<double, 2> pixel_error{tracker::VideoFrameMetrics::kNone,
+                                      tracker::VideoFrameMetrics::kNone};
+    if (!r.faces.empty()) {
+      std::vector<tracker::PreparedEye> eyes;
+      std::vector<int> which;
+      for (int e = 0; e < 2; ++e) {
+        const tracker::EyeResult& er = r.faces.front().eyes[e];
+        if (!er.measured) continue;
+        auto p = tracker::PrepareCrop(er.crop, bank->crop());
+        if (!p.ok()) continue;
+        eyes.push_back(std::move(p).value());
+        which.push_back(e);
+      }
+      std::vector<const uint8_t*> batch;
+      for (const auto& e : eyes) batch.push_back(e.descriptor.data());
+      std::vector<std::vector<tracker::Neighbor>> found;
+      if (!batch.empty()) realism_index.Search(batch, 1, &found);
+      for (size_t i = 0; i < eyes.size(); ++i) {
+        if (found[i].empty()) continue;
+        const int e = which[i];
+        pixel_error[e] = tracker::ExactDistance(eyes[i].normalised, *raw_bank, found[i][0].row);
+        const tracker::EyeResult& er = r.faces.front().eyes[e];
+        pairs.push_back({r.frame, e, tracker::NormalisedToImage(eyes[i].normalised),
+                         er.neighbor_crop, er.pixel_error});
+      }
+    }
+    evaluator.Add(r, pixel_error);
+    progress.Add();
+  }
+  progress.Done();
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const tracker::VideoEvalSummary s = evaluator.Summary();
+  if (s.frames == 0) return Status::Error(fmt::format("{}: no frames", f.input));
+  if (!f.csv.empty()) {
+    std::string text =
+        "frame,face,eye0_measured,eye1_measured,eye0_pitch_deg,eye0_yaw_deg,eye1_pitch_deg,"
+        "eye1_yaw_deg,eye0_pixel_error,eye1_pixel_error,disagreement_deg,jitter_deg,"
+        "camera_angle_deg,yaw_offset_deg,pitch_offset_deg\n";
+    for (const auto& m : evaluator.frames())
+      text += fmt::format(
+          "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", m.frame, int(m.face),
+          int(m.measured[0]), int(m.measured[1]), Num(m.pitch_deg[0], 3), Num(m.yaw_deg[0], 3),
+          Num(m.pitch_deg[1], 3), Num(m.yaw_deg[1], 3), Num(m.pixel_error[0], 4),
+          Num(m.pixel_error[1], 4), Num(m.disagreement_deg, 3), Num(m.jitter_deg, 3),
+          Num(m.camera_angle_deg, 3), Num(m.yaw_offset_deg, 3), Num(m.pitch_offset_deg, 3));
+    GB_RETURN_IF_ERROR(WriteFileAtomic(f.csv, text));
+    GB_LOG_INFO("wrote {}", f.csv);
+  }
+  if (!f.sheet.empty()) {
+    // Pairs spread evenly over the clip.
+    std::vector<tracker::CropPair> shown;
+    const size_t n =
+        std::min<size_t>(static_cast<size_t>(std::max(1, f.sheet_pairs)), pairs.size());
+    for (size_t i = 0; i < n; ++i)
+      shown.push_back(pairs[n > 1 ? i * (pairs.size() - 1) / (n - 1) : 0]);
+    if (!cv::imwrite(f.sheet, tracker::CropPairSheet(shown)))
+      return Status::Error(fmt::format("cannot write {}", f.sheet));
+    GB_LOG_INFO("wrote {} ({} pairs: real crop, then the bank crop it was matched to)", f.sheet,
+                shown.size());
+  }
+  if (!stream_error.ok())
+    GB_LOG_ERROR("the input failed after {} frames: {} (measured up to there)", s.frames,
+                 stream_error.message());
+  nlohmann::json j = {
+      {"frames", s.frames},
+      {"frames_with_face", s.frames_with_face},
+      {"both_eyes_share", s.both_eyes_share},
+      {"median_disagreement_deg", JsonNum(s.median_disagreement_deg)},
+      {"median_pixel_error", JsonNum(s.median_pixel_error)},
+      {"median_jitter_deg", JsonNum(s.median_jitter_deg)},
+      {"median_yaw_deg", {JsonNum(s.median_yaw_deg[0]), JsonNum(s.median_yaw_deg[1])}},
+      {"median_pitch_deg", {JsonNum(s.median_pitch_deg[0]), JsonNum(s.median_pitch_deg[1])}},
+      {"bank", f.bank},
+      {"bank_size", bank->size()},
+      {"descriptor", bank->descriptor_spec().ToString()},
+      {"index", pipeline->index().Describe()},
+      {"k", f.k},
+      {"perspective", camera->perspective},
+      {"seconds", secs}};
+  if (s.looks_at_camera) {
+    j["median_camera_angle_deg"] = JsonNum(s.median_camera_angle_deg);
+    j["median_yaw_offset_deg"] = JsonNum(s.median_yaw_offset_deg);
+    j["median_pitch_offset_deg"] = JsonNum(s.median_pitch_offset_deg);
+    j["share_within"] = JsonNum(s.share_within);
+    j["within_deg"] = s.within_deg;
+  }
+  if (f.json) {
+    fmt::print("{}\n", j.dump());
+  } else {
+    fmt::print("{} frames ({:.1f} s), a face in {}, both eyes measured in {:.0f}%\n", s.frames,
+               secs, s.frames_with_face, 100 * s.both_eyes_share);
+    fmt::print("  median yaw / pitch: eye 0 {} / {} deg, eye 1 {} / {} deg\n",
+               Num(s.median_yaw_deg[0], 1), Num(s.median_pitch_deg[0], 1),
+               Num(s.median_yaw_deg[1], 1), Num(s.median_pitch_deg[1], 1));
+    std::string line = fmt::format(
+        "median_disagreement_deg={} median_pixel_error={} median_jitter_deg={} "
+        "both_eyes_share={:.3f}",
+        Num(s.median_disagreement_deg, 2), Num(s.median_pixel_error, 4),
+        Num(s.median_jitter_deg, 2), s.both_eyes_share);
+    if (s.looks_at_camera)
+      line += fmt::format(
+          " median_camera_angle_deg={} median_yaw_offset_deg={} median_pitch_offset_deg={} "
+          "share_within_{:.0f}deg={}",
+          Num(s.median_camera_angle_deg, 2), Num(s.median_yaw_offset_deg, 2),
+          Num(s.median_pitch_offset_deg, 2), s.within_deg, Num(s.share_within, 3));
+    fmt::print("{}\n", line);
+  }
+  return stream_error.ok() ? kExitOk : kExitIncomplete;
+}
+
 }  // namespace
 
 Runner RegisterEval(CLI::App& app) {
@@ -161,11 +352,14 @@ Runner RegisterEval(CLI::App& app) {
   realism->add_option("--bank", rf->bank, "bank file")->required();
   realism->add_option("--images", rf->images, "folder of aligned eye images")->required();
   realism->add_option("--sheet", rf->sheet, "write query/neighbour pairs as a PNG");
+  realism->add_option("--csv", rf->csv,
+                      "write each image's pixel error, nearest row and its gaze (crop frame)");
   realism->add_flag("--json", rf->json, "print one JSON object instead of text");
   realism->add_flag("--no-mirror", rf->no_mirror,
                     "do not also match each image mirrored (only for known left eyes)");
   realism->add_option("--limit", rf->limit, "use only the bank's first N samples")
       ->capture_default_str();
+  rf->index.descriptor = "raw";  // the paper's measure; another descriptor picks other neighbours
   rf->index.Add(realism);
   auto gf = std::make_shared<GazeFlags>();
   auto* gaze = eval->add_subcommand("gaze", "gaze error on a labelled UnityEyes-format folder");
@@ -178,7 +372,30 @@ Runner RegisterEval(CLI::App& app) {
   gaze->add_option("--limit", gf->limit, "use only the bank's first N samples")
       ->capture_default_str();
   gf->index.Add(gaze);
-  return [=] { return ExitCodeOf(realism->parsed() ? RunRealism(*rf) : RunGaze(*gf)); };
+  auto vf = std::make_shared<VideoFlags>();
+  auto* video = eval->add_subcommand(
+      "video",
+      "label-free gaze measures on a real clip: two-eye agreement, jitter, realism, "
+      "and with --looks-at camera the angle to the camera ray");
+  video->add_option("--input", vf->input, "video file or folder of frames")->required();
+  video->add_option("--bank", vf->bank, "bank file")->required();
+  video->add_option("--looks-at", vf->looks_at,
+                    "what the subject looks at: 'camera' (the camera or the screen around it)");
+  video->add_option("--sheet", vf->sheet, "write real crops beside their bank crops as a PNG");
+  video->add_option("--sheet-pairs", vf->sheet_pairs, "pairs on the sheet")->capture_default_str();
+  video->add_option("--csv", vf->csv, "write per-frame measures");
+  video->add_flag("--json", vf->json, "print one JSON object instead of text");
+  video->add_option("--k", vf->k, "neighbours blended per eye")->capture_default_str();
+  video->add_option("--max-frames", vf->max_frames, "stop after this many frames (0 = all)");
+  video->add_option("--landmarks", vf->landmarks, "dlib 68-point shape predictor")
+      ->capture_default_str();
+  video->add_flag("--no-smooth", vf->no_smooth, "measure raw per-frame gaze (no One Euro filter)");
+  vf->index.Add(video);  // exact by default: measurements must be reproducible
+  vf->camera.Add(video);
+  return [=] {
+    if (video->parsed()) return ExitCodeOf(RunVideo(*vf));
+    return ExitCodeOf(realism->parsed() ? RunRealism(*rf) : RunGaze(*gf));
+  };
 }
 
 }  // namespace gazebank::app

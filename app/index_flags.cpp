@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "app/index_flags.h"
 
+#include <chrono>
 #include <filesystem>
 
 #include <fmt/format.h>
@@ -14,6 +15,15 @@ void IndexFlags::Add(CLI::App* cmd) {
   cmd->add_option("--index", kind, "nearest-neighbour search: exact or flann")
       ->check(CLI::IsMember({"exact", "flann"}))
       ->capture_default_str();
+  cmd->add_option("--descriptor", descriptor,
+                  "what is matched: raw, bandpass:H or bandpass:L,H (sigmas in crop pixels); "
+                  "default: the bank's own")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            auto parsed = DescriptorSpec::Parse(text);
+            return parsed.ok() ? std::string() : parsed.message();
+          },
+          "DESCRIPTOR"));
   cmd->add_option("--threads", threads, "search threads (0 = all cores)")->capture_default_str();
   cmd->add_option("--pca-dims", flann.pca_dims, "flann: PCA dimensions")->capture_default_str();
   cmd->add_option("--trees", flann.trees, "flann: kd-trees")->capture_default_str();
@@ -32,6 +42,32 @@ StatusOr<std::unique_ptr<tracker::KnnIndex>> IndexFlags::Build(const Bank& bank)
   GB_LOG_INFO("built {} over {} samples in {:.1f} s", index->Describe(), bank.size(),
               index->build_seconds());
   return std::unique_ptr<tracker::KnnIndex>(std::move(index));
+}
+
+StatusOr<std::unique_ptr<Bank>> IndexFlags::ForMatching(const Bank& bank) const {
+  DescriptorSpec spec;
+  if (!descriptor.empty()) {
+    GB_ASSIGN_OR_RETURN(spec, DescriptorSpec::Parse(descriptor).WithContext("--descriptor"));
+  } else {
+    GB_ASSIGN_OR_RETURN(spec, DescriptorSpec::FromMetadata(bank.info().metadata)
+                                  .WithContext(fmt::format("bank {}", bank.path().string())));
+  }
+  // (Bank::WithOwnDescriptor does the same without a flag to honour.)
+  const auto t0 = std::chrono::steady_clock::now();
+  GB_ASSIGN_OR_RETURN(auto matched, bank.WithDescriptor(spec));
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const char* whose = descriptor.empty() ? " (the bank's)" : "";
+  if (spec.is_raw())
+    GB_LOG_INFO("matching raw normalised pixels{}", whose);
+  else
+    GB_LOG_INFO("matching descriptor {}{}, derived for {} samples in {:.1f} s", spec.ToString(),
+                whose, matched->size(), secs);
+  return matched;
+}
+
+StatusOr<std::unique_ptr<Bank>> IndexFlags::OpenForMatching(const std::string& path) const {
+  GB_ASSIGN_OR_RETURN(auto bank, OpenBank(path));
+  return ForMatching(*bank);
 }
 
 StatusOr<std::optional<cv::Size>> ParseSizeFlag(const std::string& text, const char* flag) {

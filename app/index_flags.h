@@ -17,6 +17,9 @@ namespace gazebank::app {
 
 struct IndexFlags {
   std::string kind = "exact";
+  // The match descriptor (core/descriptor.h); empty: the bank's own (its metadata's
+  // "descriptor", raw for banks without one).
+  std::string descriptor;
   int threads = 0;
   tracker::FlannOptions flann;
 
@@ -31,6 +34,10 @@ struct IndexFlags {
   }
 
   void Add(CLI::App* cmd);
+  // Opens the bank (OpenBank) as it is matched: with --descriptor, or the bank's own, its rows
+  // derived for that descriptor (Bank::WithDescriptor). Logs which descriptor is used.
+  StatusOr<std::unique_ptr<Bank>> OpenForMatching(const std::string& path) const;
+  StatusOr<std::unique_ptr<Bank>> ForMatching(const Bank& bank) const;  // the same, opened
   StatusOr<std::unique_ptr<tracker::KnnIndex>> Build(const Bank& bank) const;
 };
 

@@ -19,6 +19,7 @@
 
 #include <fmt/format.h>
 
+#include "app/camera_flags.h"
 #include "app/commands.h"
 #include "app/index_flags.h"
 #include "app/input_mode.h"
@@ -39,6 +40,7 @@ struct LiveFlags {
   std::string keys;  // pressed at start, one a frame (for scripts and tests)
   bool no_pacing = false, stills = false;
   IndexFlags index;
+  CameraFlags camera;
 };
 
 using Clock = std::chrono::steady_clock;
@@ -235,7 +237,9 @@ void DrawPanel(LiveState* st_out, const tracker::Pipeline& pipeline, const Searc
 }
 
 StatusOr<ExitCode> RunLive(const LiveFlags& f) {
-  GB_ASSIGN_OR_RETURN(auto bank, OpenBank(f.bank));
+  auto camera = f.camera.Options();
+  if (!camera.ok()) return UsageError(camera.status());
+  GB_ASSIGN_OR_RETURN(auto bank, f.index.OpenForMatching(f.bank));
   GB_ASSIGN_OR_RETURN(auto source, tracker::OpenSource(f.input));
   // The asked-for search goes into the pipeline, the other waits for I.
   IndexFlags other_flags = f.index;
@@ -247,6 +251,7 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
   else
     searches.standby_error = other.message();
   tracker::PipelineOptions po;
+  po.camera = *camera;
   po.k = f.k;
   po.keep_crops = true;
   po.landmarks.model_path = f.landmarks;
@@ -342,6 +347,7 @@ Runner RegisterLive(CLI::App& app) {
       });
   f->index = IndexFlags::ForTracking();
   f->index.Add(cmd);
+  f->camera.Add(cmd);
   return [f] { return ExitCodeOf(RunLive(*f)); };
 }
 

@@ -8,6 +8,7 @@
 #include <csignal>
 #include <string>
 
+#include "app/camera_flags.h"
 #include "app/commands.h"
 #include "app/index_flags.h"
 #include "app/input_mode.h"
@@ -35,6 +36,7 @@ struct TrackFlags {
   int reconnect = 0;
   bool no_smooth = false, live = false, stills = false;
   IndexFlags index;
+  CameraFlags camera;
 };
 
 StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
@@ -44,7 +46,9 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
   tracker::SourceOptions so;
   auto cs = ParseSizeFlag(f.camera_size, "--camera-size");
   if (!cs.ok() || !*cs) return UsageError(Status::Error("--camera-size: expected WIDTHxHEIGHT"));
-  GB_ASSIGN_OR_RETURN(auto bank, OpenBank(f.bank));
+  auto camera = f.camera.Options();
+  if (!camera.ok()) return UsageError(camera.status());
+  GB_ASSIGN_OR_RETURN(auto bank, f.index.OpenForMatching(f.bank));
   so.camera_size = **cs;
   so.camera_fps = f.camera_fps;
   so.reconnect_attempts = f.reconnect;
@@ -52,6 +56,7 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
   GB_ASSIGN_OR_RETURN(auto source, tracker::OpenSource(f.input, so));
   GB_ASSIGN_OR_RETURN(auto index, f.index.Build(*bank));
   tracker::PipelineOptions po;
+  po.camera = *camera;
   po.k = f.k;
   po.smooth = !f.no_smooth;
   po.stills = f.stills;
@@ -147,6 +152,7 @@ Runner RegisterTrack(CLI::App& app) {
                 "files and FIFOs: read in real time and drop stale frames, as from a camera");
   f->index = IndexFlags::ForTracking();
   f->index.Add(cmd);
+  f->camera.Add(cmd);
   return [f] { return ExitCodeOf(RunTrack(*f)); };
 }
 

@@ -3,6 +3,7 @@ add_library(gazebank_core
   angles.cpp
   eye.cpp
   bank.cpp
+  descriptor.cpp
   eye_crop.cpp
   exit_code.cpp
   eye_sample.cpp

@@ -7,10 +7,14 @@
 #include <unistd.h>
 #include <xxhash.h>
 
+#include <opencv2/core/utility.hpp>
+
 #include <bit>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <limits>
+#include <new>
 #include <queue>
 
 #include <fmt/format.h>
@@ -203,9 +207,49 @@ std::unique_ptr<Bank> Bank::Prefix(uint64_t count) const {
   b->info_ = info_;
   b->info_.count = std::min(count, info_.count);
   b->mapping_ = mapping_;
+  b->derived_ = derived_;
   b->file_bytes_ = kBankHeaderBytes + b->info_.count * (info_.stride + sizeof(BankRecord));
+  b->descriptor_spec_ = descriptor_spec_;
   b->descriptors_ = descriptors_;
+  b->crops_ = crops_;
   b->records_ = records_;
+  return b;
+}
+
+StatusOr<std::unique_ptr<Bank>> Bank::WithOwnDescriptor() const {
+  GB_ASSIGN_OR_RETURN(const DescriptorSpec spec,
+                      DescriptorSpec::FromMetadata(info_.metadata)
+                          .WithContext(fmt::format("bank {}", path_.string())));
+  return WithDescriptor(spec);
+}
+
+StatusOr<std::unique_ptr<Bank>> Bank::WithDescriptor(const DescriptorSpec& spec) const {
+  GB_RETURN_IF_ERROR(spec.Check());
+  std::unique_ptr<Bank> b = Prefix(info_.count);
+  b->descriptor_spec_ = spec;
+  if (spec.is_raw()) {
+    b->descriptors_ = crops_;
+    b->derived_.reset();
+    return b;
+  }
+  const size_t stride = info_.stride, count = info_.count;
+  if (count > static_cast<size_t>(std::numeric_limits<int>::max()))
+    return Status::Error(fmt::format("{} samples are too many to derive descriptors for", count));
+  constexpr std::align_val_t kAlign{64};
+  auto* rows = static_cast<uint8_t*>(::operator new[](std::max<size_t>(1, count * stride), kAlign));
+  b->derived_ = std::shared_ptr<const void>(
+      rows, [kAlign](const void* p) { ::operator delete[](const_cast<void*>(p), kAlign); });
+  const cv::Size size = info_.crop.size;
+  const uint8_t* crops = crops_;
+  // Rows are independent, so any split over threads gives the same bytes.
+  cv::parallel_for_(cv::Range(0, static_cast<int>(count)), [&](const cv::Range& r) {
+    for (int i = r.start; i < r.end; ++i) {
+      const cv::Mat1f v = DequantiseDescriptor(crops + size_t(i) * stride, size);
+      QuantiseDescriptor(ApplyDescriptor(v, spec), rows + size_t(i) * stride,
+                         static_cast<int>(stride));
+    }
+  });
+  b->descriptors_ = rows;
   return b;
 }
 
@@ -283,6 +327,7 @@ StatusOr<std::unique_ptr<Bank>> Bank::Open(const fs::path& path, bool verify_pay
   bank->info_.quant_offset = h.quant_offset;
   bank->info_.metadata = std::move(metadata);
   bank->descriptors_ = base + h.descriptors_offset;
+  bank->crops_ = bank->descriptors_;
   bank->records_ = reinterpret_cast<const BankRecord*>(base + h.records_offset);
   return bank;
 }
@@ -345,7 +390,7 @@ StatusOr<MergeResult> MergeBanks(const std::vector<fs::path>& inputs, const fs::
       return Status::Error(fmt::format("sample index {} is missing from every input", next));
     }
     const uint64_t i = pos[b]++;
-    GB_RETURN_IF_ERROR(writer->Add({banks[b]->descriptor(i), stride}, banks[b]->record(i)));
+    GB_RETURN_IF_ERROR(writer->Add({banks[b]->crop_row(i), stride}, banks[b]->record(i)));
     next = advance_expected(next + 1);
     if (pos[b] < banks[b]->size()) heads.push({banks[b]->record(pos[b]).index, b});
   }

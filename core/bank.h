@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "core/descriptor.h"
 #include "core/eye_crop.h"
 #include "core/eye_sample.h"
 #include "core/index_set.h"
@@ -102,12 +103,23 @@ class Bank {
   // until the last bank using it goes): bank-size studies and limits without copying.
   std::unique_ptr<Bank> Prefix(uint64_t count) const;
 
+  // The bank as it is matched with `spec` (core/descriptor.h): the same records, metadata and
+  // stored crops, with descriptor() rows derived from the stored crops and held in memory (one
+  // stride per sample). For raw it shares this bank's rows. Deterministic whatever the threads.
+  StatusOr<std::unique_ptr<Bank>> WithDescriptor(const DescriptorSpec& spec) const;
+  // The same with the descriptor the bank's metadata names (raw when it names none).
+  StatusOr<std::unique_ptr<Bank>> WithOwnDescriptor() const;
+
   const BankInfo& info() const { return info_; }
   uint64_t size() const { return info_.count; }
   uint32_t stride() const { return info_.stride; }
   const CropGeometry& crop() const { return info_.crop; }
+  // The rows matching compares (the stored crops unless made by WithDescriptor).
   const uint8_t* descriptors() const { return descriptors_; }
   const uint8_t* descriptor(uint64_t i) const { return descriptors_ + i * info_.stride; }
+  const DescriptorSpec& descriptor_spec() const { return descriptor_spec_; }
+  // The stored quantised normalised crop of sample i (the paper's pixels: realism is on these).
+  const uint8_t* crop_row(uint64_t i) const { return crops_ + i * info_.stride; }
   const BankRecord& record(uint64_t i) const { return records_[i]; }
   const std::filesystem::path& path() const { return path_; }
   size_t file_bytes() const { return file_bytes_; }  // of the part this bank covers
@@ -117,8 +129,11 @@ class Bank {
   std::filesystem::path path_;
   BankInfo info_;
   std::shared_ptr<const void> mapping_;  // unmapped with the last bank sharing it
+  std::shared_ptr<const void> derived_;  // WithDescriptor's rows, freed with the last user
   size_t file_bytes_ = 0;
+  DescriptorSpec descriptor_spec_;
   const uint8_t* descriptors_ = nullptr;
+  const uint8_t* crops_ = nullptr;
   const BankRecord* records_ = nullptr;
 };
 

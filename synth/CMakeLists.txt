@@ -6,6 +6,7 @@ add_library(gazebank_synth
   mesh.cpp
   model_pack.cpp
   scene.cpp
+  capture.cpp
   environment.cpp
   gl_context.cpp
   gl_resources.cpp

@@ -40,6 +40,9 @@ json BankJobMetadata(const BankJobOptions& o, const std::string& pack_name,
   m["camera_deg"] = {o.scene.camera_pitch_deg, o.scene.camera_yaw_deg, o.scene.camera_dpitch_deg,
                      o.scene.camera_dyaw_deg};
   m["pca_scale"] = o.scene.pca_scale;
+  // Only when on, so that banks made before the capture model keep their metadata (and resume).
+  if (o.scene.capture.enabled()) m["capture"] = o.scene.capture.ToString();
+  m["descriptor"] = o.descriptor.ToString();
   m["preset"] = PresetName(o.preset);
   m["crop"] = o.crop.ToString();
   m["supersample"] = o.supersample;
@@ -71,6 +74,14 @@ StatusOr<BankSample> RenderBankSample(Renderer& renderer, const EyeModelPack& pa
   if (!canvas.ok()) return canvas.status().WithContext(fmt::format("sample {}", index));
   cv::Mat grey;
   cv::cvtColor(*canvas, grey, cv::COLOR_BGR2GRAY);
+  if (o.scene.capture.enabled()) {
+    // The eye on the canvas: the crop's corners, scaled with the pixel centres aligned.
+    const double f = o.supersample;
+    const cv::Point2d m = (o.crop.medial + cv::Point2d(0.5, 0.5)) * f - cv::Point2d(0.5, 0.5);
+    const cv::Point2d l = (o.crop.lateral + cv::Point2d(0.5, 0.5)) * f - cv::Point2d(0.5, 0.5);
+    out.capture = SampleCapture(o.scene.capture, o.seed, index);
+    grey = ApplyCapture(grey, cv::norm(l - m), 0.5 * (m + l), out.capture);
+  }
   if (o.supersample > 1)
     cv::resize(grey, out.crop, o.crop.size, 0, 0, cv::INTER_AREA);
   else

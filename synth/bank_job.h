@@ -23,12 +23,18 @@
 
 namespace gazebank::synth {
 
+// The descriptor new banks name for matching (core/descriptor.h; chosen by held-out gaze error on
+// renders through the webcam capture model, README "Matching descriptor").
+inline constexpr const char* kDefaultBankDescriptor = "bandpass:1.5,4";
+
 struct BankJobOptions {
   std::filesystem::path out;  // the bank file
   IndexSet indices{.start = 1, .count = 1};
   uint64_t seed = 1;
   SceneOptions scene;  // scene.eye is ignored: banks hold left eyes
   CropGeometry crop = CropGeometry::Paper();
+  // What the tracker matches this bank with (core/descriptor.h), recorded in its metadata.
+  DescriptorSpec descriptor = DescriptorSpec::Raw();
   int supersample = 3;                // canvas = crop size x this, area-averaged down
   cv::Size reference_size{400, 300};  // the image the landmarks in the metadata refer to
   std::string assets_dir;
@@ -58,6 +64,7 @@ struct BankSample {
   BankRecord record{};
   EyeSample sample;
   CropTransform transform;
+  CaptureParams capture;  // this sample's draw of the capture model (when on)
 };
 StatusOr<BankSample> RenderBankSample(Renderer& renderer, const EyeModelPack& pack,
                                       const BankJobOptions& options, uint64_t index,

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "core/eye_crop.h"
 #include "core/eye_sample.h"
 #include "core/file_io.h"
 #include "core/log.h"
@@ -95,6 +96,7 @@ nlohmann::ordered_json DatasetDescription(const RenderJobOptions& o, const std::
   ds["camera_deg"] = {o.scene.camera_pitch_deg, o.scene.camera_yaw_deg, o.scene.camera_dpitch_deg,
                       o.scene.camera_dyaw_deg};
   ds["pca_scale"] = o.scene.pca_scale;
+  ds["capture"] = o.scene.capture.ToString();
   ds["eye"] = o.scene.eye == EyeSide::kLeft    ? "left"
               : o.scene.eye == EyeSide::kRight ? "right"
                                                : "both";
@@ -163,11 +165,19 @@ Status RenderSampledScenes(const RenderJobOptions& o, const EyeModelPack& pack, 
     const SceneParams scene = SampleScene(o.scene, pack, o.seed, i, env_names);
     const EyeGeometry geo = BuildSceneGeometry(pack, scene, r.options().lashes);
     const EyeCamera cam = MakeCamera(scene.camera_pitch_deg, scene.camera_yaw_deg, o.size);
-    GB_ASSIGN_OR_RETURN(const cv::Mat image,
+    GB_ASSIGN_OR_RETURN(cv::Mat image,
                         r.Render(scene, geo, cam).WithContext(fmt::format("sample {}", i)));
-    GB_RETURN_IF_ERROR(WriteImageAtomic(img_path, image, o.jpeg_quality));
     EyeSample sample = DescribeScene(pack, scene, geo, cam);
     sample.extras->details["preset"] = PresetName(o.preset);
+    if (o.scene.capture.enabled()) {
+      // Through the webcam: the eye's width and centre from its own alignment corners.
+      GB_ASSIGN_OR_RETURN(const auto corners, AlignmentCorners(sample));
+      const CaptureParams cp = SampleCapture(o.scene.capture, o.seed, i);
+      image = ApplyCapture(image, cv::norm(corners.lateral - corners.medial),
+                           0.5 * (corners.medial + corners.lateral), cp);
+      sample.extras->details["capture"] = cp.ToJson();
+    }
+    GB_RETURN_IF_ERROR(WriteImageAtomic(img_path, image, o.jpeg_quality));
     GB_RETURN_IF_ERROR(WriteEyeSampleFile(json_path, sample));
     ++result->rendered;
     progress.Add();

@@ -38,7 +38,16 @@ glm::dvec3 HsvToRgb(double h, double s, double v) {
 
 }  // namespace
 
+SceneOptions SceneOptions::Webcam() {
+  SceneOptions o;
+  o.gaze_pitch_deg = -5, o.gaze_yaw_deg = 0, o.gaze_dpitch_deg = 25, o.gaze_dyaw_deg = 30;
+  o.camera_pitch_deg = 5, o.camera_yaw_deg = 0, o.camera_dpitch_deg = 15, o.camera_dyaw_deg = 25;
+  o.capture = CaptureOptions::Webcam();
+  return o;
+}
+
 Status SceneOptions::Check() const {
+  GB_RETURN_IF_ERROR(capture.Check());
   auto range = [](const char* what, double c, double spread, double limit) -> Status {
     if (!std::isfinite(c) || !std::isfinite(spread))
       return Status::Error(fmt::format("{}: values must be finite", what));

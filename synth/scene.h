@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/eye_sample.h"
+#include "synth/capture.h"
 #include "synth/eye_geometry.h"
 #include "synth/model_pack.h"
 
@@ -37,6 +38,13 @@ struct SceneOptions {
   double camera_pitch_deg = 0, camera_yaw_deg = 0, camera_dpitch_deg = 20, camera_dyaw_deg = 40;
   double pca_scale = 1.0;  // kappa: PCA coefficients ~ N(0, (kappa sigma)^2)
   EyeSide eye = EyeSide::kLeft;
+  // What the camera does to the image (synth/capture.h); off by default, as in UnityEyes.
+  CaptureOptions capture;
+  // People at a laptop or desktop webcam (`--scene webcam`): the camera sits above the screen
+  // they look at, so the camera is above the eye line (head pitch 5 +- 15 deg) and the eyes look
+  // down from it (eyeball pitch -5 +- 25 deg, reaching the bottom of a screen); heads turn within
+  // about +-25 deg; the capture model of a webcam.
+  static SceneOptions Webcam();
   Status Check() const;  // OK, or what is wrong
 };
 

@@ -7,7 +7,7 @@ set(GAZEBANK_SHARED_DIR "${GAZEBANK_ROOT}/../shared" CACHE PATH "The shared data
 
 # The bank the replay and eval tests share, rendered once per build tree by a CTest fixture.
 # One per pack: <stem>_unityeyes.bank or <stem>_builtin.bank (see tests/test_paths.h).
-set(GAZEBANK_TEST_BANK ${CMAKE_BINARY_DIR}/test_cache/paper_fast_3000)
+set(GAZEBANK_TEST_BANK ${CMAKE_BINARY_DIR}/test_cache/webcam_fast_3000)
 if(TARGET gazebank-synth)
   add_test(NAME fixture.test_bank
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_test_bank.sh $<TARGET_FILE:gazebank-synth>
@@ -36,7 +36,7 @@ endfunction()
 gazebank_test(core_test
   SOURCES core/angles_test.cpp core/geometry_test.cpp core/eye_sample_test.cpp
           core/random_test.cpp core/progress_test.cpp core/file_io_test.cpp core/status_test.cpp
-          core/eye_crop_test.cpp core/bank_test.cpp
+          core/eye_crop_test.cpp core/bank_test.cpp core/descriptor_test.cpp
   LIBS gazebank_core xxhash)
 
 gazebank_test(synth_geometry_test
@@ -75,6 +75,9 @@ endfunction()
 set(tmp ${CMAKE_CURRENT_BINARY_DIR}/cli_tmp)
 file(MAKE_DIRECTORY ${tmp})
 file(WRITE ${tmp}/not_a_bank.bank "this is not a bank file, but it is long enough to hold a header? no")
+gazebank_cli_failure(descriptor_bad 105 "descriptor.*bandpass" $<TARGET_FILE:gazebank> eval gaze --bank ${tmp}/missing.bank --dataset ${tmp} --descriptor bandpass:9,1)
+gazebank_cli_failure(fov_bad 2 "field of view" $<TARGET_FILE:gazebank> track --input ${tmp}/none.mp4 --bank ${tmp}/missing.bank --fov 0)
+gazebank_cli_failure(camera_matrix_bad 2 "camera matrix" $<TARGET_FILE:gazebank> track --input ${tmp}/none.mp4 --bank ${tmp}/missing.bank --camera-matrix 1,2,3)
 gazebank_cli_failure(bank_missing 1 "no such file.*gazebank-synth bank" $<TARGET_FILE:gazebank> bank-info ${tmp}/missing.bank)
 gazebank_cli_failure(bank_foreign 1 "too short|magic" $<TARGET_FILE:gazebank> bank-info ${tmp}/not_a_bank.bank)
 gazebank_cli_failure(eval_images_missing 1 "no such (file|folder)" $<TARGET_FILE:gazebank> eval realism --bank ${tmp}/missing.bank --images ${tmp}/none)
@@ -98,17 +101,24 @@ gazebank_test(tracker_replay_test NEEDS_BANK
 
 gazebank_test(tracker_pipeline_test
   SOURCES tracker/pipeline_test.cpp tracker/one_euro_test.cpp tracker/gaze_test.cpp
+          tracker/camera_test.cpp tracker/video_eval_test.cpp tracker/head_pose_test.cpp
   LIBS gazebank_tracker)
 
-# A folder of images as a frame sequence and, with --stills, as unrelated photos.
-if(TARGET gazebank)
-  add_test(NAME cli.track_stills
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/stills_test.sh $<TARGET_FILE:gazebank>
+# Shell tests of `gazebank` on a real clip with the test bank: SCRIPT GAZEBANK BANK_STEM SHARED
+# CLIP OUTDIR, exit 77 when something they need is missing.
+function(gazebank_clip_test name script)
+  add_test(NAME cli.${name}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/${script} $<TARGET_FILE:gazebank>
                    ${GAZEBANK_TEST_BANK} ${GAZEBANK_SHARED_DIR}
                    ${GAZEBANK_ROOT}/.cache/recordings/cap12.mp4
-                   ${CMAKE_CURRENT_BINARY_DIR}/stills_test)
-  set_tests_properties(cli.track_stills PROPERTIES SKIP_RETURN_CODE 77
-                       FIXTURES_REQUIRED test_bank)
+                   ${CMAKE_CURRENT_BINARY_DIR}/${name}_test)
+  set_tests_properties(cli.${name} PROPERTIES SKIP_RETURN_CODE 77 FIXTURES_REQUIRED test_bank)
+endfunction()
+if(TARGET gazebank)
+  # A folder of images as a frame sequence and, with --stills, as unrelated photos.
+  gazebank_clip_test(track_stills stills_test.sh)
+  # Label-free measures of gaze on a real clip (#11, item 1).
+  gazebank_clip_test(eval_video eval_video_test.sh)
 endif()
 
 # The live window in a real X server (Xvfb), screenshot checked.

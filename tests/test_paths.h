@@ -4,7 +4,10 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <string>
+
+#include "core/bank.h"
 
 namespace gazebank::testing {
 
@@ -44,16 +47,22 @@ inline bool UnityEyesAvailable() {
 // The pack the default run uses, as tests name it: "unityeyes" or "builtin".
 inline std::string DefaultPackName() { return UnityEyesAvailable() ? "unityeyes" : "builtin"; }
 
-// The bank the CTest fixture `fixture.test_bank` renders (3000 samples, paper crop, fast) with
-// the default pack: <stem>_unityeyes.bank or <stem>_builtin.bank.
+// The bank the CTest fixture `fixture.test_bank` renders (3000 samples, paper crop, fast, the
+// webcam scene) with the default pack: <stem>_unityeyes.bank or <stem>_builtin.bank.
 inline std::filesystem::path TestBankPath() {
   if (const char* env = std::getenv("GAZEBANK_TEST_BANK")) return env;
 #ifdef GB_TEST_BANK_PATH
   const std::string stem = GB_TEST_BANK_PATH;
 #else
-  const std::string stem = "test_cache/paper_fast_3000";
+  const std::string stem = "test_cache/webcam_fast_3000";
 #endif
   return stem + "_" + DefaultPackName() + ".bank";
+}
+
+// The test bank as the tracker matches it: with the descriptor its metadata names.
+inline StatusOr<std::unique_ptr<Bank>> OpenTestBank() {
+  GB_ASSIGN_OR_RETURN(auto bank, Bank::Open(TestBankPath()));
+  return bank->WithOwnDescriptor();
 }
 
 }  // namespace gazebank::testing

@@ -1,12 +1,13 @@
 # SPDX-License-Identifier: MIT
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(dlib REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
 find_path(FLANN_INCLUDE_DIR flann/flann.hpp REQUIRED)
 find_library(LZ4_LIBRARY lz4 REQUIRED)  # FLANN's headers use LZ4 for index serialisation
 
 add_library(gazebank_tracker
   bank_build.cpp
+  camera.cpp
   dataset.cpp
   eval.cpp
   frame_source.cpp
@@ -16,12 +17,14 @@ add_library(gazebank_tracker
   pipeline.cpp
   track_outputs.cpp
   v4l2_source.cpp
+  video_eval.cpp
   gaze.cpp
+  head_pose.cpp
   knn.cpp
   knn_study.cpp
 )
 target_include_directories(gazebank_tracker PUBLIC ${GAZEBANK_ROOT})
 target_include_directories(gazebank_tracker SYSTEM PRIVATE ${FLANN_INCLUDE_DIR})
 target_link_libraries(gazebank_tracker
-  PUBLIC gazebank_core opencv_videoio
+  PUBLIC gazebank_core opencv_videoio opencv_calib3d
   PRIVATE dlib::dlib OpenMP::OpenMP_CXX ${LZ4_LIBRARY} gazebank_warnings)

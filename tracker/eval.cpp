@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "core/angles.h"
+#include "core/check.h"
 #include "core/eye_sample.h"
 #include "core/progress.h"
 #include "tracker/dataset.h"
@@ -40,7 +41,7 @@ cv::Mat NormalisedToImage(const cv::Mat1f& normalised) {
 }
 
 cv::Mat BankCropImage(const Bank& bank, uint64_t row) {
-  return NormalisedToImage(DequantiseDescriptor(bank.descriptor(row), bank.crop().size));
+  return NormalisedToImage(DequantiseDescriptor(bank.crop_row(row), bank.crop().size));
 }
 
 StatusOr<RealismResult> EvaluateRealism(const Bank& bank, const KnnIndex& index,
@@ -65,11 +66,12 @@ StatusOr<RealismResult> EvaluateRealism(const Bank& bank, const KnnIndex& index,
         continue;
       }
       which.push_back(i);
+      SetMatchDescriptor(bank.descriptor_spec(), &*eye);
       eyes.push_back(std::move(eye).value());
       if (o.match_mirrored) eyes.push_back(MirrorPrepared(eyes.back(), bank.crop()));
     }
     std::vector<const uint8_t*> batch;
-    for (const auto& e : eyes) batch.push_back(e.descriptor.data());
+    for (const auto& e : eyes) batch.push_back(e.match_data());
     std::vector<std::vector<Neighbor>> found;
     index.Search(batch, 1, &found);
     const size_t per = o.match_mirrored ? 2 : 1;
@@ -130,7 +132,7 @@ cv::Mat RealismSheet(const Bank& bank, const RealismResult& result, int pairs, i
 }
 
 StatusOr<GazeQueries> LoadGazeQueries(const fs::path& dataset, const CropGeometry& crop,
-                                      const GazeEvalOptions& o) {
+                                      const DescriptorSpec& spec, const GazeEvalOptions& o) {
   GB_ASSIGN_OR_RETURN(auto files, ListSamples(dataset));
   if (files.empty())
     return Status::Error(fmt::format("{}: no UnityEyes .json samples in it", dataset.string()));
@@ -143,6 +145,7 @@ StatusOr<GazeQueries> LoadGazeQueries(const fs::path& dataset, const CropGeometr
       q.invalid.push_back({f.json, eye.message()});
       continue;
     }
+    SetMatchDescriptor(spec, &eye->prepared);
     q.truth.push_back(eye->sample.gaze_in_camera);
     q.eyes.push_back(std::move(eye->prepared));
     q.json.push_back(f.json);
@@ -160,7 +163,11 @@ GazeEvalResult ScoreGaze(const Bank& bank, const KnnIndex& index, const GazeQuer
   for (size_t b = 0; b < q.eyes.size(); b += batch) {
     const size_t e = std::min(q.eyes.size(), b + batch);
     std::vector<const uint8_t*> ptrs;
-    for (size_t j = b; j < e; ++j) ptrs.push_back(q.eyes[j].descriptor.data());
+    for (size_t j = b; j < e; ++j) {
+      // Queries derived for another descriptor than the bank's would compare unlike things.
+      GB_CHECK(q.eyes[j].spec == bank.descriptor_spec());
+      ptrs.push_back(q.eyes[j].match_data());
+    }
     std::vector<std::vector<Neighbor>> found;
     index.Search(ptrs, o.k, &found);
     for (size_t j = b; j < e; ++j) {
@@ -169,7 +176,10 @@ GazeEvalResult ScoreGaze(const Bank& bank, const KnnIndex& index, const GazeQuer
       GazeEvalSample row;
       row.json = q.json[j];
       row.error_deg = RadToDeg(AngularDistanceRad(est.gaze_in_camera, q.truth[j]));
-      row.pixel_error = nb.empty() ? 0 : nb[0].distance;
+      row.pixel_error = nb.empty() ? 0.0f
+                        : bank.descriptor_spec().is_raw()
+                            ? nb[0].distance
+                            : RawPixelError(q.eyes[j], bank, nb[0].row);
       const PitchYaw t = PitchYawFromVector(q.truth[j]);
       row.true_pitch_deg = RadToDeg(t.pitch_rad);
       row.true_yaw_deg = RadToDeg(t.yaw_rad);
@@ -186,7 +196,7 @@ GazeEvalResult ScoreGaze(const Bank& bank, const KnnIndex& index, const GazeQuer
 StatusOr<GazeEvalResult> EvaluateGaze(const Bank& bank, const KnnIndex& index,
                                       const fs::path& dataset, const GazeEvalOptions& o) {
   if (bank.size() == 0) return Status::Error("the bank is empty");
-  GB_ASSIGN_OR_RETURN(auto q, LoadGazeQueries(dataset, bank.crop(), o));
+  GB_ASSIGN_OR_RETURN(auto q, LoadGazeQueries(dataset, bank.crop(), bank.descriptor_spec(), o));
   return ScoreGaze(bank, index, q, o);
 }
 

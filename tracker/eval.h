@@ -88,8 +88,10 @@ struct GazeQueries {
   std::vector<std::filesystem::path> json;
   std::vector<std::pair<std::filesystem::path, std::string>> invalid;
 };
+// `spec`: the descriptor of the bank the queries will be scored against.
 StatusOr<GazeQueries> LoadGazeQueries(const std::filesystem::path& dataset,
-                                      const CropGeometry& crop, const GazeEvalOptions& options);
+                                      const CropGeometry& crop, const DescriptorSpec& spec,
+                                      const GazeEvalOptions& options);
 GazeEvalResult ScoreGaze(const Bank& bank, const KnnIndex& index, const GazeQueries& queries,
                          const GazeEvalOptions& options);
 

@@ -25,6 +25,15 @@ PreparedEye Finish(cv::Mat crop, cv::Mat1f normalised, const CropTransform& t,
 }
 }  // namespace
 
+void SetMatchDescriptor(const DescriptorSpec& spec, PreparedEye* eye) {
+  eye->spec = spec;
+  eye->match.clear();
+  if (spec.is_raw()) return;
+  eye->match.resize(eye->descriptor.size());
+  QuantiseDescriptor(ApplyDescriptor(eye->normalised, spec), eye->match.data(),
+                     static_cast<int>(eye->match.size()));
+}
+
 StatusOr<PreparedEye> PrepareEye(const cv::Mat& image, const cv::Point2d& medial_px,
                                  const cv::Point2d& lateral_px, Eye eye,
                                  const CropGeometry& geometry, const CropOptions& crop_options,
@@ -73,7 +82,9 @@ PreparedEye MirrorPrepared(const PreparedEye& eye, const CropGeometry& geometry)
   cv::Mat1f norm;
   cv::flip(eye.crop, crop, 1);
   cv::flip(eye.normalised, norm, 1);
-  return Finish(std::move(crop), std::move(norm), eye.transform, geometry);
+  PreparedEye mirrored = Finish(std::move(crop), std::move(norm), eye.transform, geometry);
+  SetMatchDescriptor(eye.spec, &mirrored);
+  return mirrored;
 }
 
 glm::dvec3 BlendNeighborGaze(const Bank& bank, const std::vector<Neighbor>& neighbors) {
@@ -102,7 +113,7 @@ GazeEstimate EstimateGaze(const Bank& bank, const CropTransform& transform,
 }
 
 float ExactDistance(const cv::Mat1f& normalised, const Bank& bank, uint64_t row) {
-  const uint8_t* q = bank.descriptor(row);
+  const uint8_t* q = bank.crop_row(row);
   const float* v = normalised.ptr<float>();
   const int n = static_cast<int>(normalised.total());
   double sum = 0;
@@ -111,4 +122,11 @@ float ExactDistance(const cv::Mat1f& normalised, const Bank& bank, uint64_t row)
   return static_cast<float>(sum / n);
 }
 
+}  // namespace gazebank::tracker
+
+namespace gazebank::tracker {
+float RawPixelError(const PreparedEye& eye, const Bank& bank, uint64_t row) {
+  return SadToDistance(DescriptorSad(eye.descriptor.data(), bank.crop_row(row), bank.stride()),
+                       bank.crop().descriptor_length());
+}
 }  // namespace gazebank::tracker

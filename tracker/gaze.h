@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/bank.h"
+#include "core/descriptor.h"
 #include "core/eye_crop.h"
 #include "core/eye_sample.h"
 #include "tracker/knn.h"
@@ -25,8 +26,17 @@ struct PreparedEye {
   CropTransform transform;          // identity for an image that already is a crop
   cv::Mat crop;                     // 8-bit grey, crop size
   cv::Mat1f normalised;             // zero mean, unit variance
-  std::vector<uint8_t> descriptor;  // DescriptorStride bytes, quantised
+  std::vector<uint8_t> descriptor;  // the normalised crop quantised (DescriptorStride bytes)
+  // What a search compares: the descriptor of `spec` (core/descriptor.h), quantised; empty while
+  // spec is raw (then it is `descriptor`). Set by SetMatchDescriptor.
+  DescriptorSpec spec;
+  std::vector<uint8_t> match;
+  const uint8_t* match_data() const { return match.empty() ? descriptor.data() : match.data(); }
 };
+
+// Derives eye->match for `spec`: the searched bank's descriptor_spec(), so that the query and
+// the bank rows are the same kind of descriptor.
+void SetMatchDescriptor(const DescriptorSpec& spec, PreparedEye* eye);
 
 // Aligns the eye with its corners and prepares its descriptor; an error says why the eye gives no
 // usable crop (bad corners, flat or saturated crop, ...).
@@ -51,14 +61,14 @@ StatusOr<LabelledEye> LoadLabelledEye(const std::filesystem::path& json,
                                       const CropGeometry& geometry,
                                       std::optional<cv::Size> image_size = std::nullopt);
 
-// The same crop mirrored left-right (a right eye seen as a left one), descriptor recomputed.
+// The same crop mirrored left-right (a right eye seen as a left one), descriptors recomputed.
 PreparedEye MirrorPrepared(const PreparedEye& eye, const CropGeometry& geometry);
 
 struct GazeEstimate {
   glm::dvec3 gaze_in_crop{0, 0, -1};
   glm::dvec3 gaze_in_camera{0, 0, -1};
   double pitch_rad = 0, yaw_rad = 0;  // of gaze_in_camera
-  float distance = 0;                 // the nearest neighbour's distance (pixel error)
+  float distance = 0;                 // the nearest neighbour's distance in the searched descriptor
   std::vector<Neighbor> neighbors;
 };
 
@@ -69,8 +79,12 @@ glm::dvec3 BlendNeighborGaze(const Bank& bank, const std::vector<Neighbor>& neig
 GazeEstimate EstimateGaze(const Bank& bank, const CropTransform& transform,
                           std::vector<Neighbor> neighbors);
 
-// Mean absolute difference between an exact normalised crop and a stored (quantised) bank row:
-// the paper's pixel error, with only the bank side quantised.
+// Mean absolute difference between an exact normalised crop and a stored (quantised) bank crop
+// (Bank::crop_row, whatever descriptor the bank is matched with): the paper's pixel error, with
+// only the bank side quantised.
 float ExactDistance(const cv::Mat1f& normalised, const Bank& bank, uint64_t row);
+// The same in the index's units: the quantised query crop against the stored crop (what a raw
+// search reports as Neighbor::distance).
+float RawPixelError(const PreparedEye& eye, const Bank& bank, uint64_t row);
 
 }  // namespace gazebank::tracker

@@ -31,7 +31,7 @@ double TimeSearch(const KnnIndex& index, const GazeQueries& q, int batch, int ro
   const size_t n = q.eyes.size();
   for (int r = 0; r < rounds; ++r) {
     std::vector<const uint8_t*> ptrs;
-    for (int b = 0; b < batch; ++b) ptrs.push_back(q.eyes[(r * batch + b) % n].descriptor.data());
+    for (int b = 0; b < batch; ++b) ptrs.push_back(q.eyes[(r * batch + b) % n].match_data());
     std::vector<std::vector<Neighbor>> out;
     const auto t0 = std::chrono::steady_clock::now();
     index.Search(ptrs, 1, &out);
@@ -46,7 +46,7 @@ std::vector<std::vector<Neighbor>> SearchAll(const KnnIndex& index, const GazeQu
   for (size_t b = 0; b < q.eyes.size(); b += 32) {
     std::vector<const uint8_t*> ptrs;
     for (size_t j = b; j < std::min(q.eyes.size(), b + 32); ++j)
-      ptrs.push_back(q.eyes[j].descriptor.data());
+      ptrs.push_back(q.eyes[j].match_data());
     std::vector<std::vector<Neighbor>> out;
     index.Search(ptrs, k, &out);
     for (auto& o : out) all.push_back(std::move(o));
@@ -240,7 +240,7 @@ Status WriteTiledBank(const Bank& bank, uint64_t rows, const std::filesystem::pa
     const uint64_t src = i % bank.size();
     BankRecord r = bank.record(src);
     r.index = i;
-    GB_RETURN_IF_ERROR(w->Add({bank.descriptor(src), bank.stride()}, r));
+    GB_RETURN_IF_ERROR(w->Add({bank.crop_row(src), bank.stride()}, r));
   }
   return w->Finish({{"generator", "gazebank bench knn (tiled, timing only)"},
                     {"tiled_from", bank.path().string()}});

@@ -31,6 +31,19 @@ void DrawOverlay(cv::Mat* img, const GazeResult& r, const OverlayOptions& o,
                     f.detected ? cv::Scalar(255, 255, 255) : cv::Scalar(160, 160, 160));
     }
     const float face = std::max(1.0f, f.box.width);
+    if (o.head_pose && f.has_head_pose) {
+      // The face frame's axes from the nose bridge, drawn as the camera sees their direction
+      // (x red towards the subject's left, y green down, z blue into the head).
+      const cv::Point2f origin = f.landmarks[27];
+      const cv::Scalar colour[3] = {{40, 40, 230}, {40, 200, 40}, {230, 120, 40}};
+      for (int a = 0; a < 3; ++a) {
+        const glm::dvec3 axis = f.head_pose.rotation[a];
+        const cv::Point2f tip =
+            origin +
+            0.35f * face * cv::Point2f(static_cast<float>(axis.x), static_cast<float>(axis.y));
+        cv::line(*img, origin, tip, colour[a], 2, cv::LINE_AA);
+      }
+    }
     int crop_rows = 0;
     for (int e = 0; e < 2; ++e) {
       const EyeResult& er = f.eyes[e];

@@ -16,6 +16,7 @@ struct OverlayOptions {
   bool landmarks = true;
   bool arrows = true;
   bool crops = true;
+  bool head_pose = true;  // the head's axes
   bool text = true;
 };
 

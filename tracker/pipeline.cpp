@@ -53,7 +53,7 @@ Status PipelineOptions::Check() const {
   if (k < 1) return Status::Error("k must be >= 1");
   if (!(closed_eye_ratio >= 0) || !(max_pixel_error > 0) || !(hold_s >= 0))
     return Status::Error("closed_eye_ratio, max_pixel_error and hold_s must be non-negative");
-  return Status::Ok();
+  return camera.Check();
 }
 
 Pipeline::Pipeline(const Bank& bank, std::unique_ptr<KnnIndex> index,
@@ -120,18 +120,27 @@ std::vector<Pipeline::PendingEye> Pipeline::AlignEyes(const Frame& frame,
                                                       GazeResult* out) const {
   std::vector<PendingEye> pending;
   out->faces.resize(faces.size());
+  const CameraIntrinsics intrinsics = options_.camera.ForFrame(frame.bgr.size());
   for (size_t f = 0; f < faces.size(); ++f) {
     FaceResult& fr = out->faces[f];
     fr.id = faces[f].id;
     fr.box = faces[f].box;
     fr.landmarks = faces[f].points;
     fr.detected = faces[f].detected;
+    if (auto hp = EstimateHeadPose(fr.landmarks, intrinsics); hp.ok()) {
+      fr.has_head_pose = true;
+      fr.head_pose = *hp;
+    } else {
+      fr.head_pose_reason = hp.message();
+    }
     for (int e = 0; e < 2; ++e) {
       EyeResult& er = fr.eyes[e];
       const EyeLandmarks& el = kEyes[e];
       er.medial = fr.landmarks[el.medial];
       er.lateral = fr.landmarks[el.lateral];
       er.eye_aspect_ratio = EyeAspectRatio(fr.landmarks, el.first);
+      er.view_ray = intrinsics.Unproject(
+          glm::dvec2(0.5 * (er.medial.x + er.lateral.x), 0.5 * (er.medial.y + er.lateral.y)));
       if (er.eye_aspect_ratio < options_.closed_eye_ratio) {
         er.status = EyeStatus::kClosed;
         continue;
@@ -142,7 +151,10 @@ std::vector<Pipeline::PendingEye> Pipeline::AlignEyes(const Frame& frame,
         er.reason = prepared.message();
         continue;
       }
-      pending.push_back({f, e, std::move(prepared).value()});
+      SetMatchDescriptor(bank_.descriptor_spec(), &*prepared);
+      const glm::dmat3 view_to_camera =
+          options_.camera.perspective ? ViewToCamera(er.view_ray) : glm::dmat3(1.0);
+      pending.push_back({f, e, std::move(prepared).value(), view_to_camera});
     }
   }
   return pending;
@@ -150,7 +162,7 @@ std::vector<Pipeline::PendingEye> Pipeline::AlignEyes(const Frame& frame,
 
 void Pipeline::MatchEyes(const std::vector<PendingEye>& pending, GazeResult* out) const {
   std::vector<const uint8_t*> batch;
-  for (const auto& p : pending) batch.push_back(p.prepared.descriptor.data());
+  for (const auto& p : pending) batch.push_back(p.prepared.match_data());
   std::vector<std::vector<Neighbor>> found;
   if (!batch.empty()) index_->Search(batch, options_.k, &found);
   for (size_t i = 0; i < pending.size(); ++i) {
@@ -162,14 +174,21 @@ void Pipeline::MatchEyes(const std::vector<PendingEye>& pending, GazeResult* out
     const GazeEstimate est = EstimateGaze(bank_, pending[i].prepared.transform, found[i]);
     er.measured = true;
     er.status = EyeStatus::kOk;
-    er.raw_gaze = est.gaze_in_camera;
-    er.pixel_error = est.distance;
+    // The matched gaze is in the eye's viewing frame (a bank crop looks straight at its eye).
+    er.raw_gaze = options_.camera.perspective
+                      ? glm::normalize(pending[i].view_to_camera * est.gaze_in_camera)
+                      : est.gaze_in_camera;
     er.neighbor_row = found[i][0].row;
+    // The pixel error is the paper's (raw crops) whatever the match descriptor, so that it and
+    // the confidence keep one meaning across banks.
+    er.pixel_error = bank_.descriptor_spec().is_raw()
+                         ? est.distance
+                         : RawPixelError(pending[i].prepared, bank_, er.neighbor_row);
     // Confidence ramps from 1 (a neighbour within the first part of max_pixel_error) down to 0
     // (a neighbour at max_pixel_error): the ramp spans the last kConfidenceRampFraction of it.
     constexpr double kConfidenceRampFraction = 0.5;
     er.confidence =
-        static_cast<float>(std::clamp((options_.max_pixel_error - est.distance) /
+        static_cast<float>(std::clamp((options_.max_pixel_error - er.pixel_error) /
                                           (options_.max_pixel_error * kConfidenceRampFraction),
                                       0.0, 1.0));
     if (options_.keep_crops) {

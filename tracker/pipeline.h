@@ -20,8 +20,10 @@
 #include <vector>
 
 #include "core/bank.h"
+#include "tracker/camera.h"
 #include "tracker/frame_source.h"
 #include "tracker/gaze.h"
+#include "tracker/head_pose.h"
 #include "tracker/knn.h"
 #include "tracker/landmarks.h"
 #include "tracker/one_euro.h"
@@ -40,6 +42,9 @@ struct PipelineOptions {
   // Every frame is an unrelated photo (a folder of stills, not a frame sequence): faces are
   // detected afresh in each and nothing is smoothed or held from one frame to the next.
   bool stills = false;
+  // Intrinsics for carrying each eye's gaze from its viewing frame into the camera frame
+  // (tracker/camera.h).
+  CameraOptions camera;
   Status Check() const;  // OK, or what is wrong
 };
 
@@ -62,6 +67,7 @@ struct EyeResult {
   double eye_aspect_ratio = 0;
   glm::dvec3 gaze{0, 0, -1};          // filtered, camera frame
   glm::dvec3 raw_gaze{0, 0, -1};      // this frame's unfiltered estimate
+  glm::dvec3 view_ray{0, 0, 1};       // camera ray through the eye's centre (unit)
   double pitch_rad = 0, yaw_rad = 0;  // of gaze
   float pixel_error = 0;              // nearest neighbour's distance
   float confidence = 0;               // 0..1
@@ -83,6 +89,10 @@ struct FaceResult {
   glm::dvec3 gaze{0, 0, -1};                          // mean of the eyes that report one
   double gaze_angle_x_rad = 0, gaze_angle_y_rad = 0;  // OpenFace's gaze_angle_x / _y
   float confidence = 0;
+  // From the landmarks and the frame's intrinsics (tracker/head_pose.h); none when refused.
+  bool has_head_pose = false;
+  HeadPose head_pose;
+  std::string head_pose_reason;  // why not, when refused
 };
 
 struct StageTimings {
@@ -122,6 +132,7 @@ class Pipeline {
     size_t face;
     int eye;
     PreparedEye prepared;
+    glm::dmat3 view_to_camera;  // the eye's viewing frame to the camera's (identity: orthographic)
   };
   // Fills each face's landmarks and eyes' corners and status; returns the eyes to match.
   std::vector<PendingEye> AlignEyes(const Frame& frame, const std::vector<FaceLandmarks>& faces,

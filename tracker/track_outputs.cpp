@@ -23,14 +23,15 @@ std::string CsvHeader() {
         ",eye_{0}_medial_x,eye_{0}_medial_y,eye_{0}_lateral_x,eye_{0}_lateral_y,eye_{0}_"
         "confidence,eye_{0}_pixel_error,eye_{0}_measured",
         e);
-  return h + "\n";
+  // OpenFace's head pose columns (mm, radians; zeros when there is none).
+  return h + ",pose_Tx,pose_Ty,pose_Tz,pose_Rx,pose_Ry,pose_Rz\n";
 }
 
 std::string CsvRows(const GazeResult& r) {
   // OpenFace numbers frames from 1.
   if (r.faces.empty())
-    return fmt::format("{},0,{:.3f},0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n", r.frame + 1,
-                       r.timestamp_s);
+    return fmt::format("{},0,{:.3f},0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n",
+                       r.frame + 1, r.timestamp_s);
   std::string out;
   for (const FaceResult& f : r.faces) {
     out += fmt::format("{},{},{:.3f},{:.3f},{}", r.frame + 1, f.id, r.timestamp_s, f.confidence,
@@ -47,7 +48,9 @@ std::string CsvRows(const GazeResult& r) {
                          er.lateral.x, er.lateral.y, er.confidence, er.pixel_error,
                          er.measured ? 1 : 0);
     }
-    out += "\n";
+    const HeadPose hp = f.has_head_pose ? f.head_pose : HeadPose{glm::dmat3(0.0)};
+    out += fmt::format(",{:.1f},{:.1f},{:.1f},{:.4f},{:.4f},{:.4f}\n", hp.translation_mm.x,
+                       hp.translation_mm.y, hp.translation_mm.z, hp.rx_rad, hp.ry_rad, hp.rz_rad);
   }
   return out;
 }
@@ -71,6 +74,15 @@ std::string JsonLine(const GazeResult& r) {
     jf["confidence"] = f.confidence;
     jf["gaze"] = {f.gaze.x, f.gaze.y, f.gaze.z};
     jf["gaze_angle_rad"] = {f.gaze_angle_x_rad, f.gaze_angle_y_rad};
+    if (f.has_head_pose)
+      jf["head_pose"] = {
+          {"translation_mm",
+           {f.head_pose.translation_mm.x, f.head_pose.translation_mm.y,
+            f.head_pose.translation_mm.z}},
+          {"rotation_rad", {f.head_pose.rx_rad, f.head_pose.ry_rad, f.head_pose.rz_rad}},
+          {"reprojection_px", f.head_pose.reprojection_px}};
+    else
+      jf["head_pose"] = {{"refused", f.head_pose_reason}};
     nlohmann::json lm = nlohmann::json::array();
     for (const auto& p : f.landmarks) lm.push_back({p.x, p.y});
     jf["landmarks"] = lm;

@@ -15,7 +15,7 @@ namespace gazebank::synth::cli {
 namespace {
 
 struct BankFlags {
-  std::string out, crop = "paper";
+  std::string out, crop = "paper", descriptor = kDefaultBankDescriptor;
   DistributionFlags distribution;
   BankJobOptions job;
 };
@@ -28,6 +28,8 @@ Status ParseFlags(const BankFlags& f, BankJobOptions* job) {
   job->assets_dir = f.distribution.assets;
   GB_RETURN_IF_ERROR(f.distribution.Parse(&job->indices, &job->scene, &job->preset));
   GB_ASSIGN_OR_RETURN(job->crop, CropGeometry::Parse(f.crop).WithContext("--crop"));
+  GB_ASSIGN_OR_RETURN(job->descriptor,
+                      DescriptorSpec::Parse(f.descriptor).WithContext("--descriptor"));
   return Status::Ok();
 }
 
@@ -77,6 +79,10 @@ Runner RegisterBank(CLI::App& app) {
   f->distribution.preset = "fast";
   f->distribution.Add(cmd);
   cmd->add_option("--crop", f->crop, "crop geometry: paper, mpiigaze or WxH:mx,my,lx,ly")
+      ->capture_default_str();
+  cmd->add_option("--descriptor", f->descriptor,
+                  "what the tracker matches this bank with, recorded in its metadata: raw (the "
+                  "paper's pixels), bandpass:H or bandpass:L,H")
       ->capture_default_str();
   cmd->add_option("--supersample", f->job.supersample, "canvas = crop size x this")
       ->capture_default_str();

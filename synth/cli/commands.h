@@ -35,6 +35,8 @@ struct DistributionFlags {
   std::string shard = "0/1", gaze = "0,0,30,30", camera = "0,0,20,40";
   double pca_scale = 1.0;
   std::string hdr, assets, preset = "balanced";
+  std::string scene = "unityeyes", capture;  // capture empty: the scene's
+  CLI::Option *gaze_opt = nullptr, *camera_opt = nullptr;
 
   void Add(CLI::App* cmd);
   // The values as the jobs take them; errors name the flag.

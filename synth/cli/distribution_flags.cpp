@@ -11,10 +11,18 @@ void DistributionFlags::Add(CLI::App* cmd) {
   cmd->add_option("--shard", shard, "only shard K of N (indices i with i mod N == K)")
       ->capture_default_str();
   cmd->add_option("--seed", seed, "random seed")->capture_default_str();
-  cmd->add_option("--gaze", gaze, "eyeball pitch,yaw centre and spread, degrees")
+  cmd->add_option("--scene", scene,
+                  "distributions: unityeyes (the paper's) or webcam (people at a laptop or "
+                  "desktop webcam, with its capture model); --gaze, --camera, --capture override")
+      ->check(CLI::IsMember({"unityeyes", "webcam"}))
       ->capture_default_str();
-  cmd->add_option("--camera", camera, "camera pitch,yaw centre and spread, degrees")
-      ->capture_default_str();
+  gaze_opt = cmd->add_option("--gaze", gaze,
+                             "eyeball pitch,yaw centre and spread, degrees (unityeyes: 0,0,30,30)");
+  camera_opt = cmd->add_option(
+      "--camera", camera, "camera pitch,yaw centre and spread, degrees (unityeyes: 0,0,20,40)");
+  cmd->add_option("--capture", capture,
+                  "webcam capture model: off, webcam, or key=lo:hi,... with keys eye, blur, "
+                  "motion, noise, jpeg, gain, lamp (synth/capture.h); default: the scene's");
   cmd->add_option("--pca-scale", pca_scale, "shape coefficient scale")->capture_default_str();
   cmd->add_option("--hdr", hdr, "folder of .exr/.hdr panoramas (default: Debian blender-data)");
   cmd->add_option("--assets", assets, kAssetsHelp);
@@ -25,12 +33,21 @@ Status DistributionFlags::Parse(IndexSet* indices, SceneOptions* so, Preset* p) 
   indices->start = start;
   indices->count = count;
   GB_RETURN_IF_ERROR(ParseShard(shard, indices).WithContext("--shard"));
-  GB_ASSIGN_OR_RETURN(const auto g, ParseRange4(gaze).WithContext("--gaze"));
-  so->gaze_pitch_deg = g[0], so->gaze_yaw_deg = g[1], so->gaze_dpitch_deg = g[2],
-  so->gaze_dyaw_deg = g[3];
-  GB_ASSIGN_OR_RETURN(const auto c, ParseRange4(camera).WithContext("--camera"));
-  so->camera_pitch_deg = c[0], so->camera_yaw_deg = c[1], so->camera_dpitch_deg = c[2],
-  so->camera_dyaw_deg = c[3];
+  const SceneOptions base = scene == "webcam" ? SceneOptions::Webcam() : SceneOptions();
+  *so = base;
+  if (gaze_opt == nullptr || gaze_opt->count() > 0) {
+    GB_ASSIGN_OR_RETURN(const auto g, ParseRange4(gaze).WithContext("--gaze"));
+    so->gaze_pitch_deg = g[0], so->gaze_yaw_deg = g[1], so->gaze_dpitch_deg = g[2],
+    so->gaze_dyaw_deg = g[3];
+  }
+  if (camera_opt == nullptr || camera_opt->count() > 0) {
+    GB_ASSIGN_OR_RETURN(const auto c, ParseRange4(camera).WithContext("--camera"));
+    so->camera_pitch_deg = c[0], so->camera_yaw_deg = c[1], so->camera_dpitch_deg = c[2],
+    so->camera_dyaw_deg = c[3];
+  }
+  if (!capture.empty()) {
+    GB_ASSIGN_OR_RETURN(so->capture, CaptureOptions::Parse(capture).WithContext("--capture"));
+  }
   so->pca_scale = pca_scale;
   GB_ASSIGN_OR_RETURN(*p, ParsePreset(preset).WithContext("--preset"));
   return Status::Ok();

@@ -8,6 +8,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -31,7 +33,7 @@ class RenderedEval : public ::testing::Test {
     fs::create_directories(dir_);
     const std::string assets = synth::testing_support::TestPackAssets();
     if (!fs::exists(gazebank::testing::TestBankPath())) return;
-    auto bank = Bank::Open(gazebank::testing::TestBankPath());
+    auto bank = gazebank::testing::OpenTestBank();
     ASSERT_TRUE(bank.ok()) << bank.message();
     full_bank_ = std::move(bank).value().release();
     bank_ = full_bank_->Prefix(1500).release();
@@ -39,12 +41,21 @@ class RenderedEval : public ::testing::Test {
     r.out_dir = dir_ / "heldout";
     r.indices.count = 40;
     r.seed = 99;
+    // The test bank's distributions (people at a webcam), rendered sharp.
+    r.scene = synth::SceneOptions::Webcam();
+    r.scene.capture = {};
     r.scene.eye = synth::EyeSide::kBoth;
     r.assets_dir = assets;
     r.preset = synth::Preset::kFast;
     r.progress = false;
     auto rr = synth::RunRenderJob(r);
     ASSERT_TRUE(rr.ok()) << rr.message();
+    // Through a webcam with a lamp on one side of the face (always the same side).
+    r.out_dir = dir_ / "sidelit";
+    r.indices.count = 160;
+    r.scene.capture = *synth::CaptureOptions::Parse("eye=25,blur=0.7,noise=3,jpeg=75,lamp=0.4");
+    auto sl = synth::RunRenderJob(r);
+    ASSERT_TRUE(sl.ok()) << sl.message();
   }
   static void TearDownTestSuite() {
     if (!dir_.empty()) fs::remove_all(dir_);
@@ -68,9 +79,9 @@ TEST_F(RenderedEval, HeldOutSetOfBothEyesIsMatchedWithSmallGazeError) {
   ASSERT_TRUE(r.ok()) << r.message();
   EXPECT_EQ(r->summary.n, 40u);
   EXPECT_TRUE(r->invalid.empty());
-  // Gaze spans +-30 deg in pitch and yaw; two random draws differ by ~28 deg (median). A 1500
-  // crop bank measured 12 deg median here (llvmpipe); a broken alignment, mirror or gaze rotation
-  // gives chance level.
+  // Gaze spans -30..+20 deg in pitch and +-30 in yaw; two random draws differ by ~25 deg
+  // (median). A 1500 crop bank measured about 10 deg median here (llvmpipe); a broken alignment,
+  // mirror or gaze rotation gives chance level.
   EXPECT_LT(r->summary.median, 20.0);
   // Right and left eyes alike (the left-only bank serves right eyes through the mirror).
   std::vector<double> right, left;
@@ -85,6 +96,35 @@ TEST_F(RenderedEval, HeldOutSetOfBothEyesIsMatchedWithSmallGazeError) {
   EXPECT_LT(Summarise(left).median, 22.0);
   std::printf("median gaze error: all %.2f deg, left %.2f, right %.2f\n", r->summary.median,
               Summarise(left).median, Summarise(right).median);
+}
+
+// A lamp on one side brightens one side of every eye socket. Matched on raw pixels that slope
+// can read as gaze towards one side (measured on 500 such UnityEyes renders against a 20k bank:
+// +3.7 deg raw, -0.1 deg band-pass; on this set +2.8 raw with the UnityEyes test bank, +0.9 with
+// the built-in one); with the bank's band-pass descriptor it must stay under 2 deg. Exact search, k
+// = 5, the whole 3000-crop test bank.
+TEST_F(RenderedEval, AOneSidedLampGivesNoCommonYawOffset) {
+  ASSERT_FALSE(full_bank_->descriptor_spec().is_raw()) << "the test bank should name a band-pass";
+  auto median_signed_yaw = [&](const Bank& bank) {
+    ExactIndex index(bank);
+    GazeEvalOptions o;
+    o.progress = false;
+    o.k = 5;
+    auto r = EvaluateGaze(bank, index, dir_ / "sidelit", o);
+    EXPECT_TRUE(r.ok()) << r.message();
+    EXPECT_EQ(r->summary.n, 160u);
+    std::vector<double> d;
+    for (const auto& x : r->samples) d.push_back(x.est_yaw_deg - x.true_yaw_deg);
+    std::sort(d.begin(), d.end());
+    return 0.5 * (d[d.size() / 2 - 1] + d[d.size() / 2]);
+  };
+  auto raw = full_bank_->WithDescriptor(DescriptorSpec::Raw());
+  ASSERT_TRUE(raw.ok());
+  const double with_descriptor = median_signed_yaw(*full_bank_);
+  const double with_raw = median_signed_yaw(**raw);
+  std::printf("side-lit set, median signed yaw error: %s %+.2f deg, raw %+.2f deg\n",
+              full_bank_->descriptor_spec().ToString().c_str(), with_descriptor, with_raw);
+  EXPECT_LT(std::abs(with_descriptor), 2.0);
 }
 
 TEST_F(RenderedEval, ABankBuiltFromTheImagesMatchesEachSampleToItselfWithZeroGazeError) {
@@ -115,9 +155,9 @@ TEST_F(RenderedEval, RealismFindsACropAndItsMirrorImage) {
   fs::create_directories(crops);
   std::vector<fs::path> images;
   for (uint64_t row : {3u, 500u, 1200u}) {
-    // The stored bytes themselves as an image: an affine map of the normalised crop.
+    // The stored crop's bytes themselves as an image: an affine map of the normalised crop.
     const cv::Size size = bank->crop().size;
-    cv::Mat img = cv::Mat(size, CV_8UC1, const_cast<uint8_t*>(bank->descriptor(row))).clone();
+    cv::Mat img = cv::Mat(size, CV_8UC1, const_cast<uint8_t*>(bank->crop_row(row))).clone();
     const fs::path p = crops / ("r" + std::to_string(row) + ".png");
     const fs::path m = crops / ("m" + std::to_string(row) + ".png");
     ASSERT_TRUE(cv::imwrite(p.string(), img));

@@ -232,12 +232,24 @@ TEST_F(ProcessFacesTest, BothEyesAreMeasuredFromTheirOwnCrops) {
     EXPECT_EQ(er.neighbor_row, static_cast<uint64_t>(e));
     EXPECT_LT(er.pixel_error, 1e-6f);  // the bank row is this very crop
     EXPECT_EQ(er.confidence, 1.0f);
-    // The record's crop-frame gaze carried into the camera frame by this eye's transform (float
-    // records: about 1e-7 rad).
-    EXPECT_LT(AngularDistanceRad(er.raw_gaze, expected_in_camera_[e]), 1e-6);
+    // The record's crop-frame gaze carried into the eye's viewing frame by this eye's transform
+    // (float records: about 1e-7 rad), then into the camera frame along the ray through the eye
+    // (60 deg field of view, the default).
+    const glm::dvec3 ray =
+        IntrinsicsFromFov(kDefaultHorizontalFovDeg, frame_.bgr.size())
+            .Unproject({0.5 * (er.medial.x + er.lateral.x), 0.5 * (er.medial.y + er.lateral.y)});
+    EXPECT_LT(glm::length(er.view_ray - ray), 1e-12);
+    EXPECT_LT(AngularDistanceRad(er.raw_gaze, ViewToCamera(ray) * expected_in_camera_[e]), 1e-6);
     EXPECT_LT(AngularDistanceRad(er.gaze, er.raw_gaze), 1e-9);  // a filter's first sample passes
   }
   EXPECT_TRUE(f.has_gaze);
+  // Without perspective the viewing frame is taken as the camera frame.
+  PipelineOptions ortho;
+  ortho.camera.perspective = false;
+  auto q = Make(ortho);
+  const GazeResult o = At(*q, 0.0);
+  for (int e = 0; e < 2; ++e)
+    EXPECT_LT(AngularDistanceRad(o.faces[0].eyes[e].raw_gaze, expected_in_camera_[e]), 1e-6);
   EXPECT_EQ(f.confidence, 1.0f);
   EXPECT_LT(AngularDistanceRad(f.gaze, glm::normalize(f.eyes[0].gaze + f.eyes[1].gaze)), 1e-9);
 }

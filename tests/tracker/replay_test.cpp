@@ -5,6 +5,7 @@
 // plus invariants that need no labels. GAZEBANK_UPDATE_EXPECTED=1 rewrites the expected files.
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
 
 #include <unistd.h>
 #include <cmath>
@@ -47,9 +48,9 @@ nlohmann::json Tolerances() {
 
 std::string ToCsv(const std::vector<FrameRow>& rows, const std::string& clip) {
   std::string s = fmt::format(
-      "# expected replay of {}: test bank ({} pack, 3000 samples, paper crop, fast, seed 1), exact "
-      "index, "
-      "k=5, One Euro on\nframe,faces,e0_mx,e0_my,e0_lx,e0_ly,e1_mx,e1_my,e1_lx,e1_ly,has_gaze,"
+      "# expected replay of {}: test bank ({} pack, 3000 samples, paper crop, fast, webcam scene, "
+      "seed 1, its own descriptor), exact index, k=5, One Euro on, perspective with a 60 deg "
+      "field of view\nframe,faces,e0_mx,e0_my,e0_lx,e0_ly,e1_mx,e1_my,e1_lx,e1_ly,has_gaze,"
       "gaze_x_deg,gaze_y_deg\n",
       clip, gazebank::testing::DefaultPackName());
   for (size_t i = 0; i < rows.size(); ++i) {
@@ -95,7 +96,7 @@ TEST_P(Replay, MatchesExpectedOutputsAndInvariants) {
   const std::string clip = GetParam();
   GB_REQUIRE_RECORDING(clip + ".mp4");
   GB_REQUIRE_TEST_BANK();
-  auto bank = Bank::Open(gazebank::testing::TestBankPath());
+  auto bank = gazebank::testing::OpenTestBank();
   ASSERT_TRUE(bank.ok()) << bank.message();
   auto source = OpenVideoFile(gazebank::testing::RecordingsDir() / (clip + ".mp4"));
   ASSERT_TRUE(source.ok()) << source.message();
@@ -204,7 +205,7 @@ class ReplayFrames : public ::testing::Test {
   void SetUp() override {
     GB_REQUIRE_RECORDING("cap12.mp4");
     GB_REQUIRE_TEST_BANK();
-    auto bank = Bank::Open(gazebank::testing::TestBankPath());
+    auto bank = gazebank::testing::OpenTestBank();
     ASSERT_TRUE(bank.ok()) << bank.message();
     bank_ = std::move(bank).value();
     auto source = OpenVideoFile(gazebank::testing::RecordingsDir() / "cap12.mp4");
@@ -235,13 +236,31 @@ TEST_F(ReplayFrames, TwoFacesInOneFrameAreBothTrackedWithTheirOwnIds) {
       ids.insert(f.id);
       EXPECT_TRUE(f.has_gaze);
     }
-    // Same person, same pixels: the two faces agree, one image width apart.
-    const auto& a = r.faces[0].box.x < r.faces[1].box.x ? r.faces[0] : r.faces[1];
-    const auto& b = &a == &r.faces[0] ? r.faces[1] : r.faces[0];
-    EXPECT_NEAR(b.eyes[0].medial.x - a.eyes[0].medial.x, frame_.bgr.cols, 1.0);
-    EXPECT_LT(RadToDeg(AngularDistanceRad(a.gaze, b.gaze)), agreement_deg);
   }
   EXPECT_EQ(ids.size(), 2u);  // ids stay stable across detections
+  // Same pixels and the same landmarks one image width apart (dlib's two fits may differ by a
+  // pixel, which moves a match): the two faces' eyes agree in their viewing frames; in the camera
+  // frame they differ by perspective.
+  const GazeResult one = Make()->Process(frame_);
+  ASSERT_EQ(one.faces.size(), 1u);
+  FaceLandmarks fa;
+  fa.id = 1;
+  fa.box = one.faces[0].box;
+  fa.points = one.faces[0].landmarks;
+  FaceLandmarks fb = fa;
+  fb.id = 2;
+  fb.box.x += frame_.bgr.cols;
+  for (auto& q : fb.points) q.x += frame_.bgr.cols;
+  const GazeResult both = Make()->ProcessFaces(two, {fa, fb});
+  ASSERT_EQ(both.faces.size(), 2u);
+  for (int e = 0; e < 2; ++e) {
+    const EyeResult &ea = both.faces[0].eyes[e], &eb = both.faces[1].eyes[e];
+    ASSERT_TRUE(ea.measured && eb.measured) << "eye " << e;
+    const glm::dvec3 va = glm::transpose(ViewToCamera(ea.view_ray)) * ea.raw_gaze;
+    const glm::dvec3 vb = glm::transpose(ViewToCamera(eb.view_ray)) * eb.raw_gaze;
+    EXPECT_LT(RadToDeg(AngularDistanceRad(va, vb)), agreement_deg) << "eye " << e;
+    EXPECT_GT(RadToDeg(AngularDistanceRad(ea.raw_gaze, eb.raw_gaze)), 5.0) << "eye " << e;
+  }
 }
 
 TEST_F(ReplayFrames, AClosedEyeHoldsItsGazeWithNoConfidenceThenReportsNone) {

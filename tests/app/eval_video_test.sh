@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# eval_video_test.sh GAZEBANK BANK_STEM SHARED CLIP OUTDIR: `gazebank eval video` on the first 150
+# frames of a clip with the test bank: one JSON line with every measure (finite where the clip
+# allows it), a per-frame CSV with a row per frame, a readable sheet, and a usage error for a bad
+# --looks-at. Exit 77 (skipped) when the bank or the clip is missing.
+set -uo pipefail
+gazebank=$1 stem=$2 shared=$3 clip=$4 out=$5
+bank=${stem}_$("$(dirname "${BASH_SOURCE[0]}")/../default_pack.sh" "$shared").bank
+[ -f "$bank" ] || { echo "skipped: needs the test bank $bank"; exit 77; }
+[ -f "$clip" ] || { echo "skipped: needs $clip (scripts/fetch-recordings)"; exit 77; }
+rm -rf "$out" && mkdir -p "$out"
+json=$("$gazebank" eval video --input "$clip" --bank "$bank" --looks-at camera --max-frames 150 \
+  --csv "$out/frames.csv" --sheet "$out/sheet.png" --json 2>"$out/log") ||
+  { echo "eval video failed:"; cat "$out/log"; exit 1; }
+python3 - "$json" "$out" <<'PY' || exit 1
+import csv, json, math, sys
+j = json.loads(sys.argv[1])
+out = sys.argv[2]
+keys = ["frames", "both_eyes_share", "median_disagreement_deg", "median_pixel_error",
+        "median_jitter_deg", "median_camera_angle_deg", "median_yaw_offset_deg",
+        "median_pitch_offset_deg", "share_within", "descriptor", "perspective"]
+missing = [k for k in keys if k not in j]
+assert not missing, f"missing keys {missing} in {j}"
+assert j["frames"] == 150, j
+# A face looking into a webcam: both eyes are measured nearly always, every measure is finite.
+assert j["both_eyes_share"] > 0.9, j
+for k in keys[2:9]:
+    assert isinstance(j[k], float) and math.isfinite(j[k]), (k, j[k])
+assert 0 < j["median_pixel_error"] < 1, j
+assert 0 <= j["share_within"] <= 1, j
+rows = list(csv.DictReader(open(f"{out}/frames.csv")))
+assert len(rows) == 150, len(rows)
+assert rows[0]["frame"] == "0" and "camera_angle_deg" in rows[0], rows[0]
+with open(f"{out}/sheet.png", "rb") as f:
+    assert f.read(8) == b"\x89PNG\r\n\x1a\n", "the sheet is not a PNG"
+print("eval video:", {k: j[k] for k in keys})
+PY
+"$gazebank" eval video --input "$clip" --bank "$bank" --looks-at screen2 >/dev/null 2>&1
+rc=$?
+[ $rc = 2 ] || { echo "--looks-at screen2 exited $rc, expected 2 (usage)"; exit 1; }
+echo "ok"
