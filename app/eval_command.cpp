@@ -180,6 +180,7 @@ struct VideoFlags {
   std::string input, bank, looks_at, sheet, csv, landmarks = tracker::kDefaultShapePredictor;
   int k = 5, sheet_pairs = 24;
   int64_t max_frames = 0;
+  double medial_offset = 0;
   bool json = false, no_smooth = false;
   IndexFlags index;
   CameraFlags camera;
@@ -210,6 +211,8 @@ StatusOr<ExitCode> RunVideo(const VideoFlags& f) {
   po.keep_crops = true;
   po.landmarks.model_path = f.landmarks;
   po.camera = *camera;
+  po.medial_offset_crop_px = f.medial_offset;
+  if (Status st = po.Check(); !st.ok()) return UsageError(st);
   GB_ASSIGN_OR_RETURN(auto pipeline, tracker::Pipeline::Create(*bank, std::move(index), po));
   GB_LOG_INFO("input: {}; bank: {} samples, {}; k={}", source->Describe(), bank->size(),
               pipeline->index().Describe(), f.k);
@@ -390,6 +393,11 @@ Runner RegisterEval(CLI::App& app) {
   video->add_option("--landmarks", vf->landmarks, "dlib 68-point shape predictor")
       ->capture_default_str();
   video->add_flag("--no-smooth", vf->no_smooth, "measure raw per-frame gaze (no One Euro filter)");
+  video
+      ->add_option("--medial-offset", vf->medial_offset,
+                   "move dlib's medial corners this many crop pixels towards the lateral ones "
+                   "(for measuring the corner convention)")
+      ->capture_default_str();
   vf->index.Add(video);  // exact by default: measurements must be reproducible
   vf->camera.Add(video);
   return [=] {

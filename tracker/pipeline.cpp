@@ -53,6 +53,8 @@ Status PipelineOptions::Check() const {
   if (k < 1) return Status::Error("k must be >= 1");
   if (!(closed_eye_ratio >= 0) || !(max_pixel_error > 0) || !(hold_s >= 0))
     return Status::Error("closed_eye_ratio, max_pixel_error and hold_s must be non-negative");
+  if (!std::isfinite(medial_offset_crop_px) || std::abs(medial_offset_crop_px) > 20)
+    return Status::Error("the medial corner offset must be within +-20 crop pixels");
   return camera.Check();
 }
 
@@ -145,7 +147,13 @@ std::vector<Pipeline::PendingEye> Pipeline::AlignEyes(const Frame& frame,
         er.status = EyeStatus::kClosed;
         continue;
       }
-      auto prepared = PrepareEye(frame.bgr, er.medial, er.lateral, el.eye, bank_.crop());
+      cv::Point2d medial = er.medial;
+      if (options_.medial_offset_crop_px != 0) {
+        const cv::Point2d axis = cv::Point2d(er.lateral) - medial;
+        const double crop_dist = cv::norm(bank_.crop().lateral - bank_.crop().medial);
+        medial += axis * (options_.medial_offset_crop_px / crop_dist);
+      }
+      auto prepared = PrepareEye(frame.bgr, medial, er.lateral, el.eye, bank_.crop());
       if (!prepared.ok()) {
         er.status = EyeStatus::kNoCrop;
         er.reason = prepared.message();

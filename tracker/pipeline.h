@@ -45,6 +45,10 @@ struct PipelineOptions {
   // Intrinsics for carrying each eye's gaze from its viewing frame into the camera frame
   // (tracker/camera.h).
   CameraOptions camera;
+  // Where dlib's medial corner is taken to be, moved along the eye towards the lateral corner by
+  // this many crop pixels before the crop is cut (iBUG's medial point vs the bank's rendered
+  // lid-margin corner; README "Corner convention"). The reported corners are dlib's.
+  double medial_offset_crop_px = 0.0;
   Status Check() const;  // OK, or what is wrong
 };
 

@@ -254,6 +254,35 @@ TEST_F(ProcessFacesTest, BothEyesAreMeasuredFromTheirOwnCrops) {
   EXPECT_LT(AngularDistanceRad(f.gaze, glm::normalize(f.eyes[0].gaze + f.eyes[1].gaze)), 1e-9);
 }
 
+// The corner convention's offset moves only where the crop is cut: dlib's corners are reported
+// as they are, and the crop is the one cut with the medial corner moved along the eye.
+TEST_F(ProcessFacesTest, TheMedialOffsetMovesTheCropNotTheReportedCorners) {
+  PipelineOptions o;
+  o.keep_crops = true;
+  const GazeResult plain = At(*Make(o), 0.0);
+  o.medial_offset_crop_px = 2.0;
+  const GazeResult moved = At(*Make(o), 0.0);
+  for (int e = 0; e < 2; ++e) {
+    const EyeResult &a = plain.faces[0].eyes[e], &b = moved.faces[0].eyes[e];
+    EXPECT_EQ(a.medial, b.medial);
+    ASSERT_TRUE(b.measured);
+    // The same cut made by hand: the medial corner 2 crop px towards the lateral one.
+    const EyeCorners c = Corners(e);
+    const double crop_dist = cv::norm(bank_->crop().lateral - bank_->crop().medial);
+    const cv::Point2d medial = cv::Point2d(c.medial) +
+                               (cv::Point2d(c.lateral) - cv::Point2d(c.medial)) * (2.0 / crop_dist);
+    auto t = CropTransformFromCorners(medial, c.lateral, c.eye, bank_->crop());
+    ASSERT_TRUE(t.ok());
+    auto expected = CutEyeCrop(frame_.bgr, *t, bank_->crop());
+    ASSERT_TRUE(expected.ok());
+    cv::Mat grey = *expected;
+    EXPECT_EQ(cv::norm(b.crop, grey, cv::NORM_INF), 0.0) << "eye " << e;
+    EXPECT_GT(cv::norm(a.crop, b.crop, cv::NORM_L1), 0.0) << "eye " << e;
+  }
+  o.medial_offset_crop_px = 50;
+  EXPECT_FALSE(o.Check().ok());
+}
+
 TEST_F(ProcessFacesTest, AClosedEyeHoldsItsLastGazeForHoldSecondsThenReportsNone) {
   PipelineOptions o;
   o.hold_s = 0.5;
