@@ -114,6 +114,11 @@ function(gazebank_clip_test name script)
                    ${CMAKE_CURRENT_BINARY_DIR}/${name}_test)
   set_tests_properties(cli.${name} PROPERTIES SKIP_RETURN_CODE 77 FIXTURES_REQUIRED test_bank)
 endfunction()
+if(TARGET gazebank-synth)
+  add_test(NAME cli.synth_seed
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/seed_test.sh $<TARGET_FILE:gazebank-synth>
+                   ${CMAKE_CURRENT_BINARY_DIR}/seed_test)
+endif()
 if(TARGET gazebank)
   # A folder of images as a frame sequence and, with --stills, as unrelated photos.
   gazebank_clip_test(track_stills stills_test.sh)

@@ -27,6 +27,7 @@ Status ParseFlags(const BankFlags& f, BankJobOptions* job) {
   job->hdr_dir = f.distribution.hdr;
   job->assets_dir = f.distribution.assets;
   GB_RETURN_IF_ERROR(f.distribution.Parse(&job->indices, &job->scene, &job->preset));
+  job->seed = f.distribution.seed;
   GB_ASSIGN_OR_RETURN(job->crop, CropGeometry::Parse(f.crop).WithContext("--crop"));
   GB_ASSIGN_OR_RETURN(job->descriptor,
                       DescriptorSpec::Parse(f.descriptor).WithContext("--descriptor"));

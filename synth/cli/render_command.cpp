@@ -30,6 +30,7 @@ Status ParseFlags(const RenderFlags& f, RenderJobOptions* job) {
   job->assets_dir = f.distribution.assets;
   GB_ASSIGN_OR_RETURN(job->size, ParseSizeFlag(f.size, "--size"));
   GB_RETURN_IF_ERROR(f.distribution.Parse(&job->indices, &job->scene, &job->preset));
+  job->seed = f.distribution.seed;
   GB_ASSIGN_OR_RETURN(job->scene.eye, ParseEyeSide(f.eye));
   if (!f.from_json.empty()) {
     job->from_json = f.from_json;
