@@ -45,17 +45,17 @@ StatusOr<std::unique_ptr<tracker::KnnIndex>> IndexFlags::Build(const Bank& bank)
 }
 
 StatusOr<std::unique_ptr<Bank>> IndexFlags::ForMatching(const Bank& bank) const {
-  DescriptorSpec spec;
-  if (!descriptor.empty()) {
-    GB_ASSIGN_OR_RETURN(spec, DescriptorSpec::Parse(descriptor).WithContext("--descriptor"));
-  } else {
-    GB_ASSIGN_OR_RETURN(spec, DescriptorSpec::FromMetadata(bank.info().metadata)
-                                  .WithContext(fmt::format("bank {}", bank.path().string())));
-  }
-  // (Bank::WithOwnDescriptor does the same without a flag to honour.)
   const auto t0 = std::chrono::steady_clock::now();
-  GB_ASSIGN_OR_RETURN(auto matched, bank.WithDescriptor(spec));
+  std::unique_ptr<Bank> matched;
+  if (descriptor.empty()) {
+    GB_ASSIGN_OR_RETURN(matched, bank.WithOwnDescriptor());
+  } else {
+    GB_ASSIGN_OR_RETURN(const DescriptorSpec spec,
+                        DescriptorSpec::Parse(descriptor).WithContext("--descriptor"));
+    GB_ASSIGN_OR_RETURN(matched, bank.WithDescriptor(spec));
+  }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const DescriptorSpec& spec = matched->descriptor_spec();
   const char* whose = descriptor.empty() ? " (the bank's)" : "";
   if (spec.is_raw())
     GB_LOG_INFO("matching raw normalised pixels{}", whose);

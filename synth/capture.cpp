@@ -144,10 +144,10 @@ CaptureParams SampleCapture(const CaptureOptions& o, uint64_t seed, uint64_t ind
   p.motion_px = lerp(o.motion_px, u_motion);
   p.motion_deg = 180.0 * u_motion_deg;
   p.noise = lerp(o.noise, u_noise);
-  if (On(o.jpeg))
-    p.jpeg = static_cast<int>(std::lround(lerp({o.jpeg.lo - 0.5, o.jpeg.hi + 0.5}, u_jpeg)));
-  p.jpeg =
-      On(o.jpeg) ? std::clamp(p.jpeg, static_cast<int>(o.jpeg.lo), static_cast<int>(o.jpeg.hi)) : 0;
+  if (On(o.jpeg))  // every whole quality in [lo, hi] equally likely
+    p.jpeg =
+        std::clamp(static_cast<int>(std::lround(lerp({o.jpeg.lo - 0.5, o.jpeg.hi + 0.5}, u_jpeg))),
+                   static_cast<int>(o.jpeg.lo), static_cast<int>(o.jpeg.hi));
   p.gain_log2 = lerp(o.gain_log2, u_gain);
   p.lamp = lerp(o.lamp, u_lamp);
   p.lamp_deg = -30.0 + 60.0 * u_lamp_deg;  // across the eye, within 30 deg of horizontal

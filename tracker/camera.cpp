@@ -22,27 +22,30 @@ CameraIntrinsics IntrinsicsFromFov(double horizontal_fov_deg, cv::Size size) {
   return k;
 }
 
+CameraIntrinsics CameraOptions::FromMatrix(const std::array<double, 4>& m, cv::Size size) {
+  CameraIntrinsics k;
+  k.fx_px = m[0];
+  k.fy_px = m[1];
+  k.cx_px = m[2];
+  k.cy_px = m[3];
+  k.width_px = size.width;
+  k.height_px = size.height;
+  return k;
+}
+
 StatusOr<std::array<double, 4>> CameraOptions::ParseMatrix(const std::string& text) {
   std::array<double, 4> m{};
   char tail = 0;
   if (std::sscanf(text.c_str(), "%lf,%lf,%lf,%lf%c", &m[0], &m[1], &m[2], &m[3], &tail) != 4)
     return Status::Error(fmt::format(
         "camera matrix '{}': expected fx,fy,cx,cy in pixels (e.g. 520,520,319.5,239.5)", text));
-  CameraIntrinsics k;
-  k.fx_px = m[0];
-  k.fy_px = m[1];
-  k.cx_px = m[2];
-  k.cy_px = m[3];
-  k.width_px = k.height_px = 1;
-  GB_RETURN_IF_ERROR(k.Check().WithContext(fmt::format("camera matrix '{}'", text)));
+  GB_RETURN_IF_ERROR(
+      FromMatrix(m, {1, 1}).Check().WithContext(fmt::format("camera matrix '{}'", text)));
   return m;
 }
 
 Status CameraOptions::Check() const {
-  if (matrix)
-    return ParseMatrix(
-               fmt::format("{},{},{},{}", (*matrix)[0], (*matrix)[1], (*matrix)[2], (*matrix)[3]))
-        .status();
+  if (matrix) return FromMatrix(*matrix, {1, 1}).Check().WithContext("camera matrix");
   if (!(horizontal_fov_deg > 1.0 && horizontal_fov_deg < 179.0))
     return Status::Error(
         fmt::format("field of view {} deg: expected between 1 and 179", horizontal_fov_deg));
@@ -50,15 +53,7 @@ Status CameraOptions::Check() const {
 }
 
 CameraIntrinsics CameraOptions::ForFrame(cv::Size size) const {
-  if (!matrix) return IntrinsicsFromFov(horizontal_fov_deg, size);
-  CameraIntrinsics k;
-  k.fx_px = (*matrix)[0];
-  k.fy_px = (*matrix)[1];
-  k.cx_px = (*matrix)[2];
-  k.cy_px = (*matrix)[3];
-  k.width_px = size.width;
-  k.height_px = size.height;
-  return k;
+  return matrix ? FromMatrix(*matrix, size) : IntrinsicsFromFov(horizontal_fov_deg, size);
 }
 
 glm::dmat3 ViewToCamera(const glm::dvec3& ray) {

@@ -37,6 +37,8 @@ struct CameraOptions {
   std::optional<std::array<double, 4>> matrix;
   // "fx,fy,cx,cy" in pixels.
   static StatusOr<std::array<double, 4>> ParseMatrix(const std::string& text);
+  // The intrinsics of fx, fy, cx, cy over an image of `size`.
+  static CameraIntrinsics FromMatrix(const std::array<double, 4>& m, cv::Size size);
   Status Check() const;
   CameraIntrinsics ForFrame(cv::Size size) const;
 };

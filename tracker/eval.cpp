@@ -176,10 +176,7 @@ GazeEvalResult ScoreGaze(const Bank& bank, const KnnIndex& index, const GazeQuer
       GazeEvalSample row;
       row.json = q.json[j];
       row.error_deg = RadToDeg(AngularDistanceRad(est.gaze_in_camera, q.truth[j]));
-      row.pixel_error = nb.empty() ? 0.0f
-                        : bank.descriptor_spec().is_raw()
-                            ? nb[0].distance
-                            : RawPixelError(q.eyes[j], bank, nb[0].row);
+      row.pixel_error = nb.empty() ? 0.0f : NeighborPixelError(q.eyes[j], bank, nb[0]);
       const PitchYaw t = PitchYawFromVector(q.truth[j]);
       row.true_pitch_deg = RadToDeg(t.pitch_rad);
       row.true_yaw_deg = RadToDeg(t.yaw_rad);

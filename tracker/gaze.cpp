@@ -129,4 +129,9 @@ float RawPixelError(const PreparedEye& eye, const Bank& bank, uint64_t row) {
   return SadToDistance(DescriptorSad(eye.descriptor.data(), bank.crop_row(row), bank.stride()),
                        bank.crop().descriptor_length());
 }
+
+float NeighborPixelError(const PreparedEye& eye, const Bank& bank, const Neighbor& neighbor) {
+  return bank.descriptor_spec().is_raw() ? neighbor.distance
+                                         : RawPixelError(eye, bank, neighbor.row);
+}
 }  // namespace gazebank::tracker

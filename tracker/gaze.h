@@ -86,5 +86,8 @@ float ExactDistance(const cv::Mat1f& normalised, const Bank& bank, uint64_t row)
 // The same in the index's units: the quantised query crop against the stored crop (what a raw
 // search reports as Neighbor::distance).
 float RawPixelError(const PreparedEye& eye, const Bank& bank, uint64_t row);
+// A neighbour's pixel error on raw pixels whatever the bank is matched with: its distance when
+// the bank is matched raw, else RawPixelError.
+float NeighborPixelError(const PreparedEye& eye, const Bank& bank, const Neighbor& neighbor);
 
 }  // namespace gazebank::tracker

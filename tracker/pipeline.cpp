@@ -189,9 +189,7 @@ void Pipeline::MatchEyes(const std::vector<PendingEye>& pending, GazeResult* out
     er.neighbor_row = found[i][0].row;
     // The pixel error is the paper's (raw crops) whatever the match descriptor, so that it and
     // the confidence keep one meaning across banks.
-    er.pixel_error = bank_.descriptor_spec().is_raw()
-                         ? est.distance
-                         : RawPixelError(pending[i].prepared, bank_, er.neighbor_row);
+    er.pixel_error = NeighborPixelError(pending[i].prepared, bank_, found[i][0]);
     // Confidence ramps from 1 (a neighbour within the first part of max_pixel_error) down to 0
     // (a neighbour at max_pixel_error): the ramp spans the last kConfidenceRampFraction of it.
     constexpr double kConfidenceRampFraction = 0.5;
