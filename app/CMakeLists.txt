@@ -2,6 +2,7 @@
 add_executable(gazebank
   gazebank_main.cpp
   bank_command.cpp
+  index_command.cpp
   bench_command.cpp
   camera_flags.cpp
   devices_command.cpp

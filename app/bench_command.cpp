@@ -28,9 +28,12 @@ namespace {
 struct KnnBenchFlags {
   std::string bank, dataset;
   std::vector<uint64_t> sizes;  // empty: the sizes in the study's default list up to the bank's
-  std::vector<int> ks = {1, 2, 3, 5, 10}, pca_dims = {32, 64}, checks = {16, 64, 256};
+  std::vector<int> ks = {1, 2, 3, 5, 10}, pca_dims = {64};
+  std::vector<std::string> methods = tracker::AnnKinds();
+  std::vector<int> checks, nprobe, ef_search;  // empty: the study's defaults
   std::string csv = "out/bench/knn.csv", plot = "out/bench/knn.png", size;
-  int trees = 4, rerank = 32, threads = 0, timed = 60;
+  tracker::AnnOptions build;
+  int rerank = 32, threads = 0, timed = 60;
   uint64_t tile_to = 0;
   IndexFlags matching;  // only its --descriptor
 };
@@ -38,7 +41,8 @@ struct KnnBenchFlags {
 std::string Table(const std::vector<tracker::KnnStudyRow>& rows) {
   std::string t =
       "| bank | index | ms/query | ms/2 eyes | recall@1 | median err k=1 | best k | median err "
-      "best k | memory MB |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+      "best k | memory MB | build s |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | "
+      "--- |\n";
   for (size_t i = 0; i < rows.size(); ++i) {
     const auto& r = rows[i];
     if (r.k != 1 && r.accuracy_measured) continue;
@@ -46,36 +50,43 @@ std::string Table(const std::vector<tracker::KnnStudyRow>& rows) {
     const tracker::KnnStudyRow* best = &r;
     for (size_t j = i; j < rows.size(); ++j) {
       const auto& o = rows[j];
-      if (o.bank_size != r.bank_size || o.index != r.index || o.pca_dims != r.pca_dims ||
-          o.checks != r.checks)
-        break;
+      if (o.bank_size != r.bank_size || o.Name() != r.Name()) break;
       if (o.median_error_deg < best->median_error_deg) best = &o;
     }
-    const std::string name =
-        r.index == "exact"
-            ? std::string("exact")
-            : fmt::format("flann pca{} t{} c{} rr{}", r.pca_dims, r.trees, r.checks, r.rerank);
     if (!r.accuracy_measured)
-      t += fmt::format("| {} (tiled) | {} | {:.3f} | {:.3f} | - | - | - | - | {:.0f} |\n",
-                       r.bank_size, name, r.ms_per_query, r.ms_per_pair, r.memory_mb);
+      t +=
+          fmt::format("| {} (tiled) | {} | {:.3f} | {:.3f} | - | - | - | - | {:.0f} | {:.1f} |\n",
+                      r.bank_size, r.Name(), r.ms_per_query, r.ms_per_pair, r.memory_mb, r.build_s);
     else
-      t += fmt::format("| {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.2f} | {} | {:.2f} | {:.0f} |\n",
-                       r.bank_size, name, r.ms_per_query, r.ms_per_pair, r.recall_at_1,
-                       r.median_error_deg, best->k, best->median_error_deg, r.memory_mb);
+      t += fmt::format(
+          "| {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.2f} | {} | {:.2f} | {:.0f} | {:.1f} |\n",
+          r.bank_size, r.Name(), r.ms_per_query, r.ms_per_pair, r.recall_at_1, r.median_error_deg,
+          best->k, best->median_error_deg, r.memory_mb, r.build_s);
   }
   return t;
 }
 
 StatusOr<ExitCode> RunKnnBench(const KnnBenchFlags& f) {
   tracker::KnnStudyOptions o;
-  o.trees = f.trees;
+  o.build = f.build;
   o.rerank = f.rerank;
   o.threads = f.threads;
   o.timed_queries = f.timed;
   if (!f.sizes.empty()) o.sizes = f.sizes;
   o.ks = f.ks;
   o.pca_dims = f.pca_dims;
-  o.checks = f.checks;
+  o.methods = f.methods;
+  if (!f.checks.empty()) o.efforts["flann"] = f.checks;
+  if (!f.nprobe.empty()) o.efforts["faiss-ivf"] = o.efforts["faiss-ivfpq"] = f.nprobe;
+  if (!f.ef_search.empty()) o.efforts["faiss-hnsw"] = f.ef_search;
+  for (const std::string& kind : o.methods) {
+    tracker::AnnOptions check = o.build;
+    check.kind = kind;
+    for (int dims : o.pca_dims) {
+      check.pca_dims = dims;
+      if (Status s = check.Check(); !s.ok()) return UsageError(s.WithContext("--methods " + kind));
+    }
+  }
   tracker::GazeEvalOptions go;
   auto size = ParseSizeFlag(f.size, "--size");
   if (!size.ok()) return UsageError(size.status());
@@ -108,11 +119,33 @@ StatusOr<ExitCode> RunKnnBench(const KnnBenchFlags& f) {
     if (!parent.empty()) GB_RETURN_IF_ERROR(EnsureDirectory(parent));
   }
   GB_RETURN_IF_ERROR(WriteFileAtomic(f.csv, tracker::KnnStudyCsv(rows)));
-  const cv::Mat plot = tracker::KnnStudyPlot(
-      rows, fmt::format("{} held-out eyes; {}", queries.eyes.size(), machine));
-  if (!cv::imwrite(f.plot, plot)) return Status::Error(fmt::format("cannot write {}", f.plot));
+  // The plots are for the largest bank whose accuracy was measured.
+  uint64_t largest = 0;
+  for (const auto& r : rows)
+    if (r.accuracy_measured) largest = std::max(largest, r.bank_size);
+  const std::string title = fmt::format("{} held-out eyes; {}", queries.eyes.size(), machine);
+  const std::filesystem::path plot(f.plot);
+  const std::string recall_plot =
+      (plot.parent_path() / (plot.stem().string() + "-recall" + plot.extension().string()))
+          .string();
+  if (!cv::imwrite(f.plot, tracker::KnnStudyPlot(rows, largest, "error", title)))
+    return Status::Error(fmt::format("cannot write {}", f.plot));
+  if (!cv::imwrite(recall_plot, tracker::KnnStudyPlot(rows, largest, "recall", title)))
+    return Status::Error(fmt::format("cannot write {}", recall_plot));
+  // How close exact search is to reading the bank once (its floor: the scan is memory-bound).
+  {
+    const std::unique_ptr<Bank> big = bank->Prefix(largest ? largest : bank->size());
+    const double gbps = tracker::ReadBandwidthGBps(*big, f.threads);
+    const double floor_ms = big->size() * big->stride() / (gbps * 1e6);
+    for (const auto& r : rows)
+      if (r.index == "exact" && r.bank_size == big->size() && r.k == 1)
+        fmt::print(
+            "streaming read of the {} rows: {:.1f} GB/s, {:.2f} ms; exact search of 2 eyes "
+            "{:.2f} ms = {:.0f}% of that floor's speed\n",
+            big->size(), gbps, floor_ms, r.ms_per_pair, 100 * floor_ms / r.ms_per_pair);
+  }
   fmt::print("{}", Table(rows));
-  GB_LOG_INFO("wrote {} and {}", f.csv, f.plot);
+  GB_LOG_INFO("wrote {}, {} and {}", f.csv, f.plot, recall_plot);
   return kExitOk;
 }
 
@@ -231,7 +264,7 @@ Runner RegisterBench(CLI::App& app) {
   bench->require_subcommand(1);
   auto f = std::make_shared<KnnBenchFlags>();
   auto* knn = bench->add_subcommand(
-      "knn", "kNN speed/accuracy: bank sizes x exact/FLANN settings x k on a held-out set");
+      "knn", "kNN speed/accuracy: bank sizes x exact/FLANN/FAISS settings x k on a held-out set");
   knn->add_option("--bank", f->bank, "bank file (prefixes give the smaller sizes)")->required();
   knn->add_option("--dataset", f->dataset, "held-out labelled folder (UnityEyes layout)")
       ->required();
@@ -243,16 +276,32 @@ Runner RegisterBench(CLI::App& app) {
       ->delimiter(',')
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  knn->add_option("--pca-dims", f->pca_dims, "FLANN PCA sizes")
+  knn->add_option("--methods", f->methods, "approximate indexes to study (exact always runs)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(tracker::AnnKinds()))
+      ->capture_default_str();
+  knn->add_option("--pca-dims", f->pca_dims, "reduced dimensions of the approximate indexes")
       ->delimiter(',')
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  knn->add_option("--checks", f->checks, "FLANN checks (-1 = unlimited)")
+  knn->add_option("--checks", f->checks, "flann checks swept (-1 = every leaf)")
       ->delimiter(',')
-      ->check(CLI::Range(-1, std::numeric_limits<int>::max()))
+      ->check(CLI::Range(-1, std::numeric_limits<int>::max()));
+  knn->add_option("--nprobe", f->nprobe, "faiss-ivf/ivfpq nprobe swept")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  knn->add_option("--ef-search", f->ef_search, "faiss-hnsw efSearch swept")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  knn->add_option("--branching", f->build.branching, "flann k-means branching")
       ->capture_default_str();
-  knn->add_option("--trees", f->trees, "FLANN kd-trees")->capture_default_str();
-  knn->add_option("--rerank", f->rerank, "FLANN candidates re-ranked")->capture_default_str();
+  knn->add_option("--nlist", f->build.nlist, "faiss IVF cells (0 = about 4 sqrt(rows))")
+      ->capture_default_str();
+  knn->add_option("--hnsw-m", f->build.hnsw_m, "faiss HNSW links per node")->capture_default_str();
+  knn->add_option("--pq-m", f->build.pq_m, "faiss IVF-PQ bytes per row")->capture_default_str();
+  knn->add_option("--index-seed", f->build.seed, "seed of every index build")
+      ->capture_default_str();
+  knn->add_option("--rerank", f->rerank, "candidates re-ranked exactly")->capture_default_str();
   knn->add_option("--threads", f->threads, "search threads (0 = all)")->capture_default_str();
   knn->add_option("--timed", f->timed, "queries timed per setting")->capture_default_str();
   knn->add_option("--descriptor", f->matching.descriptor,
@@ -261,7 +310,8 @@ Runner RegisterBench(CLI::App& app) {
                   "also time a bank of this many rows made by repeating the bank (timing only)");
   knn->add_option("--size", f->size, "image size WxH of original UnityEyes files");
   knn->add_option("--csv", f->csv, "CSV output")->capture_default_str();
-  knn->add_option("--plot", f->plot, "PNG plot output")->capture_default_str();
+  knn->add_option("--plot", f->plot, "PNG plot (error; recall beside it as NAME-recall.png)")
+      ->capture_default_str();
   auto t = std::make_shared<TrackBenchFlags>();
   auto* track = bench->add_subcommand(
       "track", "end-to-end FPS and per-stage latency of the pipeline on a video");

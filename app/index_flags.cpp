@@ -12,8 +12,12 @@
 namespace gazebank::app {
 
 void IndexFlags::Add(CLI::App* cmd) {
-  cmd->add_option("--index", kind, "nearest-neighbour search: exact or flann")
-      ->check(CLI::IsMember({"exact", "flann"}))
+  std::vector<std::string> kinds = {"exact"};
+  kinds.insert(kinds.end(), tracker::AnnKinds().begin(), tracker::AnnKinds().end());
+  cmd->add_option("--index", kind,
+                  "nearest-neighbour search: exact, flann (k-means tree), faiss-ivf, faiss-hnsw "
+                  "or faiss-ivfpq")
+      ->check(CLI::IsMember(kinds))
       ->capture_default_str();
   cmd->add_option("--descriptor", descriptor,
                   "what is matched: raw, bandpass:H or bandpass:L,H (sigmas in crop pixels); "
@@ -25,22 +29,74 @@ void IndexFlags::Add(CLI::App* cmd) {
           },
           "DESCRIPTOR"));
   cmd->add_option("--threads", threads, "search threads (0 = all cores)")->capture_default_str();
-  cmd->add_option("--pca-dims", flann.pca_dims, "flann: PCA dimensions")->capture_default_str();
-  cmd->add_option("--trees", flann.trees, "flann: kd-trees")->capture_default_str();
-  cmd->add_option("--checks", flann.checks, "flann: leaves checked per query (-1 = unlimited)")
+  cmd->add_option("--pca-dims", ann.pca_dims, "approximate: reduced dimensions")
       ->capture_default_str();
-  cmd->add_option("--rerank", flann.rerank, "flann: candidates re-ranked exactly")
+  cmd->add_option("--rerank", ann.rerank, "approximate: candidates re-ranked exactly")
       ->capture_default_str();
+  cmd->add_option("--index-seed", ann.seed, "approximate: seed of the index build")
+      ->capture_default_str();
+  cmd->add_option("--checks", ann.checks, "flann: leaves checked per query (-1 = every leaf)")
+      ->capture_default_str();
+  cmd->add_option("--branching", ann.branching, "flann: k-means tree branching")
+      ->capture_default_str();
+  cmd->add_option("--nlist", ann.nlist, "faiss-ivf/ivfpq: cells (0 = about 4 sqrt(rows))")
+      ->capture_default_str();
+  cmd->add_option("--nprobe", ann.nprobe, "faiss-ivf/ivfpq: cells visited per query")
+      ->capture_default_str();
+  cmd->add_option("--pq-m", ann.pq_m, "faiss-ivfpq: bytes per row (sub-quantisers)")
+      ->capture_default_str();
+  cmd->add_option("--hnsw-m", ann.hnsw_m, "faiss-hnsw: links per node")->capture_default_str();
+  cmd->add_option("--ef-search", ann.ef_search, "faiss-hnsw: candidates kept while searching")
+      ->capture_default_str();
+  cmd->add_option("--index-file", index_file,
+                  "a saved index to load (`gazebank index-build`); default: BANK.<index> when it "
+                  "matches");
+  cmd->add_flag("--no-saved-index", no_saved_index, "build the index even when one is saved");
+  // Option values that only make sense together (pq_m dividing pca_dims, ...) are checked once
+  // parsing is done, as CLI11 checks single values: a usage error before anything is opened.
+  cmd->parse_complete_callback([this] {
+    if (kind == "exact") return;
+    if (Status s = Ann().Check(); !s.ok())
+      throw CLI::ValidationError("--index " + kind, s.message());
+  });
+}
+
+tracker::AnnOptions IndexFlags::Ann() const {
+  tracker::AnnOptions o = ann;
+  o.kind = kind;
+  o.threads = threads;
+  return o;
 }
 
 StatusOr<std::unique_ptr<tracker::KnnIndex>> IndexFlags::Build(const Bank& bank) const {
-  if (kind == "exact")
+  if (kind == "exact") {
+    if (!index_file.empty()) return Status::Error("--index-file needs an approximate --index");
     return std::unique_ptr<tracker::KnnIndex>(new tracker::ExactIndex(bank, threads));
-  tracker::FlannOptions o = flann;
-  o.threads = threads;
-  GB_ASSIGN_OR_RETURN(auto index, tracker::FlannIndex::Build(bank, o));
-  GB_LOG_INFO("built {} over {} samples in {:.1f} s", index->Describe(), bank.size(),
-              index->build_seconds());
+  }
+  const tracker::AnnOptions o = Ann();
+  GB_RETURN_IF_ERROR(o.Check().WithContext("--index " + kind));
+  if (!index_file.empty()) {
+    GB_ASSIGN_OR_RETURN(auto index, tracker::AnnIndex::Load(bank, index_file, o));
+    GB_LOG_INFO("loaded {} from {}", index->Describe(), index_file);
+    return std::unique_ptr<tracker::KnnIndex>(std::move(index));
+  }
+  const std::filesystem::path saved = tracker::DefaultIndexPath(bank.path(), kind);
+  std::error_code ec;
+  if (!no_saved_index && std::filesystem::exists(saved, ec)) {
+    auto loaded = tracker::AnnIndex::Load(bank, saved, o);
+    if (!loaded.ok())
+      GB_LOG_WARN("not using the saved index: {}", loaded.message());
+    else if ((*loaded)->options().BuildKey() != o.BuildKey())
+      GB_LOG_WARN("not using the saved index {}: built with {}, asked for {}", saved.string(),
+                  (*loaded)->options().BuildKey(), o.BuildKey());
+    else {
+      GB_LOG_INFO("loaded {} from {}", (*loaded)->Describe(), saved.string());
+      return std::unique_ptr<tracker::KnnIndex>(std::move(loaded).value());
+    }
+  }
+  GB_ASSIGN_OR_RETURN(auto index, tracker::AnnIndex::Build(bank, o));
+  GB_LOG_INFO("built {} over {} samples in {:.1f} s (save it with `gazebank index-build`)",
+              index->Describe(), bank.size(), index->build_seconds());
   return std::unique_ptr<tracker::KnnIndex>(std::move(index));
 }
 

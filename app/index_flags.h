@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The kNN settings every command that searches a bank takes: --index exact|flann and FLANN's
-// knobs. Parsed here, built in tracker/.
+// The kNN settings every command that searches a bank takes: --index exact | flann | faiss-ivf |
+// faiss-hnsw | faiss-ivfpq and their knobs. Parsed here, built in tracker/ (knn.h, ann.h).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -11,6 +11,7 @@
 
 #include "core/bank.h"
 #include "core/status.h"
+#include "tracker/ann.h"
 #include "tracker/knn.h"
 
 namespace gazebank::app {
@@ -21,19 +22,21 @@ struct IndexFlags {
   // "descriptor", raw for banks without one).
   std::string descriptor;
   int threads = 0;
-  tracker::FlannOptions flann;
+  tracker::AnnOptions ann;  // the approximate indexes' options (kind set from `kind`)
+  // A saved index to load (refused unless it was built for this bank); empty: BANK.<kind> when
+  // that exists and was built with these options, else a fresh build.
+  std::string index_file;
+  bool no_saved_index = false;
 
-  // The tracking commands' default (`track`, `live`, `bench track`; README, "gazebank bench knn"):
-  // FLANN with more checks than the library's default of 128.
-  static constexpr int kTrackingFlannChecks = 256;
+  // The tracking commands' default (`track`, `live`, `bench track`; README, "gazebank bench knn").
   static IndexFlags ForTracking() {
     IndexFlags f;
     f.kind = "flann";
-    f.flann.checks = kTrackingFlannChecks;
     return f;
   }
 
   void Add(CLI::App* cmd);
+  tracker::AnnOptions Ann() const;  // `ann` with the kind and threads of these flags
   // Opens the bank (OpenBank) as it is matched: with --descriptor, or the bank's own, its rows
   // derived for that descriptor (Bank::WithDescriptor). Logs which descriptor is used.
   StatusOr<std::unique_ptr<Bank>> OpenForMatching(const std::string& path) const;

@@ -232,7 +232,7 @@ void DrawPanel(LiveState* st_out, const tracker::Pipeline& pipeline, const Searc
   ImGui::Checkbox("gaze arrows (A)", &st_out->overlay.arrows);
   ImGui::Checkbox("crops (C)", &st_out->overlay.crops);
   ImGui::Checkbox("text (T)", &st_out->overlay.text);
-  ImGui::TextWrapped("Space pause, I exact/FLANN, S screenshot, Q quit");
+  ImGui::TextWrapped("Space pause, I exact/approximate, S screenshot, Q quit");
   ImGui::End();
 }
 
@@ -243,7 +243,8 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
   GB_ASSIGN_OR_RETURN(auto source, tracker::OpenSource(f.input));
   // The asked-for search goes into the pipeline, the other waits for I.
   IndexFlags other_flags = f.index;
-  other_flags.kind = f.index.kind == "flann" ? "exact" : "flann";
+  other_flags.kind = f.index.kind != "exact" ? "exact" : IndexFlags::ForTracking().kind;
+  other_flags.index_file.clear();
   GB_ASSIGN_OR_RETURN(auto index, f.index.Build(*bank));
   Searches searches;
   if (auto other = other_flags.Build(*bank); other.ok())

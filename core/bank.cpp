@@ -325,6 +325,7 @@ StatusOr<std::unique_ptr<Bank>> Bank::Open(const fs::path& path, bool verify_pay
   bank->info_.stride = h.stride;
   bank->info_.quant_scale = h.quant_scale;
   bank->info_.quant_offset = h.quant_offset;
+  bank->info_.payload_hash = h.payload_hash;
   bank->info_.metadata = std::move(metadata);
   bank->descriptors_ = base + h.descriptors_offset;
   bank->crops_ = bank->descriptors_;

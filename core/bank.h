@@ -61,6 +61,7 @@ struct BankInfo {
   uint64_t count = 0;
   uint32_t stride = 0;  // bytes per descriptor row
   float quant_scale = kDescriptorQuantScale, quant_offset = kDescriptorQuantOffset;
+  uint64_t payload_hash = 0;  // of the whole file's payload (a prefix keeps its file's)
   nlohmann::json metadata;
 };
 

@@ -82,6 +82,10 @@ gazebank_cli_failure(bank_missing 1 "no such file.*gazebank-synth bank" $<TARGET
 gazebank_cli_failure(bank_foreign 1 "too short|magic" $<TARGET_FILE:gazebank> bank-info ${tmp}/not_a_bank.bank)
 gazebank_cli_failure(eval_images_missing 1 "no such (file|folder)" $<TARGET_FILE:gazebank> eval realism --bank ${tmp}/missing.bank --images ${tmp}/none)
 gazebank_cli_failure(eval_bad_index 105 "index" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --index annoy)
+gazebank_cli_failure(index_bad_pq 105 "pq_m 7 must divide" $<TARGET_FILE:gazebank> track --input x --bank ${tmp}/missing.bank --index faiss-ivfpq --pq-m 7)
+gazebank_cli_failure(index_bad_nprobe 105 "nprobe must be" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --index faiss-ivf --nprobe 0)
+gazebank_cli_failure(index_build_exact 2 "exact search needs none" $<TARGET_FILE:gazebank> index-build --bank ${tmp}/missing.bank --index exact)
+gazebank_cli_failure(index_build_missing_bank 1 "no such file" $<TARGET_FILE:gazebank> index-build --bank ${tmp}/missing.bank --index faiss-hnsw)
 gazebank_cli_failure(bench_bad_list 105 "--checks.*Value x" $<TARGET_FILE:gazebank> bench knn --bank ${tmp}/missing.bank --dataset ${tmp} --checks 1,x)
 gazebank_cli_failure(bench_bad_size 2 "--size: '400': expected WIDTHxHEIGHT" $<TARGET_FILE:gazebank> bench knn --bank ${tmp}/missing.bank --dataset ${tmp} --size 400)
 gazebank_cli_failure(track_bad_camera_size 2 "--camera-size" $<TARGET_FILE:gazebank> track --input x --bank ${tmp}/missing.bank --camera-size 0x3)
@@ -124,6 +128,8 @@ if(TARGET gazebank)
   gazebank_clip_test(track_stills stills_test.sh)
   # Label-free measures of gaze on a real clip (#11, item 1).
   gazebank_clip_test(eval_video eval_video_test.sh)
+  # Reproducible searches, saved indexes (#15, items 0 and 2).
+  gazebank_clip_test(index index_test.sh)
 endif()
 
 # The live window in a real X server (Xvfb), screenshot checked.

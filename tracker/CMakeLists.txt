@@ -4,8 +4,12 @@ find_package(dlib REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
 find_path(FLANN_INCLUDE_DIR flann/flann.hpp REQUIRED)
 find_library(LZ4_LIBRARY lz4 REQUIRED)  # FLANN's headers use LZ4 for index serialisation
+find_package(faiss REQUIRED)  # Debian's libfaiss-dev: a static CPU build with its CMake config
 
 add_library(gazebank_tracker
+  ann.cpp
+  ann_faiss.cpp
+  ann_flann.cpp
   bank_build.cpp
   camera.cpp
   dataset.cpp
@@ -22,9 +26,10 @@ add_library(gazebank_tracker
   head_pose.cpp
   knn.cpp
   knn_study.cpp
+  reduction.cpp
 )
 target_include_directories(gazebank_tracker PUBLIC ${GAZEBANK_ROOT})
 target_include_directories(gazebank_tracker SYSTEM PRIVATE ${FLANN_INCLUDE_DIR})
 target_link_libraries(gazebank_tracker
   PUBLIC gazebank_core opencv_videoio opencv_calib3d
-  PRIVATE dlib::dlib OpenMP::OpenMP_CXX ${LZ4_LIBRARY} gazebank_warnings)
+  PRIVATE dlib::dlib OpenMP::OpenMP_CXX faiss xxhash ${LZ4_LIBRARY} gazebank_warnings)

@@ -5,18 +5,35 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <chrono>
 #include <limits>
+#include <string_view>
 #include <thread>
 
 #include <fmt/format.h>
-#include <flann/flann.hpp>
-#include <opencv2/core.hpp>
 
 namespace gazebank::tracker {
 
-uint32_t DescriptorSad(const uint8_t* a, const uint8_t* b, size_t bytes) {
-#if defined(__AVX2__)
+namespace {
+
+uint32_t SadScalar(const uint8_t* a, const uint8_t* b, size_t bytes) {
+  uint32_t sum = 0;
+  for (size_t i = 0; i < bytes; ++i)
+    sum += static_cast<uint32_t>(a[i] > b[i] ? a[i] - b[i] : b[i] - a[i]);
+  return sum;
+}
+
+uint32_t SadSse2(const uint8_t* a, const uint8_t* b, size_t bytes) {
+  __m128i acc = _mm_setzero_si128();
+  for (size_t i = 0; i < bytes; i += 16) {
+    const __m128i a0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a + i));
+    const __m128i b0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(b + i));
+    acc = _mm_add_epi64(acc, _mm_sad_epu8(a0, b0));
+  }
+  return static_cast<uint32_t>(_mm_cvtsi128_si64(acc) +
+                               _mm_cvtsi128_si64(_mm_unpackhi_epi64(acc, acc)));
+}
+
+__attribute__((target("avx2"))) uint32_t SadAvx2(const uint8_t* a, const uint8_t* b, size_t bytes) {
   __m256i acc = _mm256_setzero_si256();
   for (size_t i = 0; i < bytes; i += 64) {
     const __m256i a0 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a + i));
@@ -28,24 +45,57 @@ uint32_t DescriptorSad(const uint8_t* a, const uint8_t* b, size_t bytes) {
   }
   const __m128i s = _mm_add_epi64(_mm256_castsi256_si128(acc), _mm256_extracti128_si256(acc, 1));
   return static_cast<uint32_t>(_mm_cvtsi128_si64(s) + _mm_extract_epi64(s, 1));
-#else
-  __m128i acc = _mm_setzero_si128();
-  for (size_t i = 0; i < bytes; i += 16) {
-    const __m128i a0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a + i));
-    const __m128i b0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(b + i));
-    acc = _mm_add_epi64(acc, _mm_sad_epu8(a0, b0));
-  }
-  return static_cast<uint32_t>(_mm_cvtsi128_si64(acc) +
-                               _mm_cvtsi128_si64(_mm_unpackhi_epi64(acc, acc)));
-#endif
 }
 
-const char* SadKernelName() {
-#if defined(__AVX2__)
-  return "avx2";
-#else
-  return "sse2";
-#endif
+// One 64-byte vpsadbw per step: the rows are 64-byte multiples.
+__attribute__((target("avx512f,avx512bw"))) uint32_t SadAvx512(const uint8_t* a, const uint8_t* b,
+                                                               size_t bytes) {
+  __m512i acc = _mm512_setzero_si512();
+  for (size_t i = 0; i < bytes; i += 64) {
+    const __m512i a0 = _mm512_loadu_si512(a + i);
+    const __m512i b0 = _mm512_loadu_si512(b + i);
+    acc = _mm512_add_epi64(acc, _mm512_sad_epu8(a0, b0));
+  }
+  // Through memory: GCC 12 warns on the undefined vectors its lane-extract intrinsics use.
+  alignas(64) uint64_t lanes[8];
+  _mm512_store_si512(lanes, acc);
+  uint64_t sum = 0;
+  for (uint64_t v : lanes) sum += v;
+  return static_cast<uint32_t>(sum);
+}
+
+struct ChosenKernel {
+  NamedSadKernel k;
+  ChosenKernel() {
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512f"))
+      k = {"avx512bw", SadAvx512};
+    else if (__builtin_cpu_supports("avx2"))
+      k = {"avx2", SadAvx2};
+    else
+      k = {"sse2", SadSse2};
+  }
+};
+const NamedSadKernel& Chosen() {
+  static const ChosenKernel chosen;
+  return chosen.k;
+}
+
+}  // namespace
+
+uint32_t DescriptorSad(const uint8_t* a, const uint8_t* b, size_t bytes) {
+  return Chosen().fn(a, b, bytes);
+}
+
+const char* SadKernelName() { return Chosen().name; }
+
+std::vector<NamedSadKernel> AvailableSadKernels() {
+  __builtin_cpu_init();
+  std::vector<NamedSadKernel> v = {{"scalar", SadScalar}, {"sse2", SadSse2}};
+  if (__builtin_cpu_supports("avx2")) v.push_back({"avx2", SadAvx2});
+  if (__builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512f"))
+    v.push_back({"avx512bw", SadAvx512});
+  return v;
 }
 
 float SadToDistance(uint32_t sad, int pixels) {
@@ -85,13 +135,37 @@ class TopK {
   std::vector<Neighbor> items_;
 };
 
-void Finalise(std::vector<Neighbor>* v, int k, int pixels) {
+// Every row against every query of the batch, each thread keeping its own k best.
+template <SadKernel Sad>
+void ScanRows(const uint8_t* base, uint64_t n, size_t stride, QueryBatch queries, int threads,
+              std::vector<std::vector<TopK>>* partial) {
+  const size_t nq = queries.size();
+#pragma omp parallel num_threads(threads)
+  {
+    std::vector<TopK>& mine = (*partial)[omp_get_thread_num()];
+    std::vector<uint32_t> worst(nq);
+    for (size_t q = 0; q < nq; ++q) worst[q] = mine[q].worst();
+#pragma omp for schedule(static, 2048)
+    for (int64_t r = 0; r < static_cast<int64_t>(n); ++r) {
+      const uint8_t* row = base + static_cast<size_t>(r) * stride;
+      for (size_t q = 0; q < nq; ++q) {
+        const uint32_t sad = Sad(queries[q], row, stride);
+        if (sad < worst[q]) {
+          mine[q].Offer(static_cast<uint64_t>(r), sad);
+          worst[q] = mine[q].worst();
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void FinaliseNeighbors(std::vector<Neighbor>* v, int k, int pixels) {
   std::sort(v->begin(), v->end(), Closer);
   if (static_cast<int>(v->size()) > k) v->resize(k);
   for (Neighbor& n : *v) n.distance = SadToDistance(n.sad, pixels);
 }
-
-}  // namespace
 
 ExactIndex::ExactIndex(const Bank& bank, int threads)
     : bank_(bank), threads_(ResolveThreads(threads)) {}
@@ -109,176 +183,19 @@ void ExactIndex::Search(QueryBatch queries, int k, std::vector<std::vector<Neigh
   const size_t stride = bank_.stride();
   const uint8_t* base = bank_.descriptors();
   std::vector<std::vector<TopK>> partial(threads_, std::vector<TopK>(nq, TopK(k)));
-#pragma omp parallel num_threads(threads_)
-  {
-    std::vector<TopK>& mine = partial[omp_get_thread_num()];
-    std::vector<uint32_t> worst(nq);
-    for (size_t q = 0; q < nq; ++q) worst[q] = mine[q].worst();
-#pragma omp for schedule(static, 2048)
-    for (int64_t r = 0; r < static_cast<int64_t>(n); ++r) {
-      const uint8_t* row = base + static_cast<size_t>(r) * stride;
-      for (size_t q = 0; q < nq; ++q) {
-        const uint32_t sad = DescriptorSad(queries[q], row, stride);
-        if (sad < worst[q]) {
-          mine[q].Offer(static_cast<uint64_t>(r), sad);
-          worst[q] = mine[q].worst();
-        }
-      }
-    }
-  }
+  // The kernel is a template argument so the compiler can inline it into the scan.
+  const std::string_view kernel = SadKernelName();
+  if (kernel == "avx512bw")
+    ScanRows<SadAvx512>(base, n, stride, queries, threads_, &partial);
+  else if (kernel == "avx2")
+    ScanRows<SadAvx2>(base, n, stride, queries, threads_, &partial);
+  else
+    ScanRows<SadSse2>(base, n, stride, queries, threads_, &partial);
   const int pixels = bank_.crop().descriptor_length();
   for (size_t q = 0; q < nq; ++q) {
     std::vector<Neighbor>& v = (*out)[q];
     for (const auto& p : partial) v.insert(v.end(), p[q].items().begin(), p[q].items().end());
-    Finalise(&v, k, pixels);
-  }
-}
-
-// ---------------------------------------------------------------------------------------------
-
-Status FlannOptions::Check() const {
-  if (pca_dims < 1 || pca_dims > 4096) return Status::Error("pca_dims must be in 1..4096");
-  if (trees < 1 || trees > 64) return Status::Error("trees must be in 1..64");
-  if (checks != -1 && checks < 1) return Status::Error("checks must be >= 1, or -1 for unlimited");
-  if (rerank < 1) return Status::Error("rerank must be >= 1");
-  if (pca_sample < 2) return Status::Error("pca_sample must be >= 2");
-  return Status::Ok();
-}
-
-struct FlannIndex::Impl {
-  cv::PCA pca;
-  std::vector<float> reduced;  // bank rows in PCA space, row-major
-  int dims = 0;
-  std::unique_ptr<flann::Index<flann::L2<float>>> index;
-};
-
-FlannIndex::FlannIndex(const Bank& bank, const FlannOptions& options)
-    : bank_(bank), options_(options), impl_(std::make_unique<Impl>()) {}
-FlannIndex::~FlannIndex() = default;
-
-namespace {
-// A descriptor's 2x2 block means (a quarter of the dimensions: the kd-trees only need the coarse
-// structure, the exact re-ranking sees every pixel), as float in u8 units.
-void BlockMeans(const uint8_t* src, cv::Size s, float* dst) {
-  const cv::Size h(s.width / 2, s.height / 2);
-  for (int y = 0; y < h.height; ++y) {
-    const uint8_t* r0 = src + 2 * y * s.width;
-    const uint8_t* r1 = r0 + s.width;
-    for (int x = 0; x < h.width; ++x)
-      dst[y * h.width + x] = 0.25f * (r0[2 * x] + r0[2 * x + 1] + r1[2 * x] + r1[2 * x + 1]);
-  }
-}
-int BlockMeanCount(cv::Size s) { return (s.width / 2) * (s.height / 2); }
-
-cv::Mat1f ReducedRows(const Bank& bank, uint64_t begin, uint64_t end) {
-  cv::Mat1f m(static_cast<int>(end - begin), BlockMeanCount(bank.crop().size));
-  for (uint64_t i = begin; i < end; ++i)
-    BlockMeans(bank.descriptor(i), bank.crop().size, m.ptr<float>(static_cast<int>(i - begin)));
-  return m;
-}
-cv::Mat1f ReducedQueries(QueryBatch queries, cv::Size s) {
-  cv::Mat1f m(static_cast<int>(queries.size()), BlockMeanCount(s));
-  for (size_t i = 0; i < queries.size(); ++i)
-    BlockMeans(queries[i], s, m.ptr<float>(static_cast<int>(i)));
-  return m;
-}
-}  // namespace
-
-StatusOr<std::unique_ptr<FlannIndex>> FlannIndex::Build(const Bank& bank,
-                                                        const FlannOptions& options) {
-  GB_RETURN_IF_ERROR(options.Check().WithContext("FLANN"));
-  if (bank.size() < 2) return Status::Error("FLANN: the bank needs at least 2 samples");
-  const auto t0 = std::chrono::steady_clock::now();
-  std::unique_ptr<FlannIndex> self(new FlannIndex(bank, options));
-  Impl& m = *self->impl_;
-  const int d = BlockMeanCount(bank.crop().size);
-  const uint64_t n = bank.size();
-  const int dims = std::min<int>(
-      {options.pca_dims, d, static_cast<int>(std::min<uint64_t>(n, options.pca_sample))});
-  m.dims = dims;
-  // Fit the basis on evenly spaced rows.
-  const uint64_t sample = std::min<uint64_t>(n, options.pca_sample);
-  cv::Mat1f fit(static_cast<int>(sample), d);
-  for (uint64_t j = 0; j < sample; ++j) {
-    const uint64_t i = j * n / sample;
-    ReducedRows(bank, i, i + 1).copyTo(fit.row(static_cast<int>(j)));
-  }
-  m.pca = cv::PCA(fit, cv::noArray(), cv::PCA::DATA_AS_ROW, dims);
-  m.reduced.resize(n * dims);
-  constexpr uint64_t kBlock = 4096;
-  for (uint64_t b = 0; b < n; b += kBlock) {
-    const uint64_t e = std::min(n, b + kBlock);
-    cv::Mat1f proj(static_cast<int>(e - b), dims, m.reduced.data() + b * dims);
-    m.pca.project(ReducedRows(bank, b, e), proj);
-  }
-  flann::Matrix<float> data(m.reduced.data(), n, dims);
-  m.index = std::make_unique<flann::Index<flann::L2<float>>>(
-      data, flann::KDTreeIndexParams(options.trees));
-  m.index->buildIndex();
-  self->build_seconds_ =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return self;
-}
-
-std::string FlannIndex::DescribeWith(const FlannOptions& o) const {
-  return fmt::format("flann (pca {}, {} trees, {} checks, re-rank {})", impl_->dims, options_.trees,
-                     o.checks < 0 ? std::string("unlimited") : std::to_string(o.checks), o.rerank);
-}
-
-std::string FlannIndex::Describe() const { return DescribeWith(options_); }
-
-namespace {
-class FlannView final : public KnnIndex {
- public:
-  FlannView(const FlannIndex& index, const FlannOptions& o) : index_(index), options_(o) {}
-  void Search(QueryBatch q, int k, std::vector<std::vector<Neighbor>>* out) const override {
-    index_.SearchWithOptions(options_, q, k, out);
-  }
-  std::string Describe() const override { return index_.DescribeWith(options_); }
-  size_t memory_bytes() const override { return index_.memory_bytes(); }
-
- private:
-  const FlannIndex& index_;
-  FlannOptions options_;
-};
-}  // namespace
-
-std::unique_ptr<KnnIndex> FlannIndex::WithSearchOptions(const FlannOptions& search) const {
-  return std::make_unique<FlannView>(*this, search);
-}
-
-size_t FlannIndex::memory_bytes() const {
-  // Reduced rows plus the trees (about one node per row per tree, ~32 bytes each).
-  return impl_->reduced.size() * sizeof(float) +
-         static_cast<size_t>(options_.trees) * bank_.size() * 32;
-}
-
-void FlannIndex::Search(QueryBatch queries, int k, std::vector<std::vector<Neighbor>>* out) const {
-  SearchWithOptions(options_, queries, k, out);
-}
-
-void FlannIndex::SearchWithOptions(const FlannOptions& options, QueryBatch queries, int k,
-                                   std::vector<std::vector<Neighbor>>* out) const {
-  GB_CHECK(k >= 1);
-  const Impl& m = *impl_;
-  const size_t nq = queries.size();
-  out->assign(nq, {});
-  if (nq == 0) return;
-  const int d = bank_.crop().descriptor_length();
-  const int candidates =
-      static_cast<int>(std::min<uint64_t>(bank_.size(), std::max(options.rerank, k)));
-  cv::Mat1f qr = m.pca.project(ReducedQueries(queries, bank_.crop().size));
-  std::vector<std::vector<size_t>> idx;
-  std::vector<std::vector<float>> dist;
-  flann::Matrix<float> qm(qr.ptr<float>(), nq, m.dims);
-  flann::SearchParams params(options.checks < 0 ? flann::FLANN_CHECKS_UNLIMITED : options.checks);
-  params.cores = ResolveThreads(options.threads);
-  m.index->knnSearch(qm, idx, dist, candidates, params);
-  for (size_t i = 0; i < nq; ++i) {
-    std::vector<Neighbor>& v = (*out)[i];
-    for (size_t row : idx[i])
-      v.push_back({row, DescriptorSad(queries[i], bank_.descriptor(row), bank_.stride()), 0.0f});
-    Finalise(&v, k, d);
+    FinaliseNeighbors(&v, k, pixels);
   }
 }
 

@@ -2,13 +2,10 @@
 // Nearest neighbours of eye descriptors in a bank by mean absolute difference (the paper's
 // eq. 7), exact or approximate.
 //
-// ExactIndex scans every bank row with SIMD sums of absolute differences (AVX2 where the build
-// has it, else SSE2), on several threads, and scores a batch of queries (e.g. the two eyes of a
-// frame) in one pass over the bank: the scan is memory-bound, so a batch costs about one query.
-//
-// FlannIndex reduces descriptors (2x2 block means, then PCA), searches a FLANN kd-tree forest for
-// candidates under L2, and re-ranks them by the exact distance. With unlimited checks and every row
-// as a candidate it returns the exact answer.
+// ExactIndex scans every bank row with SIMD sums of absolute differences (AVX-512BW, AVX2 or SSE2,
+// the widest this CPU runs, chosen at start-up), on several threads, and scores a batch of
+// queries (e.g. the two eyes of a frame) in one pass over the bank: the scan is memory-bound, so a
+// batch costs about one query. The approximate indexes are in tracker/ann.h.
 //
 // Results are sorted by (distance, row): ties go to the lower row, whatever the thread count.
 #pragma once
@@ -46,10 +43,22 @@ class KnnIndex {
 
 // The SAD of two descriptor rows of `bytes` bytes (a multiple of 64), SIMD.
 uint32_t DescriptorSad(const uint8_t* a, const uint8_t* b, size_t bytes);
-// Which SIMD path DescriptorSad uses ("avx2" or "sse2").
+// Which SIMD path DescriptorSad uses ("avx512bw", "avx2" or "sse2").
 const char* SadKernelName();
 
-// Lifetime: keeps a reference to `bank`, which must outlive the index (as for FlannIndex).
+// Every SAD kernel this CPU can run, by name ("scalar" first, the reference the others must
+// equal), for tests and benchmarks.
+using SadKernel = uint32_t (*)(const uint8_t*, const uint8_t*, size_t);
+struct NamedSadKernel {
+  const char* name;
+  SadKernel fn;
+};
+std::vector<NamedSadKernel> AvailableSadKernels();
+
+// Sorts candidates by (sad, row), keeps the first k and fills their distances.
+void FinaliseNeighbors(std::vector<Neighbor>* v, int k, int pixels);
+
+// Lifetime: keeps a reference to `bank`, which must outlive the index.
 class ExactIndex final : public KnnIndex {
  public:
   // threads <= 0: all hardware threads.
@@ -61,42 +70,6 @@ class ExactIndex final : public KnnIndex {
  private:
   const Bank& bank_;
   int threads_;
-};
-
-struct FlannOptions {
-  int pca_dims = 64;      // descriptor dimensions kept
-  int trees = 4;          // randomised kd-trees
-  int checks = 128;       // leaves visited per query; -1 = unlimited (exact in PCA space)
-  int rerank = 32;        // candidates re-ranked by exact distance (>= k)
-  int pca_sample = 5000;  // bank rows the PCA basis is fitted on
-  int threads = 0;        // <= 0: all hardware threads
-  Status Check() const;   // OK, or what is wrong
-};
-
-// Lifetime: keeps a reference to `bank` (and searches its mapped rows): the bank must outlive it.
-class FlannIndex final : public KnnIndex {
- public:
-  ~FlannIndex() override;
-  static StatusOr<std::unique_ptr<FlannIndex>> Build(const Bank& bank, const FlannOptions& options);
-  void Search(QueryBatch queries, int k, std::vector<std::vector<Neighbor>>* out) const override;
-  std::string Describe() const override;
-  size_t memory_bytes() const override;
-  double build_seconds() const { return build_seconds_; }
-
-  // The same trees searched with other checks / rerank (the build options are ignored): for
-  // sweeping search settings without rebuilding. The view must not outlive this index.
-  std::unique_ptr<KnnIndex> WithSearchOptions(const FlannOptions& search) const;
-  void SearchWithOptions(const FlannOptions& search, QueryBatch queries, int k,
-                         std::vector<std::vector<Neighbor>>* out) const;
-  std::string DescribeWith(const FlannOptions& search) const;
-
- private:
-  struct Impl;
-  FlannIndex(const Bank& bank, const FlannOptions& options);
-  const Bank& bank_;
-  FlannOptions options_;
-  std::unique_ptr<Impl> impl_;
-  double build_seconds_ = 0;
 };
 
 // Mean absolute difference in normalised units for a SAD over a crop of `pixels` pixels.

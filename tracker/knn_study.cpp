@@ -12,6 +12,7 @@
 
 #include "core/angles.h"
 #include "core/log.h"
+#include "tracker/ann_backend.h"
 #include "tracker/gaze.h"
 
 namespace gazebank::tracker {
@@ -115,36 +116,41 @@ std::vector<KnnStudyRow> RunKnnStudy(const Bank& full, const GazeQueries& q,
     } else {
       rows.push_back(base);
     }
-    for (int dims : o.pca_dims) {
-      FlannOptions fo;
-      fo.pca_dims = dims;
-      fo.trees = o.trees;
-      fo.rerank = std::max(o.rerank, kmax);
-      fo.threads = o.threads;
-      auto flann = FlannIndex::Build(*bank, fo);
-      if (!flann.ok()) {
-        GB_LOG_WARN("bank {}: {}", size, flann.message());
-        continue;
-      }
-      for (int checks : o.checks) {
-        FlannOptions run = fo;
-        run.checks = checks;
-        auto searcher = (*flann)->WithSearchOptions(run);
-        KnnStudyRow r = base;
-        r.index = "flann";
-        r.pca_dims = dims;
-        r.trees = o.trees;
-        r.checks = checks;
-        r.rerank = run.rerank;
-        r.build_s = (*flann)->build_seconds();
-        r.memory_mb = bank_mb + (*flann)->memory_bytes() / 1e6;
-        r.ms_per_query = TimeSearch(*searcher, q, 1, o.timed_queries);
-        r.ms_per_pair = TimeSearch(*searcher, q, 2, o.timed_queries);
-        GB_LOG_INFO("bank {}: {} {:.3f} ms/query", size, searcher->Describe(), r.ms_per_query);
-        if (!timing_only) {
-          AddAccuracyRows(*bank, q, SearchAll(*searcher, q, kmax), &exact_found, r, o.ks, &rows);
-        } else {
-          rows.push_back(r);
+    for (const std::string& kind : o.methods) {
+      for (int dims : o.pca_dims) {
+        AnnOptions ao = o.build;
+        ao.kind = kind;
+        ao.pca_dims = dims;
+        ao.rerank = std::max(o.rerank, kmax);
+        ao.threads = o.threads;
+        auto built = AnnIndex::Build(*bank, ao);
+        if (!built.ok()) {
+          GB_LOG_WARN("bank {}: {}", size, built.message());
+          continue;
+        }
+        const AnnIndex& index = **built;
+        GB_LOG_INFO("bank {}: built {} in {:.1f} s", size, kind, index.build_seconds());
+        const auto it = o.efforts.find(kind);
+        for (int effort : it != o.efforts.end() ? it->second : DefaultEfforts(kind)) {
+          AnnOptions run = ao;
+          run.checks = run.nprobe = run.ef_search = effort;
+          auto searcher = index.WithSearchOptions(run);
+          KnnStudyRow r = base;
+          r.index = kind;
+          r.pca_dims = dims;
+          r.knob = kind == "flann" ? "checks" : kind == "faiss-hnsw" ? "efSearch" : "nprobe";
+          r.effort = effort;
+          r.rerank = run.rerank;
+          r.build_s = index.build_seconds();
+          r.memory_mb = bank_mb + index.memory_bytes() / 1e6;
+          r.ms_per_query = TimeSearch(*searcher, q, 1, o.timed_queries);
+          r.ms_per_pair = TimeSearch(*searcher, q, 2, o.timed_queries);
+          GB_LOG_INFO("bank {}: {} {:.3f} ms/query", size, searcher->Describe(), r.ms_per_query);
+          if (!timing_only) {
+            AddAccuracyRows(*bank, q, SearchAll(*searcher, q, kmax), &exact_found, r, o.ks, &rows);
+          } else {
+            rows.push_back(r);
+          }
         }
       }
     }
@@ -152,41 +158,60 @@ std::vector<KnnStudyRow> RunKnnStudy(const Bank& full, const GazeQueries& q,
   return rows;
 }
 
+std::vector<int> DefaultEfforts(const std::string& kind) {
+  if (kind == "flann") return {32, 64, 128, 256, 512, 1024};
+  if (kind == "faiss-hnsw") return {16, 32, 64, 128, 256};
+  return {1, 2, 4, 8, 16, 32, 64};
+}
+
+std::string KnnStudyRow::Name() const {
+  if (index == "exact") return "exact";
+  return fmt::format("{} pca{} {}{}", index, pca_dims, knob, effort);
+}
+
 std::string KnnStudyCsv(const std::vector<KnnStudyRow>& rows) {
   std::string out =
-      "bank_size,index,pca_dims,trees,checks,rerank,k,ms_per_query,ms_per_pair,recall_at_1,"
+      "bank_size,index,pca_dims,knob,effort,rerank,k,ms_per_query,ms_per_pair,recall_at_1,"
       "median_gaze_error_deg,mean_gaze_error_deg,memory_mb,build_s,accuracy_measured\n";
   for (const auto& r : rows)
     out += fmt::format("{},{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{:.1f},{:.2f},{}\n",
-                       r.bank_size, r.index, r.pca_dims, r.trees, r.checks, r.rerank, r.k,
+                       r.bank_size, r.index, r.pca_dims, r.knob, r.effort, r.rerank, r.k,
                        r.ms_per_query, r.ms_per_pair, r.recall_at_1, r.median_error_deg,
                        r.mean_error_deg, r.memory_mb, r.build_s, r.accuracy_measured ? 1 : 0);
   return out;
 }
 
-cv::Mat KnnStudyPlot(const std::vector<KnnStudyRow>& rows, const std::string& title) {
+cv::Mat KnnStudyPlot(const std::vector<KnnStudyRow>& rows, uint64_t bank_size,
+                     const std::string& metric, const std::string& title) {
+  const bool recall = metric == "recall";
+  auto value = [&](const KnnStudyRow& r) { return recall ? r.recall_at_1 : r.median_error_deg; };
   std::map<std::string, std::vector<const KnnStudyRow*>> curves;
   double xmin = 1e9, xmax = -1e9, ymin = 1e9, ymax = -1e9;
   for (const auto& r : rows) {
-    if (r.k != 1 || !r.accuracy_measured) continue;
-    const std::string name =
-        r.index == "exact" ? "exact" : fmt::format("flann pca{} checks{}", r.pca_dims, r.checks);
-    curves[name].push_back(&r);
+    if (r.k != 1 || !r.accuracy_measured || r.bank_size != bank_size) continue;
+    curves[r.index == "exact" ? "exact" : fmt::format("{} pca{}", r.index, r.pca_dims)].push_back(
+        &r);
     xmin = std::min(xmin, std::log10(std::max(1e-3, r.ms_per_query)));
     xmax = std::max(xmax, std::log10(std::max(1e-3, r.ms_per_query)));
-    ymin = std::min(ymin, r.median_error_deg);
-    ymax = std::max(ymax, r.median_error_deg);
+    ymin = std::min(ymin, value(r));
+    ymax = std::max(ymax, value(r));
   }
   const int W = 900, H = 560, L = 70, R = 230, T = 40, B = 60;
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
   if (curves.empty()) return img;
   xmin = std::floor(xmin), xmax = std::max(xmin + 1, std::ceil(xmax));
-  ymin = std::floor(ymin - 0.5), ymax = std::ceil(ymax + 0.5);
-  auto px = [&](double ms, double err) {
-    const double x = (std::log10(std::max(1e-3, ms)) - xmin) / (xmax - xmin);
-    const double y = (err - ymin) / (ymax - ymin);
-    return cv::Point(L + static_cast<int>(x * (W - L - R)),
-                     H - B - static_cast<int>(y * (H - T - B)));
+  double ystep = 1;
+  if (recall) {
+    ymin = std::max(0.0, std::floor(ymin * 10) / 10), ymax = 1.0, ystep = 0.1;
+    if (ymax - ymin < 0.1) ymin = ymax - 0.1;
+  } else {
+    ymin = std::floor(ymin - 0.5), ymax = std::ceil(ymax + 0.5);
+  }
+  auto px = [&](double ms, double y) {
+    const double fx = (std::log10(std::max(1e-3, ms)) - xmin) / (xmax - xmin);
+    const double fy = (y - ymin) / (ymax - ymin);
+    return cv::Point(L + static_cast<int>(fx * (W - L - R)),
+                     H - B - static_cast<int>(fy * (H - T - B)));
   };
   const cv::Scalar black(0, 0, 0), grey(210, 210, 210);
   for (double e = xmin; e <= xmax + 1e-9; e += 1) {
@@ -195,35 +220,35 @@ cv::Mat KnnStudyPlot(const std::vector<KnnStudyRow>& rows, const std::string& ti
     cv::putText(img, fmt::format("{:g}", std::pow(10, e)), {p.x - 12, H - B + 18},
                 cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
   }
-  for (double y = ymin; y <= ymax + 1e-9; y += 1) {
+  for (double y = ymin; y <= ymax + 1e-9; y += ystep) {
     const cv::Point p = px(std::pow(10, xmin), y);
     cv::line(img, {L, p.y}, {W - R, p.y}, grey);
-    cv::putText(img, fmt::format("{:g}", y), {L - 30, p.y + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+    cv::putText(img, fmt::format("{:g}", y), {L - 40, p.y + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
                 black, 1, cv::LINE_AA);
   }
   cv::rectangle(img, {L, T}, {W - R, H - B}, black);
   cv::putText(img, "ms per query (log)", {L + (W - L - R) / 2 - 70, H - 20},
               cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
-  cv::putText(img, "median gaze error (deg), k=1", {8, T - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
-              black, 1, cv::LINE_AA);
-  cv::putText(img, title, {L + 260, T - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
+  cv::putText(img,
+              fmt::format("{}, {}k rows", recall ? "recall@1" : "median gaze error (deg), k=1",
+                          bank_size / 1000),
+              {8, T - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
+  cv::putText(img, title, {L + 300, T - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
   const cv::Scalar palette[] = {{0, 0, 0},      {200, 60, 20},  {20, 140, 20}, {20, 20, 200},
                                 {160, 20, 160}, {20, 150, 180}, {120, 120, 0}, {80, 80, 80}};
   int ci = 0;
   for (const auto& [name, pts] : curves) {
     const cv::Scalar c = palette[ci % 8];
     std::vector<const KnnStudyRow*> sorted = pts;
-    std::sort(sorted.begin(), sorted.end(),
-              [](auto* a, auto* b) { return a->bank_size < b->bank_size; });
+    std::sort(sorted.begin(), sorted.end(), [](auto* a, auto* b) { return a->effort < b->effort; });
     for (size_t i = 0; i < sorted.size(); ++i) {
-      const cv::Point p = px(sorted[i]->ms_per_query, sorted[i]->median_error_deg);
+      const cv::Point p = px(sorted[i]->ms_per_query, value(*sorted[i]));
       cv::circle(img, p, 4, c, cv::FILLED, cv::LINE_AA);
       if (i > 0)
-        cv::line(img, px(sorted[i - 1]->ms_per_query, sorted[i - 1]->median_error_deg), p, c, 2,
-                 cv::LINE_AA);
-      if (ci == 0)
-        cv::putText(img, fmt::format("{}k", sorted[i]->bank_size / 1000), p + cv::Point(6, -6),
-                    cv::FONT_HERSHEY_SIMPLEX, 0.4, c, 1, cv::LINE_AA);
+        cv::line(img, px(sorted[i - 1]->ms_per_query, value(*sorted[i - 1])), p, c, 2, cv::LINE_AA);
+      if (!sorted[i]->knob.empty())
+        cv::putText(img, std::to_string(sorted[i]->effort), p + cv::Point(5, -6),
+                    cv::FONT_HERSHEY_SIMPLEX, 0.35, c, 1, cv::LINE_AA);
     }
     const int ly = T + 18 + 20 * ci;
     cv::line(img, {W - R + 12, ly - 4}, {W - R + 32, ly - 4}, c, 2, cv::LINE_AA);
@@ -231,6 +256,26 @@ cv::Mat KnnStudyPlot(const std::vector<KnnStudyRow>& rows, const std::string& ti
     ++ci;
   }
   return img;
+}
+
+double ReadBandwidthGBps(const Bank& bank, int threads) {
+  const int nt = ResolveThreadCount(threads);
+  const size_t bytes = bank.size() * bank.stride();
+  const auto* base = reinterpret_cast<const uint64_t*>(bank.descriptors());
+  const int64_t words = static_cast<int64_t>(bytes / sizeof(uint64_t));
+  std::vector<double> gbps;
+  uint64_t sink = 0;
+  for (int pass = 0; pass < 5; ++pass) {
+    const auto t0 = std::chrono::steady_clock::now();
+    uint64_t acc = 0;
+#pragma omp parallel for num_threads(nt) schedule(static, 32768) reduction(^ : acc)
+    for (int64_t i = 0; i < words; ++i) acc ^= base[i];
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    sink += acc;
+    gbps.push_back(bytes / s / 1e9);
+  }
+  if (sink == 42) GB_LOG_DEBUG("read bandwidth checksum {}", sink);  // keeps the reads
+  return Median(gbps);
 }
 
 Status WriteTiledBank(const Bank& bank, uint64_t rows, const std::filesystem::path& path) {

@@ -1,17 +1,20 @@
 // SPDX-License-Identifier: MIT
 // `gazebank bench knn`: the speed/accuracy trade of the matcher. For each bank size (prefixes of
-// one bank), exact search and FLANN over a grid of PCA sizes and checks, and k = 1..K blended
-// neighbours: median ms per query and per two-eye batch, recall@1 against exact search, gaze
-// error on a held-out labelled set, and memory. A benchmark, not a test: numbers depend on the
+// one bank), exact search and each approximate index (tracker/ann.h) over a grid of PCA sizes and
+// its search knob (FLANN checks, IVF nprobe, HNSW efSearch), and k = 1..K blended neighbours:
+// median ms per query and per two-eye batch, recall@1 against exact search, gaze error on a
+// held-out labelled set, memory and build time. A benchmark, not a test: numbers depend on the
 // machine, which the report names.
 #pragma once
 
 #include <opencv2/core/mat.hpp>
 
+#include <map>
 #include <string>
 #include <vector>
 
 #include "core/bank.h"
+#include "tracker/ann.h"
 #include "tracker/eval.h"
 
 namespace gazebank::tracker {
@@ -19,34 +22,48 @@ namespace gazebank::tracker {
 struct KnnStudyOptions {
   std::vector<uint64_t> sizes;  // empty: 10k, 30k, 100k, ... up to the bank's size
   std::vector<int> ks = {1, 2, 3, 5, 10};
-  std::vector<int> pca_dims = {32, 64};
-  std::vector<int> checks = {16, 64, 256};
-  int trees = 4;
+  std::vector<int> pca_dims = {64};
+  std::vector<std::string> methods = AnnKinds();  // approximate kinds (exact always runs)
+  // Search-knob values per kind; a kind missing here gets DefaultEfforts(kind).
+  std::map<std::string, std::vector<int>> efforts;
+  AnnOptions build;  // build options (branching, nlist, hnsw_m, pq_m, seed) of every index
   int rerank = 32;
   int threads = 0;
   int timed_queries = 60;  // queries timed one by one (and in pairs)
   bool progress = true;
 };
 
+// The search-knob values a study sweeps for `kind` by default.
+std::vector<int> DefaultEfforts(const std::string& kind);
+
 struct KnnStudyRow {
   uint64_t bank_size = 0;
-  std::string index;  // "exact" or "flann"
-  int pca_dims = 0, trees = 0, checks = 0, rerank = 0, k = 1;
+  std::string index;  // "exact" or an AnnKinds() kind
+  int pca_dims = 0;
+  std::string knob;  // "checks", "nprobe", "efSearch" ("" for exact)
+  int effort = 0;    // the knob's value
+  int rerank = 0, k = 1;
   double ms_per_query = 0, ms_per_pair = 0;
   double recall_at_1 = 1;
   double median_error_deg = 0, mean_error_deg = 0;
   double memory_mb = 0;  // bank rows searched + index
   double build_s = 0;
   bool accuracy_measured = true;  // false for timing-only (tiled) banks
+  std::string Name() const;       // "exact", "faiss-ivf pca64 nprobe16"
 };
 
 std::vector<KnnStudyRow> RunKnnStudy(const Bank& bank, const GazeQueries& queries,
                                      const KnnStudyOptions& options, bool timing_only = false);
 
 std::string KnnStudyCsv(const std::vector<KnnStudyRow>& rows);
-// Median gaze error against ms per query (log scale), k = 1, one curve per setting through its
-// bank sizes.
-cv::Mat KnnStudyPlot(const std::vector<KnnStudyRow>& rows, const std::string& title);
+// One curve per method (kind and PCA size) through its search-knob values, at one bank size,
+// k = 1: `metric` "recall" (recall@1) or "error" (median gaze error) against ms per query (log).
+cv::Mat KnnStudyPlot(const std::vector<KnnStudyRow>& rows, uint64_t bank_size,
+                     const std::string& metric, const std::string& title);
+
+// The median GB/s of reading every descriptor row of `bank` once on `threads` threads (a plain
+// streaming read of the mapping: the floor under an exact scan).
+double ReadBandwidthGBps(const Bank& bank, int threads);
 
 // A bank of `rows` samples made by repeating `bank`'s rows (timing only: repeated rows make
 // recall and error meaningless), written to `path`.

@@ -1,11 +1,15 @@
 // SPDX-License-Identifier: MIT
 #include "tracker/knn.h"
 
+#include "tracker/ann.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <random>
 
 namespace gazebank::tracker {
@@ -83,15 +87,27 @@ class KnnTest : public ::testing::Test {
   static inline std::vector<std::vector<uint8_t>> queries_;
 };
 
-TEST_F(KnnTest, SimdSadEqualsScalarSad) {
+TEST_F(KnnTest, EverySimdSadKernelEqualsTheScalarReference) {
   std::mt19937 rng(1);
-  std::vector<uint8_t> a(2304), b(2304);
-  for (int trial = 0; trial < 20; ++trial) {
-    for (size_t i = 0; i < a.size(); ++i) a[i] = rng() & 0xFF, b[i] = rng() & 0xFF;
-    if (trial == 0) std::fill(a.begin(), a.end(), 255), std::fill(b.begin(), b.end(), 0);
-    uint32_t ref = 0;
-    for (size_t i = 0; i < a.size(); ++i) ref += std::abs(int(a[i]) - int(b[i]));
-    EXPECT_EQ(DescriptorSad(a.data(), b.data(), a.size()), ref);
+  const auto kernels = AvailableSadKernels();
+  ASSERT_GE(kernels.size(), 2u);
+  EXPECT_STREQ(kernels[0].name, "scalar");
+  bool chosen_listed = false;
+  for (const auto& k : kernels) chosen_listed |= std::string(k.name) == SadKernelName();
+  EXPECT_TRUE(chosen_listed) << SadKernelName();
+  for (size_t bytes : {size_t{64}, size_t{128}, size_t{2304}, size_t{4096}}) {
+    std::vector<uint8_t> a(bytes), b(bytes);
+    for (int trial = 0; trial < 20; ++trial) {
+      for (size_t i = 0; i < a.size(); ++i) a[i] = rng() & 0xFF, b[i] = rng() & 0xFF;
+      // The extremes: every byte 255 apart (the largest sum), and equal rows.
+      if (trial == 0) std::fill(a.begin(), a.end(), 255), std::fill(b.begin(), b.end(), 0);
+      if (trial == 1) b = a;
+      uint32_t ref = 0;
+      for (size_t i = 0; i < a.size(); ++i) ref += std::abs(int(a[i]) - int(b[i]));
+      for (const auto& k : kernels)
+        EXPECT_EQ(k.fn(a.data(), b.data(), bytes), ref) << k.name << " " << bytes << " bytes";
+      EXPECT_EQ(DescriptorSad(a.data(), b.data(), bytes), ref);
+    }
   }
 }
 
@@ -129,42 +145,157 @@ TEST_F(KnnTest, KLargerThanTheBankReturnsEveryRow) {
   EXPECT_EQ(got[0].size(), kRows);
 }
 
-TEST_F(KnnTest, FlannWithUnlimitedChecksAndFullRerankIsExact) {
-  FlannOptions o;
-  o.pca_dims = 16;
-  o.trees = 1;  // FLANN searches one tree when checks are unlimited
-  o.checks = -1;
-  o.rerank = static_cast<int>(kRows);
-  auto flann = FlannIndex::Build(*bank_, o);
-  ASSERT_TRUE(flann.ok()) << flann.message();
+// Every approximate kind, with settings that make it visit everything and re-rank every row,
+// returns exactly what the exact scan does.
+TEST_F(KnnTest, EveryApproximateIndexWithExhaustiveSettingsIsExact) {
   ExactIndex exact(*bank_, 2);
   const auto batch = Batch();
-  std::vector<std::vector<Neighbor>> a, b;
-  (*flann)->Search(batch, 4, &a);
-  exact.Search(batch, 4, &b);
-  EXPECT_EQ(a, b);
+  std::vector<std::vector<Neighbor>> want;
+  exact.Search(batch, 4, &want);
+  for (const std::string& kind : AnnKinds()) {
+    AnnOptions o;
+    o.kind = kind;
+    o.pca_dims = 16;
+    o.checks = -1;
+    o.nprobe = 1 << 20;  // clamped to the cell count
+    o.ef_search = static_cast<int>(kRows);
+    o.rerank = static_cast<int>(kRows);
+    o.pq_m = 8;
+    auto index = AnnIndex::Build(*bank_, o);
+    ASSERT_TRUE(index.ok()) << kind << ": " << index.message();
+    std::vector<std::vector<Neighbor>> got;
+    (*index)->Search(batch, 4, &got);
+    EXPECT_EQ(got, want) << kind;
+  }
 }
 
-TEST_F(KnnTest, FlannDefaultsFindTheExactNeighbourOfPerturbedRows) {
-  auto flann = FlannIndex::Build(*bank_, FlannOptions{});
-  ASSERT_TRUE(flann.ok()) << flann.message();
+// With their defaults, each finds the true nearest row of (almost) every query that is a
+// perturbed bank row.
+TEST_F(KnnTest, EveryApproximateIndexFindsTheNeighbourOfPerturbedRows) {
   ExactIndex exact(*bank_, 2);
   const auto batch = Batch();
-  std::vector<std::vector<Neighbor>> a, b;
-  (*flann)->Search(batch, 1, &a);
-  exact.Search(batch, 1, &b);
-  int hits = 0;
-  for (size_t q = 0; q < 8; ++q) hits += a[q][0] == b[q][0];  // the perturbed-row queries
-  EXPECT_GE(hits, 7);
+  std::vector<std::vector<Neighbor>> want;
+  exact.Search(batch, 1, &want);
+  for (const std::string& kind : AnnKinds()) {
+    AnnOptions o;
+    o.kind = kind;
+    auto index = AnnIndex::Build(*bank_, o);
+    ASSERT_TRUE(index.ok()) << kind << ": " << index.message();
+    std::vector<std::vector<Neighbor>> got;
+    (*index)->Search(batch, 1, &got);
+    int hits = 0;
+    for (size_t q = 0; q < 8; ++q) hits += !got[q].empty() && got[q][0] == want[q][0];
+    EXPECT_GE(hits, 7) << kind;
+  }
 }
 
-TEST_F(KnnTest, FlannRefusesBadOptions) {
-  FlannOptions o;
-  o.trees = 0;
-  EXPECT_FALSE(FlannIndex::Build(*bank_, o).ok());
-  o = {};
-  o.checks = 0;
-  EXPECT_FALSE(FlannIndex::Build(*bank_, o).ok());
+std::vector<std::vector<Neighbor>> SearchWith(const KnnIndex& index,
+                                              const std::vector<const uint8_t*>& batch) {
+  std::vector<std::vector<Neighbor>> out;
+  index.Search(batch, 5, &out);
+  return out;
+}
+
+// The same seed gives the same index, whatever the thread count of the build or the search.
+TEST_F(KnnTest, ApproximateBuildsAreReproducibleAcrossRunsAndThreadCounts) {
+  const auto batch = Batch();
+  for (const std::string& kind : AnnKinds()) {
+    AnnOptions o;
+    o.kind = kind;
+    o.rerank = 8;  // few candidates: a different index would show
+    o.checks = o.nprobe = o.ef_search = 8;
+    o.threads = 1;
+    auto a = AnnIndex::Build(*bank_, o);
+    o.threads = 2;
+    auto b = AnnIndex::Build(*bank_, o);
+    auto c = AnnIndex::Build(*bank_, o);
+    ASSERT_TRUE(a.ok() && b.ok() && c.ok()) << kind;
+    const auto ra = SearchWith(**a, batch);
+    EXPECT_EQ(ra, SearchWith(**b, batch)) << kind << ": 1 vs 2 build threads";
+    EXPECT_EQ(ra, SearchWith(**c, batch)) << kind << ": two builds";
+    o.threads = 3;
+    EXPECT_EQ(ra, SearchWith(*(*b)->WithSearchOptions(o), batch)) << kind << ": 3 search threads";
+  }
+}
+
+TEST_F(KnnTest, ASavedIndexLoadsToTheSameResults) {
+  const auto batch = Batch();
+  for (const std::string& kind : AnnKinds()) {
+    AnnOptions o;
+    o.kind = kind;
+    o.rerank = 8;
+    o.checks = o.nprobe = o.ef_search = 8;
+    auto built = AnnIndex::Build(*bank_, o);
+    ASSERT_TRUE(built.ok()) << kind;
+    const fs::path file = DefaultIndexPath(path_, kind);
+    ASSERT_TRUE((*built)->Save(file).ok()) << kind;
+    auto loaded = AnnIndex::Load(*bank_, file, o);
+    ASSERT_TRUE(loaded.ok()) << kind << ": " << loaded.message();
+    EXPECT_EQ((*loaded)->options().BuildKey(), o.BuildKey());
+    EXPECT_EQ(SearchWith(**built, batch), SearchWith(**loaded, batch)) << kind;
+    fs::remove(file);
+  }
+}
+
+TEST_F(KnnTest, ASavedIndexIsRefusedForAnotherBankACorruptFileOrAnotherKind) {
+  AnnOptions o;
+  o.kind = "faiss-ivf";
+  auto built = AnnIndex::Build(*bank_, o);
+  ASSERT_TRUE(built.ok());
+  const fs::path file = DefaultIndexPath(path_, o.kind);
+  ASSERT_TRUE((*built)->Save(file).ok());
+  // Another bank: fewer rows of the same file.
+  const std::unique_ptr<Bank> prefix = bank_->Prefix(kRows - 1);
+  auto other = AnnIndex::Load(*prefix, file, o);
+  ASSERT_FALSE(other.ok());
+  EXPECT_NE(other.message().find("built for another bank"), std::string::npos) << other.message();
+  // Another descriptor of the same bank.
+  auto bandpass = bank_->WithDescriptor(*DescriptorSpec::Parse("bandpass:1.5,4"));
+  ASSERT_TRUE(bandpass.ok());
+  EXPECT_FALSE(AnnIndex::Load(**bandpass, file, o).ok());
+  // Another kind.
+  AnnOptions hnsw = o;
+  hnsw.kind = "faiss-hnsw";
+  auto wrong = AnnIndex::Load(*bank_, file, hnsw);
+  ASSERT_FALSE(wrong.ok());
+  EXPECT_NE(wrong.message().find("holds a faiss-ivf index"), std::string::npos) << wrong.message();
+  // One flipped byte in the payload, then a truncated file.
+  std::string bytes;
+  {
+    std::ifstream in(file, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  std::string flipped = bytes;
+  flipped[flipped.size() - 100] ^= 0x20;
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << flipped;
+  auto corrupt = AnnIndex::Load(*bank_, file, o);
+  ASSERT_FALSE(corrupt.ok());
+  EXPECT_NE(corrupt.message().find("corrupt"), std::string::npos) << corrupt.message();
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() / 2);
+  EXPECT_FALSE(AnnIndex::Load(*bank_, file, o).ok());
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << "not an index";
+  EXPECT_FALSE(AnnIndex::Load(*bank_, file, o).ok());
+  fs::remove(file);
+  EXPECT_FALSE(AnnIndex::Load(*bank_, file, o).ok());  // missing
+}
+
+TEST_F(KnnTest, ApproximateIndexesRefuseBadOptions) {
+  auto refused = [&](auto edit) {
+    AnnOptions o;
+    edit(o);
+    auto r = AnnIndex::Build(*bank_, o);
+    return !r.ok() && !r.message().empty();
+  };
+  EXPECT_TRUE(refused([](AnnOptions& o) { o.kind = "annoy"; }));
+  EXPECT_TRUE(refused([](AnnOptions& o) { o.checks = 0; }));
+  EXPECT_TRUE(refused([](AnnOptions& o) { o.branching = 1; }));
+  EXPECT_TRUE(refused([](AnnOptions& o) { o.kind = "faiss-ivf", o.nprobe = 0; }));
+  EXPECT_TRUE(refused([](AnnOptions& o) { o.kind = "faiss-ivf", o.nlist = -1; }));
+  EXPECT_TRUE(refused([](AnnOptions& o) { o.kind = "faiss-hnsw", o.hnsw_m = 1; }));
+  EXPECT_TRUE(refused([](AnnOptions& o) { o.kind = "faiss-hnsw", o.ef_search = 0; }));
+  EXPECT_TRUE(refused([](AnnOptions& o) { o.kind = "faiss-ivfpq", o.pq_m = 7; }));
+  EXPECT_TRUE(refused([](AnnOptions& o) { o.rerank = 0; }));
+  EXPECT_TRUE(refused([](AnnOptions& o) { o.pca_dims = 0; }));
 }
 
 }  // namespace

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# index_test.sh GAZEBANK BANK_STEM SHARED CLIP OUTDIR: the approximate indexes on a real clip with
+# the test bank. The same input, bank and flags give byte-identical outputs on every run and
+# thread count (the default FLANN index and FAISS IVF); `index-build` saves an index that `track`
+# then loads, with the output of a fresh build; a saved index for another descriptor is refused.
+# Exit 77 (skipped) when the bank or the clip is missing.
+set -uo pipefail
+gazebank=$1 stem=$2 shared=$3 clip=$4 out=$5
+bank=${stem}_$("$(dirname "${BASH_SOURCE[0]}")/../default_pack.sh" "$shared").bank
+[ -f "$bank" ] || { echo "skipped: needs the test bank $bank"; exit 77; }
+[ -f "$clip" ] || { echo "skipped: needs $clip (scripts/fetch-recordings)"; exit 77; }
+rm -rf "$out" && mkdir -p "$out"
+# A copy of the bank, so the saved index lands in the test's folder, not beside the shared bank.
+cp "$bank" "$out/b.bank"
+track() {  # NAME FLAGS...
+  local name=$1
+  shift
+  "$gazebank" track --input "$clip" --bank "$out/b.bank" --max-frames 120 --csv "$out/$name.csv" \
+    "$@" >"$out/$name.log" 2>&1 || { echo "track $* failed:"; cat "$out/$name.log"; exit 1; }
+}
+same() {  # A B WHAT
+  cmp -s "$out/$1.csv" "$out/$2.csv" || { echo "$3: $1.csv and $2.csv differ"; exit 1; }
+}
+track flann1
+track flann2
+track flann_t1 --threads 1
+same flann1 flann2 "two runs of the default index"
+same flann1 flann_t1 "the default index on 1 and on all threads"
+grep -q "built flann k-means tree" "$out/flann1.log" || { echo "not the FLANN k-means tree:"; cat "$out/flann1.log"; exit 1; }
+track ivf1 --index faiss-ivf
+track ivf_t1 --index faiss-ivf --threads 1
+same ivf1 ivf_t1 "faiss-ivf on 1 and on all threads"
+# Saved: index-build writes BANK.faiss-ivf; track loads it and gives the fresh build's output.
+"$gazebank" index-build --bank "$out/b.bank" --index faiss-ivf --quiet >"$out/build.log" 2>&1 ||
+  { echo "index-build failed:"; cat "$out/build.log"; exit 1; }
+[ -s "$out/b.bank.faiss-ivf" ] || { echo "no saved index"; cat "$out/build.log"; exit 1; }
+grep -Eq "([0-9]+) of \1 bank rows find themselves" "$out/build.log" ||
+  { echo "the saved index does not find the bank's own rows:"; cat "$out/build.log"; exit 1; }
+track ivf_saved --index faiss-ivf
+grep -q "loaded faiss ivf" "$out/ivf_saved.log" || { echo "the saved index was not loaded:"; cat "$out/ivf_saved.log"; exit 1; }
+same ivf1 ivf_saved "the saved index and a fresh build"
+# Built for the bank's own descriptor: refused for raw matching (a fresh build instead), and an
+# error when named explicitly.
+track ivf_raw --index faiss-ivf --descriptor raw
+grep -q "built for another bank" "$out/ivf_raw.log" || { echo "a mismatching index was not refused:"; cat "$out/ivf_raw.log"; exit 1; }
+if "$gazebank" track --input "$clip" --bank "$out/b.bank" --max-frames 5 --csv "$out/x.csv" \
+  --index faiss-ivf --descriptor raw --index-file "$out/b.bank.faiss-ivf" >"$out/explicit.log" 2>&1; then
+  echo "an explicit mismatching --index-file was accepted"; exit 1
+fi
+grep -q "built for another bank" "$out/explicit.log" || { cat "$out/explicit.log"; exit 1; }
+echo "ok"
