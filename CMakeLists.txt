@@ -50,6 +50,10 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/CMakeLists.txt)
   add_subdirectory(app)
 endif()
 
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt AND TARGET gazebank_tracker)
+  add_subdirectory(bench)
+endif()
+
 if(GAZEBANK_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()

@@ -76,7 +76,7 @@ Runner RegisterIndexBuild(CLI::App& app) {
       "index-build",
       "build an approximate index for a bank once and save it beside the bank (BANK.<index>)");
   cmd->add_option("--bank", f->bank, "bank file")->required();
-  f->index.kind = "flann";
+  f->index.kind = IndexFlags::ForTracking().kind;
   f->index.Add(cmd);
   cmd->add_option("--out", f->out, "index file (default: BANK.<index>, where searches look)");
   cmd->add_flag("--quiet", f->quiet, "no progress bar");

@@ -75,9 +75,13 @@ StatusOr<std::unique_ptr<tracker::KnnIndex>> IndexFlags::Build(const Bank& bank)
   }
   const tracker::AnnOptions o = Ann();
   GB_RETURN_IF_ERROR(o.Check().WithContext("--index " + kind));
+  const auto t0 = std::chrono::steady_clock::now();
+  auto since = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
   if (!index_file.empty()) {
     GB_ASSIGN_OR_RETURN(auto index, tracker::AnnIndex::Load(bank, index_file, o));
-    GB_LOG_INFO("loaded {} from {}", index->Describe(), index_file);
+    GB_LOG_INFO("loaded {} from {} in {:.2f} s", index->Describe(), index_file, since());
     return std::unique_ptr<tracker::KnnIndex>(std::move(index));
   }
   const std::filesystem::path saved = tracker::DefaultIndexPath(bank.path(), kind);
@@ -90,7 +94,7 @@ StatusOr<std::unique_ptr<tracker::KnnIndex>> IndexFlags::Build(const Bank& bank)
       GB_LOG_WARN("not using the saved index {}: built with {}, asked for {}", saved.string(),
                   (*loaded)->options().BuildKey(), o.BuildKey());
     else {
-      GB_LOG_INFO("loaded {} from {}", (*loaded)->Describe(), saved.string());
+      GB_LOG_INFO("loaded {} from {} in {:.2f} s", (*loaded)->Describe(), saved.string(), since());
       return std::unique_ptr<tracker::KnnIndex>(std::move(loaded).value());
     }
   }

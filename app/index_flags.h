@@ -28,10 +28,12 @@ struct IndexFlags {
   std::string index_file;
   bool no_saved_index = false;
 
-  // The tracking commands' default (`track`, `live`, `bench track`; README, "gazebank bench knn").
+  // The tracking commands' default (`track`, `live`, `bench track`), chosen by `bench knn`
+  // (README, "gazebank bench knn"): FAISS IVF, nprobe 32 - at the cost of FLANN's k-means tree
+  // with 256 checks it finds the exact nearest row for 0.97 of held-out eyes against 0.74.
   static IndexFlags ForTracking() {
     IndexFlags f;
-    f.kind = "flann";
+    f.kind = "faiss-ivf";
     return f;
   }
 

@@ -82,6 +82,7 @@ std::string AnnOptions::BuildKey() const {
     j["ef_construction"] = ef_construction;
   } else {
     j["nlist"] = nlist;
+    j["cell_kmeans"] = "10 iterations, 64 rows per cell";  // fixed in tracker/ann_faiss.cpp
     if (kind == "faiss-ivfpq") j["pq_m"] = pq_m;
   }
   return j.dump();

@@ -51,7 +51,7 @@ struct AnnOptions {
   int pq_m = 16;  // faiss-ivfpq: sub-quantisers of 8 bits (must divide the reduced dimensions)
   // Search.
   int checks = 256;  // flann: leaves visited; -1 = every leaf
-  int nprobe = 16;   // faiss-ivf/ivfpq: cells visited
+  int nprobe = 32;   // faiss-ivf/ivfpq: cells visited
   int ef_search = 64;
   int rerank = 32;  // candidates re-ranked by the exact SAD (at least k are)
   int threads = 0;  // <= 0: all hardware threads

@@ -2,6 +2,7 @@
 // The FAISS backends: IVF (flat), HNSW (flat) and IVF-PQ over the reduced rows.
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 #include <faiss/IndexFlat.h>
 #include <faiss/IndexHNSW.h>
@@ -20,6 +21,9 @@ namespace {
 
 // FAISS asks for at least 39 training points per k-means cell.
 constexpr int kMinRowsPerCell = 39;
+// The IVF cells' k-means (recorded in a saved index's build options, tracker/ann.cpp).
+constexpr int kCellIterations = 10;
+constexpr int kCellTrainingRows = 64;
 
 int CellsFor(const AnnOptions& o, uint64_t n) {
   const uint64_t most = std::max<uint64_t>(1, n / kMinRowsPerCell);
@@ -77,6 +81,10 @@ class FaissBackend final : public AnnBackend {
         }
         ivf->own_fields = true;
         ivf->cp.seed = static_cast<int>(options_.seed);
+        // Coarse cells need not be fine k-means: fewer iterations on fewer rows make the build
+        // several times faster (BLAS here is Debian's reference one) for no measurable recall.
+        ivf->cp.niter = kCellIterations;
+        ivf->cp.max_points_per_centroid = kCellTrainingRows;
         if (progress) progress("training", 0.5);
         ivf->train(nn, reduced.data());
         if (progress) progress("adding", 0.6);
@@ -116,9 +124,12 @@ class FaissBackend final : public AnnBackend {
     std::vector<faiss::Index::idx_t> labels(static_cast<size_t>(nq) * count, -1);
     OmpThreads limit(search.threads);
     if (options_.kind == "faiss-hnsw") {
-      faiss::SearchParametersHNSW p;
-      p.efSearch = std::max(search.ef_search, count);
-      index_->search(nq, queries, count, dist.data(), labels.data(), &p);
+      // FAISS 1.7.3's IndexHNSW ignores SearchParametersHNSW: efSearch is set on the graph, under
+      // a lock so views with other settings cannot interleave.
+      std::lock_guard<std::mutex> lock(hnsw_mutex_);
+      auto* h = static_cast<faiss::IndexHNSW*>(index_.get());
+      h->hnsw.efSearch = std::max(search.ef_search, count);
+      index_->search(nq, queries, count, dist.data(), labels.data());
     } else {
       faiss::SearchParametersIVF p;
       p.nprobe = std::min(search.nprobe, cells_);
@@ -168,6 +179,7 @@ class FaissBackend final : public AnnBackend {
   int dims_;
   int cells_ = 0;
   std::unique_ptr<faiss::Index> index_;
+  mutable std::mutex hnsw_mutex_;
 };
 
 }  // namespace

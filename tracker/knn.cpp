@@ -47,15 +47,22 @@ __attribute__((target("avx2"))) uint32_t SadAvx2(const uint8_t* a, const uint8_t
   return static_cast<uint32_t>(_mm_cvtsi128_si64(s) + _mm_extract_epi64(s, 1));
 }
 
-// One 64-byte vpsadbw per step: the rows are 64-byte multiples.
+// 64-byte vpsadbw, two independent sums (rows are 64-byte multiples; 128 per step where they
+// can be).
 __attribute__((target("avx512f,avx512bw"))) uint32_t SadAvx512(const uint8_t* a, const uint8_t* b,
                                                                size_t bytes) {
-  __m512i acc = _mm512_setzero_si512();
-  for (size_t i = 0; i < bytes; i += 64) {
-    const __m512i a0 = _mm512_loadu_si512(a + i);
-    const __m512i b0 = _mm512_loadu_si512(b + i);
-    acc = _mm512_add_epi64(acc, _mm512_sad_epu8(a0, b0));
+  __m512i acc0 = _mm512_setzero_si512(), acc1 = _mm512_setzero_si512();
+  size_t i = 0;
+  for (; i + 128 <= bytes; i += 128) {
+    acc0 = _mm512_add_epi64(acc0,
+                            _mm512_sad_epu8(_mm512_loadu_si512(a + i), _mm512_loadu_si512(b + i)));
+    acc1 = _mm512_add_epi64(
+        acc1, _mm512_sad_epu8(_mm512_loadu_si512(a + i + 64), _mm512_loadu_si512(b + i + 64)));
   }
+  if (i < bytes)
+    acc0 = _mm512_add_epi64(acc0,
+                            _mm512_sad_epu8(_mm512_loadu_si512(a + i), _mm512_loadu_si512(b + i)));
+  const __m512i acc = _mm512_add_epi64(acc0, acc1);
   // Through memory: GCC 12 warns on the undefined vectors its lane-extract intrinsics use.
   alignas(64) uint64_t lanes[8];
   _mm512_store_si512(lanes, acc);

@@ -261,15 +261,27 @@ cv::Mat KnnStudyPlot(const std::vector<KnnStudyRow>& rows, uint64_t bank_size,
 double ReadBandwidthGBps(const Bank& bank, int threads) {
   const int nt = ResolveThreadCount(threads);
   const size_t bytes = bank.size() * bank.stride();
-  const auto* base = reinterpret_cast<const uint64_t*>(bank.descriptors());
-  const int64_t words = static_cast<int64_t>(bytes / sizeof(uint64_t));
+  // 64-byte generic vectors: the compiler uses the widest loads the build targets.
+  using Block = uint64_t __attribute__((vector_size(64)));
+  const auto* base = reinterpret_cast<const Block*>(bank.descriptors());
+  const int64_t blocks = static_cast<int64_t>(bytes / sizeof(Block));
   std::vector<double> gbps;
   uint64_t sink = 0;
   for (int pass = 0; pass < 5; ++pass) {
     const auto t0 = std::chrono::steady_clock::now();
     uint64_t acc = 0;
-#pragma omp parallel for num_threads(nt) schedule(static, 32768) reduction(^ : acc)
-    for (int64_t i = 0; i < words; ++i) acc ^= base[i];
+#pragma omp parallel num_threads(nt) reduction(^ : acc)
+    {
+      // Four independent chains, in the same chunks of rows the exact scan's threads take.
+      Block m0 = {}, m1 = {}, m2 = {}, m3 = {};
+      const int64_t quads = blocks / 4;
+#pragma omp for schedule(static, 4096) nowait
+      for (int64_t i = 0; i < quads; ++i) {
+        m0 ^= base[4 * i], m1 ^= base[4 * i + 1], m2 ^= base[4 * i + 2], m3 ^= base[4 * i + 3];
+      }
+      const Block mine = m0 ^ m1 ^ m2 ^ m3;
+      for (int j = 0; j < 8; ++j) acc ^= mine[j];
+    }
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     sink += acc;
     gbps.push_back(bytes / s / 1e9);

@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: MIT
 # index_test.sh GAZEBANK BANK_STEM SHARED CLIP OUTDIR: the approximate indexes on a real clip with
 # the test bank. The same input, bank and flags give byte-identical outputs on every run and
-# thread count (the default FLANN index and FAISS IVF); `index-build` saves an index that `track`
+# thread count (the default FAISS IVF index and FLANN); `index-build` saves an index that `track`
 # then loads, with the output of a fresh build; a saved index for another descriptor is refused.
 # Exit 77 (skipped) when the bank or the clip is missing.
 set -uo pipefail
@@ -22,15 +22,15 @@ track() {  # NAME FLAGS...
 same() {  # A B WHAT
   cmp -s "$out/$1.csv" "$out/$2.csv" || { echo "$3: $1.csv and $2.csv differ"; exit 1; }
 }
-track flann1
-track flann2
-track flann_t1 --threads 1
-same flann1 flann2 "two runs of the default index"
-same flann1 flann_t1 "the default index on 1 and on all threads"
-grep -q "built flann k-means tree" "$out/flann1.log" || { echo "not the FLANN k-means tree:"; cat "$out/flann1.log"; exit 1; }
-track ivf1 --index faiss-ivf
-track ivf_t1 --index faiss-ivf --threads 1
-same ivf1 ivf_t1 "faiss-ivf on 1 and on all threads"
+track ivf1
+track ivf2
+track ivf_t1 --threads 1
+same ivf1 ivf2 "two runs of the default index"
+same ivf1 ivf_t1 "the default index on 1 and on all threads"
+grep -q "built faiss ivf" "$out/ivf1.log" || { echo "not FAISS IVF by default:"; cat "$out/ivf1.log"; exit 1; }
+track flann1 --index flann
+track flann_t1 --index flann --threads 1
+same flann1 flann_t1 "flann on 1 and on all threads"
 # Saved: index-build writes BANK.faiss-ivf; track loads it and gives the fresh build's output.
 "$gazebank" index-build --bank "$out/b.bank" --index faiss-ivf --quiet >"$out/build.log" 2>&1 ||
   { echo "index-build failed:"; cat "$out/build.log"; exit 1; }
