@@ -7,9 +7,11 @@
 
 #include "app/commands.h"
 #include "core/log.h"
+#include "core/version.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"gazebank: appearance-based gaze estimation against a bank of rendered eyes"};
+  app.set_version_flag("--version", "gazebank " + gazebank::GazebankVersion());
   app.require_subcommand(1);
   bool verbose = false, quiet = false;
   app.add_flag("-v,--verbose", verbose, "more log output");

@@ -11,6 +11,7 @@
 #include "core/file_io.h"
 #include "core/log.h"
 #include "core/progress.h"
+#include "core/version.h"
 #include "synth/render_job.h"
 
 namespace gazebank::synth {
@@ -127,7 +128,7 @@ StatusOr<BankJobResult> RunBankJob(const BankJobOptions& o) {
   BankJobResult result;
   result.gl_description = r.gl_description();
   const json meta = BankJobMetadata(o, pack->name, env_names);
-  const json provenance = {{"renderer", r.gl_description()}};
+  const json provenance = {{"renderer", r.gl_description()}, {"gazebank", GazebankVersion()}};
   if (IsFinished(o.out, meta)) {
     result.reused = o.indices.size();
     GB_LOG_INFO("{} is already complete", o.out.string());

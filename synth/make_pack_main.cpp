@@ -7,11 +7,13 @@
 
 #include "core/exit_code.h"
 #include "core/log.h"
+#include "core/version.h"
 #include "synth/builtin_pack.h"
 
 int main(int argc, char** argv) {
   using namespace gazebank;
   CLI::App app{"Generate gazebank's built-in eye model pack (no downloaded assets needed)"};
+  app.set_version_flag("--version", "gazebank-make-pack " + gazebank::GazebankVersion());
   std::string out;
   synth::BuiltinPackOptions o;
   app.add_option("--out", out, "pack folder to write")->required();

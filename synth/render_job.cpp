@@ -16,6 +16,7 @@
 #include "core/file_io.h"
 #include "core/log.h"
 #include "core/progress.h"
+#include "core/version.h"
 
 namespace gazebank::synth {
 namespace fs = std::filesystem;
@@ -169,6 +170,7 @@ Status RenderSampledScenes(const RenderJobOptions& o, const EyeModelPack& pack, 
                         r.Render(scene, geo, cam).WithContext(fmt::format("sample {}", i)));
     EyeSample sample = DescribeScene(pack, scene, geo, cam);
     sample.extras->details["preset"] = PresetName(o.preset);
+    sample.extras->details["gazebank_version"] = GazebankVersion();
     if (o.scene.capture.enabled()) {
       // Through the webcam: the eye's width and centre from its own alignment corners.
       GB_ASSIGN_OR_RETURN(const auto corners, AlignmentCorners(sample));

@@ -86,6 +86,14 @@ gazebank_cli_failure(index_bad_pq 105 "pq_m 7 must divide" $<TARGET_FILE:gazeban
 gazebank_cli_failure(index_bad_nprobe 105 "nprobe must be" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --index faiss-ivf --nprobe 0)
 gazebank_cli_failure(index_build_exact 2 "exact search needs none" $<TARGET_FILE:gazebank> index-build --bank ${tmp}/missing.bank --index exact)
 gazebank_cli_failure(index_build_missing_bank 1 "no such file" $<TARGET_FILE:gazebank> index-build --bank ${tmp}/missing.bank --index faiss-hnsw)
+# --version on every tool: the project version, and git describe when built from a checkout.
+foreach(tool gazebank gazebank-synth gazebank-make-pack)
+  if(TARGET ${tool})
+    add_test(NAME cli.version_${tool} COMMAND $<TARGET_FILE:${tool}> --version)
+    set_tests_properties(cli.version_${tool} PROPERTIES
+      PASS_REGULAR_EXPRESSION "^${tool} ${PROJECT_VERSION}(\\+git\\.[0-9a-z.-]+)?\n$")
+  endif()
+endforeach()
 gazebank_cli_failure(bench_bad_list 105 "--checks.*Value x" $<TARGET_FILE:gazebank> bench knn --bank ${tmp}/missing.bank --dataset ${tmp} --checks 1,x)
 gazebank_cli_failure(bench_bad_size 2 "--size: '400': expected WIDTHxHEIGHT" $<TARGET_FILE:gazebank> bench knn --bank ${tmp}/missing.bank --dataset ${tmp} --size 400)
 gazebank_cli_failure(track_bad_camera_size 2 "--camera-size" $<TARGET_FILE:gazebank> track --input x --bank ${tmp}/missing.bank --camera-size 0x3)

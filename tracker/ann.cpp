@@ -16,6 +16,7 @@
 
 #include "core/file_io.h"
 #include "core/log.h"
+#include "core/version.h"
 #include "tracker/ann_backend.h"
 
 namespace gazebank::tracker {
@@ -206,7 +207,8 @@ Status AnnIndex::Save(const std::filesystem::path& path) const {
   const nlohmann::json header = {{"format", kIndexFormat},
                                  {"build", nlohmann::json::parse(options_.BuildKey())},
                                  {"bank", BankIdentity(bank_)},
-                                 {"build_seconds", build_seconds_}};
+                                 {"build_seconds", build_seconds_},
+                                 {"gazebank", GazebankVersion()}};
   const std::string h = header.dump();
   std::string file(kIndexMagic, sizeof kIndexMagic);
   AppendBytes(&file, static_cast<uint64_t>(h.size()));

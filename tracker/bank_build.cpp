@@ -11,6 +11,7 @@
 #include "core/eye_sample.h"
 #include "core/log.h"
 #include "core/progress.h"
+#include "core/version.h"
 #include "tracker/dataset.h"
 #include "tracker/gaze.h"
 
@@ -64,7 +65,8 @@ StatusOr<BankBuildResult> BuildBankFromImages(const BankBuildOptions& o) {
                                      o.images_dir.string(), result.skipped.front().second));
   nlohmann::json meta = {{"generator", "gazebank bank-build"},
                          {"source", fs::absolute(o.images_dir).string()},
-                         {"crop", o.crop.ToString()}};
+                         {"crop", o.crop.ToString()},
+                         {"provenance", {{"gazebank", GazebankVersion()}}}};
   if (contiguous) meta["indices"] = IndexSet{first, result.added, 0, 1}.ToJson();
   GB_RETURN_IF_ERROR(writer->Finish(meta));
   return result;

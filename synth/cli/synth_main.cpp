@@ -7,11 +7,13 @@
 
 #include "core/exit_code.h"
 #include "core/log.h"
+#include "core/version.h"
 #include "synth/cli/commands.h"
 
 int main(int argc, char** argv) {
   namespace cli = gazebank::synth::cli;
   CLI::App app{"gazebank-synth: render synthetic eye images (UnityEyes, Wood et al. ETRA 2016)"};
+  app.set_version_flag("--version", "gazebank-synth " + gazebank::GazebankVersion());
   app.require_subcommand(1);
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "more log output");
