@@ -5,6 +5,7 @@
 
 #include <cstring>
 #include <string>
+#include <string_view>
 #include <type_traits>
 
 namespace gazebank {
@@ -17,7 +18,7 @@ void AppendBytes(std::string* out, const T& v) {
 
 // Reads a T at *offset and advances it; false (and *offset unchanged) when too few bytes remain.
 template <typename T>
-bool TakeBytes(const std::string& in, size_t* offset, T* v) {
+bool TakeBytes(std::string_view in, size_t* offset, T* v) {
   static_assert(std::is_trivially_copyable_v<T>);
   if (*offset > in.size() || in.size() - *offset < sizeof(T)) return false;
   std::memcpy(v, in.data() + *offset, sizeof(T));

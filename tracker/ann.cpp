@@ -269,13 +269,13 @@ StatusOr<std::unique_ptr<AnnIndex>> AnnIndex::Load(const Bank& bank,
   if (o.kind != search.kind)
     return fail(fmt::format("it holds a {} index, not {}", o.kind, search.kind));
   GB_RETURN_IF_ERROR(o.Check().WithContext(fmt::format("index {}", path.string())));
-  const std::string payload = file.substr(off);
+  const std::string_view payload = std::string_view(file).substr(off);
   size_t poff = 0;
   std::unique_ptr<AnnIndex> self(new AnnIndex(bank, o));
   GB_ASSIGN_OR_RETURN(self->reduction_,
                       Reduction::Parse(payload, &poff).WithContext(path.string()));
   if (self->reduction_.crop_size() != bank.crop().size) return fail("PCA basis of another crop");
-  const std::string rest = payload.substr(poff);
+  const std::string_view rest = payload.substr(poff);
   const int dims = self->reduction_.dims();
   auto backend = IsFaiss(o.kind) ? LoadFaissBackend(o, rest, bank.size(), dims)
                                  : LoadFlannBackend(o, rest, bank.size(), dims);

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/status.h"
@@ -32,16 +33,14 @@ StatusOr<std::unique_ptr<AnnBackend>> BuildFlannBackend(const AnnOptions& o,
                                                         std::vector<float> reduced, uint64_t n,
                                                         int dims,
                                                         const AnnIndex::Progress& progress);
-StatusOr<std::unique_ptr<AnnBackend>> LoadFlannBackend(const AnnOptions& o,
-                                                       const std::string& bytes, uint64_t n,
-                                                       int dims);
+StatusOr<std::unique_ptr<AnnBackend>> LoadFlannBackend(const AnnOptions& o, std::string_view bytes,
+                                                       uint64_t n, int dims);
 StatusOr<std::unique_ptr<AnnBackend>> BuildFaissBackend(const AnnOptions& o,
                                                         std::vector<float> reduced, uint64_t n,
                                                         int dims,
                                                         const AnnIndex::Progress& progress);
-StatusOr<std::unique_ptr<AnnBackend>> LoadFaissBackend(const AnnOptions& o,
-                                                       const std::string& bytes, uint64_t n,
-                                                       int dims);
+StatusOr<std::unique_ptr<AnnBackend>> LoadFaissBackend(const AnnOptions& o, std::string_view bytes,
+                                                       uint64_t n, int dims);
 
 // Limits OpenMP to `threads` threads (<= 0: all hardware threads) for parallel regions this
 // thread starts while it lives (FAISS parallelises with OpenMP), then restores the limit.

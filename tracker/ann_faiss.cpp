@@ -2,6 +2,7 @@
 // The FAISS backends: IVF (flat), HNSW (flat) and IVF-PQ over the reduced rows.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <mutex>
 
 #include <faiss/IndexFlat.h>
@@ -31,6 +32,22 @@ int CellsFor(const AnnOptions& o, uint64_t n) {
       o.nlist > 0 ? o.nlist : static_cast<uint64_t>(std::lround(4 * std::sqrt(double(n))));
   return static_cast<int>(std::clamp<uint64_t>(want, 1, most));
 }
+
+// FAISS reads an index through this view of the saved file's bytes, without copying them.
+struct ViewReader final : faiss::IOReader {
+  explicit ViewReader(std::string_view bytes) : bytes_(bytes) {}
+  size_t operator()(void* ptr, size_t size, size_t nitems) override {
+    if (size == 0) return 0;
+    const size_t items = std::min(nitems, (bytes_.size() - at_) / size);
+    std::memcpy(ptr, bytes_.data() + at_, items * size);
+    at_ += items * size;
+    return items;
+  }
+
+ private:
+  std::string_view bytes_;
+  size_t at_ = 0;
+};
 
 class FaissBackend final : public AnnBackend {
  public:
@@ -97,10 +114,9 @@ class FaissBackend final : public AnnBackend {
     return Status::Ok();
   }
 
-  Status Load(const std::string& bytes) {
+  Status Load(std::string_view bytes) {
     try {
-      faiss::VectorIOReader reader;
-      reader.data.assign(bytes.begin(), bytes.end());
+      ViewReader reader(bytes);
       index_.reset(faiss::read_index(&reader));
     } catch (const std::exception& e) {
       return Status::Error(fmt::format("the FAISS index is corrupt: {}", e.what()));
@@ -193,9 +209,8 @@ StatusOr<std::unique_ptr<AnnBackend>> BuildFaissBackend(const AnnOptions& o,
   return std::unique_ptr<AnnBackend>(std::move(b));
 }
 
-StatusOr<std::unique_ptr<AnnBackend>> LoadFaissBackend(const AnnOptions& o,
-                                                       const std::string& bytes, uint64_t n,
-                                                       int dims) {
+StatusOr<std::unique_ptr<AnnBackend>> LoadFaissBackend(const AnnOptions& o, std::string_view bytes,
+                                                       uint64_t n, int dims) {
   auto b = std::make_unique<FaissBackend>(o, n, dims);
   GB_RETURN_IF_ERROR(b->Load(bytes));
   return std::unique_ptr<AnnBackend>(std::move(b));

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The FLANN backend: a hierarchical k-means tree over the reduced rows.
 #include <cstdio>
+#include <cstring>
 #include <mutex>
 
 #include <fmt/format.h>
@@ -41,7 +42,7 @@ class FlannBackend final : public AnnBackend {
     return Status::Ok();
   }
 
-  Status Load(const std::string& bytes) {
+  Status Load(std::string_view bytes) {
     FILE* f = fmemopen(const_cast<char*>(bytes.data()), bytes.size(), "rb");
     if (!f) return Status::Error("cannot read the FLANN tree from memory");
     try {
@@ -128,15 +129,14 @@ StatusOr<std::unique_ptr<AnnBackend>> BuildFlannBackend(const AnnOptions& o,
   return std::unique_ptr<AnnBackend>(std::move(b));
 }
 
-StatusOr<std::unique_ptr<AnnBackend>> LoadFlannBackend(const AnnOptions& o,
-                                                       const std::string& bytes, uint64_t n,
-                                                       int dims) {
+StatusOr<std::unique_ptr<AnnBackend>> LoadFlannBackend(const AnnOptions& o, std::string_view bytes,
+                                                       uint64_t n, int dims) {
   const size_t rows_bytes = n * dims * sizeof(float);
   if (bytes.size() < rows_bytes) return Status::Error("the FLANN index is truncated");
   std::vector<float> reduced(n * dims);
   std::memcpy(reduced.data(), bytes.data(), rows_bytes);
   auto b = std::make_unique<FlannBackend>(o, std::move(reduced), n, dims);
-  GB_RETURN_IF_ERROR(b->Load(bytes.substr(rows_bytes)));
+  GB_RETURN_IF_ERROR(b->Load(bytes.substr(rows_bytes)));  // a view: no copy
   return std::unique_ptr<AnnBackend>(std::move(b));
 }
 

@@ -72,7 +72,7 @@ void Reduction::AppendTo(std::string* out) const {
     out->append(reinterpret_cast<const char*>(basis_.ptr<float>(r)), input_dims_ * sizeof(float));
 }
 
-StatusOr<Reduction> Reduction::Parse(const std::string& in, size_t* offset) {
+StatusOr<Reduction> Reduction::Parse(std::string_view in, size_t* offset) {
   int32_t w = 0, h = 0, dims = 0;
   if (!TakeBytes(in, offset, &w) || !TakeBytes(in, offset, &h) || !TakeBytes(in, offset, &dims))
     return Status::Error("the PCA basis is truncated");

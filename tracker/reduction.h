@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/bank.h"
@@ -34,7 +35,7 @@ class Reduction {
 
   // Little-endian bytes (for saved indexes) and back; Parse checks the sizes.
   void AppendTo(std::string* out) const;
-  static StatusOr<Reduction> Parse(const std::string& bytes, size_t* offset);
+  static StatusOr<Reduction> Parse(std::string_view bytes, size_t* offset);
 
  private:
   cv::Size crop_;
