@@ -30,7 +30,8 @@ struct IndexFlags {
 
   // The tracking commands' default (`track`, `live`, `bench track`), chosen by `bench knn`
   // (README, "gazebank bench knn"): FAISS IVF, nprobe 32 - at the cost of FLANN's k-means tree
-  // with 256 checks it finds the exact nearest row for 0.97 of held-out eyes against 0.74.
+  // with 256 checks it finds the exact nearest row for 0.96 of held-out eyes against 0.74 (100k
+  // bank).
   static IndexFlags ForTracking() {
     IndexFlags f;
     f.kind = "faiss-ivf";

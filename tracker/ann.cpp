@@ -21,11 +21,6 @@
 
 namespace gazebank::tracker {
 
-int ResolveThreadCount(int threads) {
-  if (threads > 0) return threads;
-  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-}
-
 OmpThreads::OmpThreads(int threads) : saved_(omp_get_max_threads()) {
   omp_set_num_threads(ResolveThreadCount(threads));
 }
@@ -87,12 +82,6 @@ std::string AnnOptions::BuildKey() const {
     if (kind == "faiss-ivfpq") j["pq_m"] = pq_m;
   }
   return j.dump();
-}
-
-std::string AnnOptions::SearchKnob() const {
-  if (kind == "flann") return checks < 0 ? "every leaf" : fmt::format("checks {}", checks);
-  if (kind == "faiss-hnsw") return fmt::format("efSearch {}", ef_search);
-  return fmt::format("nprobe {}", nprobe);
 }
 
 AnnIndex::AnnIndex(const Bank& bank, const AnnOptions& options) : bank_(bank), options_(options) {}

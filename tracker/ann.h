@@ -59,8 +59,6 @@ struct AnnOptions {
   Status Check() const;  // OK, or what is wrong with which option
   // The build options as JSON text (what a saved index records and is compared on).
   std::string BuildKey() const;
-  // The search knob of this kind ("checks 256", "nprobe 16", ...).
-  std::string SearchKnob() const;
 };
 
 class AnnBackend;  // tracker/ann_backend.h

@@ -55,7 +55,4 @@ class OmpThreads {
   int saved_;
 };
 
-// Resolves a thread count (<= 0: all hardware threads).
-int ResolveThreadCount(int threads);
-
 }  // namespace gazebank::tracker

@@ -105,8 +105,6 @@ class FlannBackend final : public AnnBackend {
     return out;
   }
 
-  std::vector<float>& reduced() { return reduced_; }
-
  private:
   flann::Matrix<float> Data() { return flann::Matrix<float>(reduced_.data(), n_, dims_); }
 

@@ -105,16 +105,16 @@ std::vector<NamedSadKernel> AvailableSadKernels() {
   return v;
 }
 
+int ResolveThreadCount(int threads) {
+  if (threads > 0) return threads;
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
 float SadToDistance(uint32_t sad, int pixels) {
   return static_cast<float>(sad) / (static_cast<float>(pixels) * kDescriptorQuantScale);
 }
 
 namespace {
-
-int ResolveThreads(int threads) {
-  if (threads > 0) return threads;
-  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-}
 
 bool Closer(const Neighbor& a, const Neighbor& b) {
   return a.sad != b.sad ? a.sad < b.sad : a.row < b.row;
@@ -175,7 +175,7 @@ void FinaliseNeighbors(std::vector<Neighbor>* v, int k, int pixels) {
 }
 
 ExactIndex::ExactIndex(const Bank& bank, int threads)
-    : bank_(bank), threads_(ResolveThreads(threads)) {}
+    : bank_(bank), threads_(ResolveThreadCount(threads)) {}
 
 std::string ExactIndex::Describe() const {
   return fmt::format("exact ({} SAD, {} threads)", SadKernelName(), threads_);

@@ -72,6 +72,9 @@ class ExactIndex final : public KnnIndex {
   int threads_;
 };
 
+// A thread count: `threads`, or all hardware threads when it is <= 0.
+int ResolveThreadCount(int threads);
+
 // Mean absolute difference in normalised units for a SAD over a crop of `pixels` pixels.
 float SadToDistance(uint32_t sad, int pixels);
 

@@ -12,7 +12,6 @@
 
 #include "core/angles.h"
 #include "core/log.h"
-#include "tracker/ann_backend.h"
 #include "tracker/gaze.h"
 
 namespace gazebank::tracker {

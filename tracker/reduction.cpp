@@ -55,9 +55,10 @@ void Reduction::ProjectRows(const Bank& bank, uint64_t begin, uint64_t end, floa
 
 cv::Mat1f Reduction::ProjectQueries(const uint8_t* const* queries, size_t n) const {
   cv::Mat1f blocks(static_cast<int>(n), input_dims_);
-  for (size_t i = 0; i < n; ++i)
+  for (size_t i = 0; i < n; ++i) {
     BlockMeans(queries[i], crop_, blocks.ptr<float>(static_cast<int>(i)));
-  blocks -= cv::repeat(mean_, blocks.rows, 1);
+    blocks.row(static_cast<int>(i)) -= mean_;  // per row: no repeated mean on the frame path
+  }
   cv::Mat1f proj;
   cv::gemm(blocks, basis_, 1.0, cv::noArray(), 0.0, proj, cv::GEMM_2_T);
   return proj;
