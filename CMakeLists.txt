@@ -39,6 +39,12 @@ find_package(fmt REQUIRED)
 # Includes are rooted at the repository: #include "core/angles.h".
 set(GAZEBANK_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
+# Installed layout (GNU): tools in bin/, data (the built-in pack) in share/gazebank/. Installed
+# tools find their data from their own folder, so the tree can be moved (or packaged) anywhere.
+include(GNUInstallDirs)
+file(RELATIVE_PATH GAZEBANK_INSTALL_DATA_REL ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_DATADIR}/gazebank)
+
 add_subdirectory(core)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/synth/CMakeLists.txt)
   add_subdirectory(synth)

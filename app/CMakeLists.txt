@@ -5,6 +5,7 @@ add_executable(gazebank
   index_command.cpp
   bench_command.cpp
   camera_flags.cpp
+  default_bank.cpp
   devices_command.cpp
   eval_command.cpp
   index_flags.cpp

@@ -14,6 +14,7 @@ using Runner = std::function<int()>;
 Runner RegisterInspect(CLI::App& app);
 Runner RegisterBankBuild(CLI::App& app);
 Runner RegisterBankInfo(CLI::App& app);
+Runner RegisterBankDefault(CLI::App& app);  // app/default_bank.cpp
 Runner RegisterIndexBuild(CLI::App& app);
 Runner RegisterEval(CLI::App& app);
 Runner RegisterBench(CLI::App& app);

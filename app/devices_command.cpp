@@ -16,11 +16,7 @@ namespace gazebank::app {
 namespace {
 
 StatusOr<ExitCode> RunDevices() {
-  std::vector<std::string> paths;
-  std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator("/dev", ec))
-    if (e.path().filename().string().rfind("video", 0) == 0) paths.push_back(e.path().string());
-  std::sort(paths.begin(), paths.end());
+  const std::vector<std::string> paths = tracker::ListVideoDevices();
   if (paths.empty()) {
     fmt::print(
         "no V4L2 cameras (/dev/video* absent); gazebank track and live take video files and "

@@ -99,8 +99,17 @@ StatusOr<std::unique_ptr<tracker::KnnIndex>> IndexFlags::Build(const Bank& bank)
     }
   }
   GB_ASSIGN_OR_RETURN(auto index, tracker::AnnIndex::Build(bank, o));
-  GB_LOG_INFO("built {} over {} samples in {:.1f} s (save it with `gazebank index-build`)",
-              index->Describe(), bank.size(), index->build_seconds());
+  if (save_built) {
+    GB_LOG_INFO("built {} over {} samples in {:.1f} s", index->Describe(), bank.size(),
+                index->build_seconds());
+    if (Status st = index->Save(saved); st.ok())
+      GB_LOG_INFO("saved it as {} for the next run", saved.string());
+    else
+      GB_LOG_WARN("could not save the index for the next run: {}", st.message());
+  } else {
+    GB_LOG_INFO("built {} over {} samples in {:.1f} s (save it with `gazebank index-build`)",
+                index->Describe(), bank.size(), index->build_seconds());
+  }
   return std::unique_ptr<tracker::KnnIndex>(std::move(index));
 }
 

@@ -27,6 +27,9 @@ struct IndexFlags {
   // that exists and was built with these options, else a fresh build.
   std::string index_file;
   bool no_saved_index = false;
+  // After a fresh build, save it as BANK.<kind> for the next run (set for the default bank, which
+  // lives in the user's cache; other banks are saved only when asked, with `index-build`).
+  bool save_built = false;
 
   // The tracking commands' default (`track`, `live`, `bench track`), chosen by `bench knn`
   // (README, "gazebank bench knn"): FAISS IVF, nprobe 32 - at the cost of FLANN's k-means tree

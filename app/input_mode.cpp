@@ -4,8 +4,18 @@
 #include <filesystem>
 
 #include "core/log.h"
+#include "tracker/v4l2_source.h"
 
 namespace gazebank::app {
+
+StatusOr<std::string> InputOrFirstCamera(const std::string& input) {
+  if (!input.empty()) return input;
+  GB_ASSIGN_OR_RETURN(const std::string camera,
+                      tracker::FindFirstCamera(tracker::ListVideoDevices()));
+  GB_LOG_INFO("no --input given: opening the first camera, {} (`gazebank devices` lists them)",
+              camera);
+  return camera;
+}
 
 void AddStillsFlag(CLI::App* cmd, bool* stills) {
   cmd->add_flag("--stills", *stills,

@@ -8,7 +8,13 @@
 
 #include <string>
 
+#include "core/status.h"
+
 namespace gazebank::app {
+
+// `input`, or when it is empty the first usable camera (tracker/v4l2_source.h FindFirstCamera),
+// saying which; an error says there is none and what to pass instead.
+StatusOr<std::string> InputOrFirstCamera(const std::string& input);
 
 // Adds --stills to a command.
 void AddStillsFlag(CLI::App* cmd, bool* stills);

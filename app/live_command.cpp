@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// `gazebank live --input (VIDEO | DIR) --bank FILE`: the tracker in a GLFW window. The frame
+// `gazebank live [--input CAMERA | VIDEO | DIR] [--bank FILE]`: the tracker in a GLFW window
+// (no --input: the first camera; no --bank: the default bank, app/default_bank.h). The frame
 // with its overlay (tracker/overlay.h) fills the window; a Dear ImGui panel shows FPS, per-stage
 // milliseconds and the settings. Keys: Space pause, L landmarks, A arrows, C crops, T text,
-// I exact/FLANN search, S save a screenshot, Q or Esc quit.
+// I exact/approximate search, S save a screenshot, Q or Esc quit.
 // `--screenshot FILE --frames N` saves the window after N frames and exits (for tests, under Xvfb).
 #include <GLFW/glfw3.h>
 #include <imgui.h>
@@ -21,6 +22,7 @@
 
 #include "app/camera_flags.h"
 #include "app/commands.h"
+#include "app/default_bank.h"
 #include "app/index_flags.h"
 #include "app/input_mode.h"
 #include "core/angles.h"
@@ -34,7 +36,7 @@ namespace gazebank::app {
 namespace {
 
 struct LiveFlags {
-  std::string input, bank, screenshot, landmarks = tracker::kDefaultShapePredictor;
+  std::string input, bank, assets, screenshot, landmarks = tracker::kDefaultShapePredictor;
   int frames = 0;  // with --screenshot: frames before the shot
   int k = 5;
   std::string keys;  // pressed at start, one a frame (for scripts and tests)
@@ -239,13 +241,17 @@ void DrawPanel(LiveState* st_out, const tracker::Pipeline& pipeline, const Searc
 StatusOr<ExitCode> RunLive(const LiveFlags& f) {
   auto camera = f.camera.Options();
   if (!camera.ok()) return UsageError(camera.status());
-  GB_ASSIGN_OR_RETURN(auto bank, f.index.OpenForMatching(f.bank));
-  GB_ASSIGN_OR_RETURN(auto source, tracker::OpenSource(f.input));
+  GB_ASSIGN_OR_RETURN(const std::string input, InputOrFirstCamera(f.input));
+  GB_ASSIGN_OR_RETURN(const std::string bank_path, BankOrDefault(f.bank, f.assets));
+  IndexFlags index_flags = f.index;
+  index_flags.save_built = f.bank.empty();  // the default bank: keep its index in the cache too
+  GB_ASSIGN_OR_RETURN(auto bank, index_flags.OpenForMatching(bank_path));
+  GB_ASSIGN_OR_RETURN(auto source, tracker::OpenSource(input));
   // The asked-for search goes into the pipeline, the other waits for I.
   IndexFlags other_flags = f.index;
   other_flags.kind = f.index.kind != "exact" ? "exact" : IndexFlags::ForTracking().kind;
   other_flags.index_file.clear();
-  GB_ASSIGN_OR_RETURN(auto index, f.index.Build(*bank));
+  GB_ASSIGN_OR_RETURN(auto index, index_flags.Build(*bank));
   Searches searches;
   if (auto other = other_flags.Build(*bank); other.ok())
     searches.standby = std::move(other).value();
@@ -258,11 +264,11 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
   po.landmarks.model_path = f.landmarks;
   po.stills = f.stills;
   GB_ASSIGN_OR_RETURN(auto pipeline, tracker::Pipeline::Create(*bank, std::move(index), po));
-  LogInputMode(f.input, f.stills);
+  LogInputMode(input, f.stills);
 
   tracker::Frame frame;
   GB_ASSIGN_OR_RETURN(const bool first, source->Next(&frame));
-  if (!first) return Status::Error(f.input + ": no frames");
+  if (!first) return Status::Error(input + ": no frames");
   GB_ASSIGN_OR_RETURN(auto window, LiveWindow::Open(frame.bgr.size(), f.screenshot.empty()));
 
   LiveState st;
@@ -330,9 +336,11 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
 Runner RegisterLive(CLI::App& app) {
   auto f = std::make_shared<LiveFlags>();
   auto* cmd = app.add_subcommand("live", "track gaze in a window (camera, video file or images)");
-  cmd->add_option("--input", f->input, "/dev/videoN camera, video file or folder of images")
-      ->required();
-  cmd->add_option("--bank", f->bank, "bank file")->required();
+  cmd->add_option("--input", f->input,
+                  "/dev/videoN camera, video file or folder of images (default: the first camera)");
+  cmd->add_option("--bank", f->bank,
+                  "bank file (default: the default bank, rendered once; gazebank bank-default)");
+  AddDefaultBankAssetsFlag(cmd, &f->assets);
   cmd->add_option("--k", f->k, "neighbours blended per eye")->capture_default_str();
   cmd->add_option("--landmarks", f->landmarks, "dlib 68-point shape predictor")
       ->capture_default_str();

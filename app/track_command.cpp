@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// `gazebank track --input (VIDEO | DIR) --bank FILE [--csv F] [--jsonl F] [--video F]`: the
-// pipeline on a file or image folder, headless, writing per-frame results.
+// `gazebank track [--input VIDEO | DIR | CAMERA] [--bank FILE] [--csv F] [--jsonl F] [--video F]`:
+// the pipeline headless, writing per-frame results (no --input: the first camera; no --bank: the
+// default bank, app/default_bank.h).
 #include <fmt/format.h>
 
 #include <atomic>
@@ -10,6 +11,7 @@
 
 #include "app/camera_flags.h"
 #include "app/commands.h"
+#include "app/default_bank.h"
 #include "app/index_flags.h"
 #include "app/input_mode.h"
 #include "core/exit_code.h"
@@ -28,7 +30,7 @@ std::atomic<bool> g_stop{false};
 void OnSignal(int) { g_stop = true; }
 
 struct TrackFlags {
-  std::string input, bank, csv, jsonl, video, landmarks = tracker::kDefaultShapePredictor;
+  std::string input, bank, assets, csv, jsonl, video, landmarks = tracker::kDefaultShapePredictor;
   int k = 5;
   int64_t max_frames = 0;
   std::string camera_size = "640x480";
@@ -48,13 +50,17 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
   if (!cs.ok() || !*cs) return UsageError(Status::Error("--camera-size: expected WIDTHxHEIGHT"));
   auto camera = f.camera.Options();
   if (!camera.ok()) return UsageError(camera.status());
-  GB_ASSIGN_OR_RETURN(auto bank, f.index.OpenForMatching(f.bank));
+  GB_ASSIGN_OR_RETURN(const std::string input, InputOrFirstCamera(f.input));
+  GB_ASSIGN_OR_RETURN(const std::string bank_path, BankOrDefault(f.bank, f.assets));
+  IndexFlags index_flags = f.index;
+  index_flags.save_built = f.bank.empty();  // the default bank: keep its index in the cache too
+  GB_ASSIGN_OR_RETURN(auto bank, index_flags.OpenForMatching(bank_path));
   so.camera_size = **cs;
   so.camera_fps = f.camera_fps;
   so.reconnect_attempts = f.reconnect;
   so.live = f.live;
-  GB_ASSIGN_OR_RETURN(auto source, tracker::OpenSource(f.input, so));
-  GB_ASSIGN_OR_RETURN(auto index, f.index.Build(*bank));
+  GB_ASSIGN_OR_RETURN(auto source, tracker::OpenSource(input, so));
+  GB_ASSIGN_OR_RETURN(auto index, index_flags.Build(*bank));
   tracker::PipelineOptions po;
   po.camera = *camera;
   po.k = f.k;
@@ -64,16 +70,17 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
   po.keep_crops = !f.video.empty();
   GB_ASSIGN_OR_RETURN(auto pipeline, tracker::Pipeline::Create(*bank, std::move(index), po));
   GB_LOG_INFO("input: {}", source->Describe());
-  LogInputMode(f.input, f.stills);
+  LogInputMode(input, f.stills);
   GB_LOG_INFO("bank: {} samples, crop {}; {}; k={}", bank->size(), bank->crop().ToString(),
               pipeline->index().Describe(), f.k);
 
   tracker::Frame frame;
   GB_ASSIGN_OR_RETURN(auto first, source->Next(&frame));
-  if (!first) return Status::Error(fmt::format("{}: no frames", f.input));
+  if (!first) return Status::Error(fmt::format("{}: no frames", input));
   GB_ASSIGN_OR_RETURN(auto outputs,
-                      tracker::TrackOutputs::Open({f.csv, f.jsonl, f.video}, source->nominal_fps(),
-                                                  frame.bgr.size()));
+                      tracker::TrackOutputs::Open(
+                          {f.csv, f.jsonl, f.video}, source->nominal_fps(), frame.bgr.size(),
+                          tracker::TrackHeader(input, *bank, pipeline->index().Describe())));
   const auto count = source->frame_count();
   ProgressReporter progress(count ? static_cast<uint64_t>(*count) : 0, {.label = "track"});
   int64_t frames = 0, with_face = 0, with_gaze = 0;
@@ -132,13 +139,16 @@ Runner RegisterTrack(CLI::App& app) {
   auto f = std::make_shared<TrackFlags>();
   auto* cmd =
       app.add_subcommand("track", "track gaze in a video, image folder or camera (headless)");
-  cmd->add_option("--input", f->input, "video file, folder of images or /dev/videoN")->required();
+  cmd->add_option("--input", f->input,
+                  "video file, folder of images or /dev/videoN camera (default: the first camera)");
   cmd->add_option("--camera-size", f->camera_size, "camera mode wanted (nearest offered is used)")
       ->capture_default_str();
   cmd->add_option("--camera-fps", f->camera_fps, "camera frame rate wanted")->capture_default_str();
   cmd->add_option("--reconnect", f->reconnect, "camera: reopen after an unplug this many times")
       ->capture_default_str();
-  cmd->add_option("--bank", f->bank, "bank file")->required();
+  cmd->add_option("--bank", f->bank,
+                  "bank file (default: the default bank, rendered once; gazebank bank-default)");
+  AddDefaultBankAssetsFlag(cmd, &f->assets);
   cmd->add_option("--csv", f->csv, "per-frame CSV (OpenFace gaze columns)");
   cmd->add_option("--jsonl", f->jsonl, "per-frame JSON lines with everything");
   cmd->add_option("--video", f->video, "overlay video (.mp4 or .avi)");

@@ -1,6 +1,8 @@
 # SPDX-License-Identifier: MIT
 add_library(gazebank_core
   angles.cpp
+  default_bank.cpp
+  paths.cpp
   eye.cpp
   bank.cpp
   descriptor.cpp

@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -32,8 +33,10 @@ double ProgressReporter::ElapsedSeconds() const {
 }
 
 std::string ProgressReporter::FormatLine(const std::string& label, uint64_t count, uint64_t total,
-                                         double elapsed_s, bool with_bar, int bar_width) {
-  const double rate = elapsed_s > 0 ? count / elapsed_s : 0.0;
+                                         double elapsed_s, bool with_bar, int bar_width,
+                                         uint64_t skipped) {
+  const uint64_t fresh = count - std::min(skipped, count);
+  const double rate = elapsed_s > 0 ? fresh / elapsed_s : 0.0;
   std::string line = label;
   if (total > 0) {
     const double frac = std::min(1.0, static_cast<double>(count) / total);
@@ -55,6 +58,11 @@ void ProgressReporter::Add(uint64_t n) {
   if (options_.enabled) MaybePrint(false);
 }
 
+void ProgressReporter::AddSkipped(uint64_t n) {
+  skipped_.fetch_add(n);
+  Add(n);
+}
+
 void ProgressReporter::MaybePrint(bool force) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (done_) return;
@@ -63,8 +71,8 @@ void ProgressReporter::MaybePrint(bool force) {
   const double interval = tty_ ? options_.bar_interval_s : options_.plain_interval_s;
   if (!force && since < interval) return;
   last_print_ = now;
-  const std::string line =
-      FormatLine(options_.label, count_.load(), total_, ElapsedSeconds(), tty_);
+  const std::string line = FormatLine(options_.label, count_.load(), total_, ElapsedSeconds(), tty_,
+                                      30, skipped_.load());
   if (tty_) {
     std::fprintf(out_, "\r%s\033[K", line.c_str());
   } else {
@@ -79,8 +87,8 @@ void ProgressReporter::Done() {
   if (done_) return;
   done_ = true;
   const double elapsed = ElapsedSeconds();
-  const uint64_t n = count_.load();
-  const double rate = elapsed > 0 ? n / elapsed : 0.0;
+  const uint64_t n = count_.load(), kept = std::min(skipped_.load(), n);
+  const double rate = elapsed > 0 ? (n - kept) / elapsed : 0.0;
   std::fprintf(out_, "%s%s: %llu done in %s (%.1f/s)\n", tty_ ? "\r\033[K" : "",
                options_.label.c_str(), static_cast<unsigned long long>(n),
                FormatDuration(elapsed).c_str(), rate);

@@ -31,6 +31,9 @@ class ProgressReporter {
   ProgressReporter& operator=(const ProgressReporter&) = delete;
 
   void Add(uint64_t n = 1);
+  // Counts `n` items done earlier (a resumed job's kept work): they advance the count and the bar
+  // but not the rate, so the ETA stays the time the remaining work takes.
+  void AddSkipped(uint64_t n);
   // Prints the final line (count, elapsed, mean rate). Idempotent.
   void Done();
 
@@ -39,8 +42,10 @@ class ProgressReporter {
 
   // The text of one status line (exposed for tests), e.g.
   // "render  420/1000  42.0%  35.1/s  ETA 16s".
+  // `skipped` of `count` were done earlier and are left out of the rate.
   static std::string FormatLine(const std::string& label, uint64_t count, uint64_t total,
-                                double elapsed_s, bool with_bar, int bar_width = 30);
+                                double elapsed_s, bool with_bar, int bar_width = 30,
+                                uint64_t skipped = 0);
 
  private:
   void MaybePrint(bool force);
@@ -48,7 +53,7 @@ class ProgressReporter {
   ProgressOptions options_;
   FILE* out_;
   bool tty_;
-  std::atomic<uint64_t> count_{0};
+  std::atomic<uint64_t> count_{0}, skipped_{0};
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_print_;
   std::mutex mutex_;

@@ -19,7 +19,8 @@ add_library(gazebank_synth
 target_include_directories(gazebank_synth PUBLIC ${GAZEBANK_ROOT})
 set(GAZEBANK_BUILTIN_PACK_DIR ${CMAKE_BINARY_DIR}/packs/builtin)
 target_compile_definitions(gazebank_synth PRIVATE GAZEBANK_SOURCE_DIR="${GAZEBANK_ROOT}"
-  GAZEBANK_BUILTIN_PACK_DIR="${GAZEBANK_BUILTIN_PACK_DIR}")
+  GAZEBANK_BUILTIN_PACK_DIR="${GAZEBANK_BUILTIN_PACK_DIR}"
+  GAZEBANK_INSTALL_DATA_REL="${GAZEBANK_INSTALL_DATA_REL}")
 target_link_libraries(gazebank_synth
   PUBLIC gazebank_core OpenGL::OpenGL OpenGL::EGL
   PRIVATE gazebank_warnings)

@@ -94,6 +94,9 @@ StatusOr<BankSample> RenderBankSample(Renderer& renderer, const EyeModelPack& pa
 namespace {
 
 // A finished bank at `path` whose metadata (provenance aside) equals `expected`.
+// The first time estimate is the rate between these two samples of a run.
+constexpr uint64_t kEstimateFrom = 40, kEstimateTo = 100;
+
 bool IsFinished(const fs::path& path, const json& expected) {
   std::error_code ec;
   if (!fs::exists(path, ec)) return false;
@@ -145,6 +148,7 @@ StatusOr<BankJobResult> RunBankJob(const BankJobOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<fs::path> chunk_files;
   int chunks_rendered = 0;
+  auto estimate_t0 = t0;
   for (uint64_t a = whole.start; a < whole.end(); a += span) {
     const IndexSet set{a, std::min(span, whole.end() - a), whole.shard_index, whole.shard_count};
     const fs::path file = parts / fmt::format("chunk-{}.bank", a);
@@ -153,7 +157,7 @@ StatusOr<BankJobResult> RunBankJob(const BankJobOptions& o) {
     chunk_meta["indices"] = set.ToJson();
     if (IsFinished(file, chunk_meta)) {
       result.reused += set.size();
-      progress.Add(set.size());
+      progress.AddSkipped(set.size());
       continue;
     }
     if (o.max_chunks > 0 && chunks_rendered == o.max_chunks) {
@@ -172,6 +176,17 @@ StatusOr<BankJobResult> RunBankJob(const BankJobOptions& o) {
       GB_RETURN_IF_ERROR(writer->Add(*norm, s.record));
       ++result.rendered;
       progress.Add();
+      // An early estimate of the whole run, from the rate between two early samples of this
+      // run (after the first skins' textures are decoded, a one-off cost per process).
+      if (result.rendered == kEstimateFrom) estimate_t0 = std::chrono::steady_clock::now();
+      if (result.rendered == kEstimateTo && whole.size() > result.reused + 2 * kEstimateTo) {
+        const double s_per =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - estimate_t0).count() /
+            static_cast<double>(kEstimateTo - kEstimateFrom);
+        const uint64_t left = whole.size() - result.reused - kEstimateTo;
+        GB_LOG_INFO("estimate: about {} for the {} samples left ({:.1f} ms/sample on this machine)",
+                    FormatDuration(s_per * static_cast<double>(left)), left, 1000.0 * s_per);
+      }
     }
     chunk_meta["provenance"] = provenance;
     GB_RETURN_IF_ERROR(writer->Finish(chunk_meta));

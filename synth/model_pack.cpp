@@ -15,8 +15,12 @@
 #include <nlohmann/json.hpp>
 
 #include "core/file_io.h"
+#include "core/paths.h"
 #include "synth/unity_frame.h"
 
+#ifndef GAZEBANK_INSTALL_DATA_REL
+#define GAZEBANK_INSTALL_DATA_REL "../share/gazebank"
+#endif
 #ifndef GAZEBANK_SOURCE_DIR
 #define GAZEBANK_SOURCE_DIR "."
 #endif
@@ -177,10 +181,14 @@ StatusOr<fs::path> FindUnityEyesPack(const std::string& explicit_dir) {
     if (usable(fs::path(env) / "unityeyes")) return fs::path(env) / "unityeyes";
     tried.push_back(fmt::format("$GAZEBANK_SHARED/unityeyes={}/unityeyes", env));
   }
-  for (const fs::path& p : {fs::path(GAZEBANK_SOURCE_DIR) / ".." / "shared" / "unityeyes",
-                            fs::path("..") / "shared" / "unityeyes"}) {
-    if (usable(p)) return fs::weakly_canonical(p);
-    tried.push_back(p.string());
+  // Beside the source tree (and the working folder) only for tools run from a build tree: an
+  // installed tool finds the pack where the user points it.
+  if (!InstalledPackDir()) {
+    for (const fs::path& p : {fs::path(GAZEBANK_SOURCE_DIR) / ".." / "shared" / "unityeyes",
+                              fs::path("..") / "shared" / "unityeyes"}) {
+      if (usable(p)) return fs::weakly_canonical(p);
+      tried.push_back(p.string());
+    }
   }
   std::string list;
   for (const auto& t : tried) list += "\n  " + t.string();
@@ -190,8 +198,15 @@ StatusOr<fs::path> FindUnityEyesPack(const std::string& explicit_dir) {
       "SkinTextures/, Eyeball/ ...).");
 }
 
+std::optional<fs::path> InstalledPackDir() {
+  static const std::optional<fs::path> dir =
+      InstalledDataDir(GAZEBANK_INSTALL_DATA_REL, "packs/builtin/pack.json");
+  return dir ? std::optional<fs::path>(*dir / "packs" / "builtin") : std::nullopt;
+}
+
 fs::path BuiltinPackDir() {
   if (const char* env = std::getenv("GAZEBANK_BUILTIN_PACK")) return env;
+  if (auto installed = InstalledPackDir()) return *installed;
   return GAZEBANK_BUILTIN_PACK_DIR;
 }
 
@@ -431,6 +446,15 @@ Status FindTextures(const fs::path& dir, const PackDescription& desc, EyeModelPa
 }
 
 }  // namespace
+
+StatusOr<std::string> ReadEyeModelPackName(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    return Status::Error(fmt::format("eye model pack {}: no such folder", dir.string()));
+  if (!fs::exists(dir / "pack.json", ec)) return UnityEyesDescription().name;
+  GB_ASSIGN_OR_RETURN(const PackDescription desc, ReadPackJson(dir / "pack.json"));
+  return desc.name;
+}
 
 StatusOr<EyeModelPack> LoadEyeModelPack(const fs::path& dir) {
   std::error_code ec;

@@ -15,6 +15,7 @@
 
 #include <array>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -134,15 +135,19 @@ struct EyeModelPack {
 };
 
 // Where the UnityEyes pack is looked for: `explicit_dir` if given (any pack folder), else
-// $GAZEBANK_ASSETS, else $GAZEBANK_SHARED/unityeyes, else ../shared/unityeyes beside the source
-// tree. Returns the first that exists, or an error listing what was tried and how to point at
-// the pack. With GAZEBANK_HIDE_UNITYEYES=1 the search finds nothing (CI runs the suite so, to
-// prove the project works from its own pack alone).
+// $GAZEBANK_ASSETS, else $GAZEBANK_SHARED/unityeyes, else (tools run from a build tree only)
+// ../shared/unityeyes beside the source tree. Returns the first that exists, or an error listing
+// what was tried and how to point at the pack. With GAZEBANK_HIDE_UNITYEYES=1 the search finds
+// nothing (CI runs the suite so, to prove the project works from its own pack alone).
 StatusOr<std::filesystem::path> FindUnityEyesPack(const std::string& explicit_dir = {});
 bool UnityEyesHidden();
 
-// The built-in pack the build generates (build/packs/builtin; GAZEBANK_BUILTIN_PACK overrides).
+// The built-in pack: $GAZEBANK_BUILTIN_PACK, else the installed one (<prefix>/share/gazebank/
+// packs/builtin, found from the running tool's own folder), else the one the build generates
+// (build/packs/builtin).
 std::filesystem::path BuiltinPackDir();
+// The installed built-in pack beside the running tool; nullopt when it runs from a build tree.
+std::optional<std::filesystem::path> InstalledPackDir();
 
 // Which pack a command uses, from its --assets value:
 //   "" or "auto": the UnityEyes pack when it is found (it is the more realistic, see README),
@@ -155,6 +160,9 @@ struct PackChoice {
   std::string why;
 };
 StatusOr<PackChoice> FindEyeModelPack(const std::string& assets);
+
+// The name a pack's banks record ("unityeyes", "builtin-v1"), read without loading the pack.
+StatusOr<std::string> ReadEyeModelPackName(const std::filesystem::path& dir);
 
 // Loads and validates a pack folder: the original UnityEyes assets (../shared/unityeyes, MIT;
 // layout and topology of SPEC.md) or a folder with a pack.json describing its topology and

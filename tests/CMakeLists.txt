@@ -139,6 +139,14 @@ if(TARGET gazebank)
   # Reproducible searches, saved indexes (#15, items 0 and 2).
   gazebank_clip_test(index index_test.sh)
 endif()
+# track and live with no --bank and no --input (#16, item 1).
+if(TARGET gazebank AND TARGET gazebank-synth)
+  add_test(NAME cli.default_bank
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/default_bank_test.sh $<TARGET_FILE:gazebank>
+                   $<TARGET_FILE:gazebank-synth> ${GAZEBANK_ROOT}/.cache/recordings/cap12.mp4
+                   ${CMAKE_CURRENT_BINARY_DIR}/default_bank_test)
+  set_tests_properties(cli.default_bank PROPERTIES SKIP_RETURN_CODE 77)
+endif()
 
 # The live window in a real X server (Xvfb), screenshot checked.
 if(TARGET gazebank AND GAZEBANK_HAVE_WINDOW)

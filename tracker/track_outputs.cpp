@@ -10,9 +10,21 @@
 #include <nlohmann/json.hpp>
 
 #include "core/file_io.h"
+#include "core/version.h"
 
 namespace gazebank::tracker {
 namespace fs = std::filesystem;
+
+nlohmann::json TrackHeader(const std::string& input, const Bank& bank, const std::string& search) {
+  const nlohmann::json& m = bank.info().metadata;
+  nlohmann::json b = {{"path", bank.path().string()},
+                      {"rows", bank.size()},
+                      {"payload_hash", fmt::format("{:016x}", bank.info().payload_hash)},
+                      {"crop", bank.crop().ToString()}};
+  for (const char* key : {"model_pack", "descriptor", "seed", "preset", "capture", "generator"})
+    if (m.contains(key)) b[key] = m[key];
+  return {{"input", input}, {"bank", b}, {"search", search}};
+}
 
 std::string CsvHeader() {
   std::string h =
@@ -127,7 +139,8 @@ TrackOutputs::~TrackOutputs() = default;
 bool TrackOutputs::wants_video() const { return !impl_->paths.video.empty(); }
 
 StatusOr<std::unique_ptr<TrackOutputs>> TrackOutputs::Open(const TrackOutputPaths& paths,
-                                                           double fps, cv::Size size) {
+                                                           double fps, cv::Size size,
+                                                           const nlohmann::json& header) {
   auto impl = std::make_unique<Impl>();
   impl->paths = paths;
   for (const fs::path& p : {paths.csv, paths.jsonl, paths.video}) {
@@ -147,6 +160,9 @@ StatusOr<std::unique_ptr<TrackOutputs>> TrackOutputs::Open(const TrackOutputPath
     impl->jsonl_tmp = TempPathFor(paths.jsonl);
     impl->jsonl.open(impl->jsonl_tmp);
     if (!impl->jsonl) return Status::Error("cannot write " + impl->jsonl_tmp.string());
+    nlohmann::json h = {{"format", "gazebank-track-jsonl"}, {"gazebank", GazebankVersion()}};
+    if (header.is_object()) h.update(header);
+    impl->jsonl << nlohmann::json{{"header", h}}.dump() << "\n";
   }
   if (!paths.video.empty()) {
     // The temporary keeps the extension: OpenCV picks the container from it.

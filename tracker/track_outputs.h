@@ -2,7 +2,11 @@
 // What `gazebank track` writes per frame: a CSV with OpenFace's gaze columns (frame, face_id,
 // timestamp, confidence, success, gaze_0_x .. gaze_1_z, gaze_angle_x, gaze_angle_y; eye 0 is the
 // left-most eye in the image) plus eye-corner and per-eye columns, a JSONL file with everything,
-// and an overlay video. Each goes to a temporary file beside its target and is renamed into place
+// and an overlay video. The JSONL file opens with one header line, {"header": {...}}: the
+// gazebank version that wrote it, the input, the bank (path, rows, payload hash, model pack,
+// descriptor) and the search, so a result can be traced to the build and bank that made it (the
+// CSV keeps OpenFace's plain layout, which its readers expect; the header is in the JSONL only).
+// Each goes to a temporary file beside its target and is renamed into place
 // by Finish(), so a target is either complete or untouched; a run stopped by damage in its input
 // still finishes what it wrote.
 #pragma once
@@ -11,6 +15,9 @@
 #include <memory>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
+#include "core/bank.h"
 #include "core/status.h"
 #include "tracker/pipeline.h"
 
@@ -23,8 +30,10 @@ struct TrackOutputPaths {
 class TrackOutputs {
  public:
   ~TrackOutputs();
+  // `header`: what the JSONL header line holds besides the version (TrackHeader).
   static StatusOr<std::unique_ptr<TrackOutputs>> Open(const TrackOutputPaths& paths, double fps,
-                                                      cv::Size frame_size);
+                                                      cv::Size frame_size,
+                                                      const nlohmann::json& header = {});
   bool wants_video() const;
   Status Write(const GazeResult& result, const cv::Mat* overlay_frame);
   Status Finish();
@@ -34,6 +43,10 @@ class TrackOutputs {
   explicit TrackOutputs(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
+
+// The JSONL header's content for a run: {"format", "gazebank" (version), "input", "bank": {path,
+// rows, payload_hash (hex), model_pack, descriptor, scene...}, "search"}.
+nlohmann::json TrackHeader(const std::string& input, const Bank& bank, const std::string& search);
 
 // The CSV header and one frame's rows (one per face; a single success=0 row when none).
 std::string CsvHeader();

@@ -11,9 +11,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <thread>
 
 #include <fmt/format.h>
@@ -347,6 +349,50 @@ StatusOr<std::unique_ptr<FrameSource>> OpenV4l2Camera(std::unique_ptr<V4l2Device
 StatusOr<std::unique_ptr<FrameSource>> OpenV4l2Camera(const std::string& path,
                                                       const V4l2Options& options) {
   return OpenV4l2Camera(MakeKernelV4l2Device(), path, options);
+}
+
+std::vector<std::string> ListVideoDevices(const std::filesystem::path& dir) {
+  std::vector<std::pair<long, std::string>> found;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("video", 0) != 0) continue;
+    const std::string digits = name.substr(5);
+    if (digits.empty() || !std::all_of(digits.begin(), digits.end(), ::isdigit)) continue;
+    found.emplace_back(std::stol(digits), e.path().string());
+  }
+  std::sort(found.begin(), found.end());
+  std::vector<std::string> paths;
+  for (auto& f : found) paths.push_back(std::move(f.second));
+  return paths;
+}
+
+StatusOr<std::string> FindFirstCamera(const std::vector<std::string>& paths,
+                                      const std::function<std::unique_ptr<V4l2Device>()>& make) {
+  if (paths.empty())
+    return Status::Error(
+        "no camera: there is no /dev/video* device. Plug one in (`gazebank devices` lists them), "
+        "or pass --input with a video file, a folder of images or a /dev/videoN path");
+  std::string why;
+  for (const std::string& p : paths) {
+    auto device = make();
+    auto info = QueryV4l2Device(*device, p);
+    if (!info.ok()) {
+      why += fmt::format("\n  {}: {}", p, info.message());
+      continue;
+    }
+    const bool usable_mode = std::any_of(info->modes.begin(), info->modes.end(), [](const auto& m) {
+      return m.format == "YUYV" || m.format == "MJPG";
+    });
+    if (info->capture && info->streaming && usable_mode) return p;
+    why += fmt::format("\n  {}: {} ({})", p, info->card,
+                       !info->capture     ? "not a capture device"
+                       : !info->streaming ? "no streaming I/O"
+                                          : "no YUYV or MJPEG mode");
+  }
+  return Status::Error(
+      "no usable camera among the video devices:" + why +
+      "\nPass --input with a video file, a folder of images or a /dev/videoN path");
 }
 
 }  // namespace gazebank::tracker

@@ -9,6 +9,8 @@
 // with `reconnect_attempts`, reopens it).
 #pragma once
 
+#include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -49,5 +51,16 @@ StatusOr<std::unique_ptr<FrameSource>> OpenV4l2Camera(std::unique_ptr<V4l2Device
 // The kernel device at `path`.
 StatusOr<std::unique_ptr<FrameSource>> OpenV4l2Camera(const std::string& path,
                                                       const V4l2Options& options);
+
+// The /dev/videoN entries of `dir`, in numeric order (video2 before video10).
+std::vector<std::string> ListVideoDevices(const std::filesystem::path& dir = "/dev");
+
+// The first of `paths` that is a streaming capture device with a YUYV or MJPEG mode (what
+// `track` and `live` open when no --input is given; a webcam's metadata node, which is not a
+// capture device, is passed over). An error says why each was passed over, or that there is none,
+// and what to pass instead. `make` gives a device for each query (the kernel's, or a fake).
+StatusOr<std::string> FindFirstCamera(
+    const std::vector<std::string>& paths,
+    const std::function<std::unique_ptr<V4l2Device>()>& make = MakeKernelV4l2Device);
 
 }  // namespace gazebank::tracker

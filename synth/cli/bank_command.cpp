@@ -1,15 +1,21 @@
 // SPDX-License-Identifier: MIT
-// `gazebank-synth bank` (render crops straight into a bank, synth/bank_job.h) and `bank-merge`
-// (join shard banks, core/bank.h).
+// `gazebank-synth bank` (render crops straight into a bank, synth/bank_job.h), `bank-default`
+// (the default bank's recipe, core/default_bank.h) and `bank-merge` (join shard banks,
+// core/bank.h).
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
+#include <filesystem>
 #include <vector>
 
 #include "core/bank.h"
+#include "core/default_bank.h"
 #include "core/exit_code.h"
 #include "core/log.h"
+#include "core/paths.h"
 #include "synth/bank_job.h"
 #include "synth/cli/commands.h"
+#include "synth/model_pack.h"
 
 namespace gazebank::synth::cli {
 namespace {
@@ -42,6 +48,65 @@ StatusOr<ExitCode> RunBank(const BankFlags& f) {
               job.out.string(), result.rendered, result.reused, result.seconds,
               result.rendered ? 1000.0 * result.seconds / result.rendered : 0.0,
               result.complete ? "" : "; not complete yet");
+  return result.complete ? kExitOk : kExitIncomplete;
+}
+
+struct BankDefaultFlags {
+  std::string assets, out;
+  uint64_t count = 0;  // 0: the recipe's
+  int max_chunks = 0;
+  bool path_only = false, refresh = false;
+};
+
+// The recipe as the bank job takes it: the same options `bank` parses from the recipe's flags
+// (`--count N --seed S --preset P --crop C --scene S`, every other flag at its default), so a bank
+// rendered either way is the same bank.
+StatusOr<BankJobOptions> RecipeJob(const BankRecipe& r, const std::string& assets,
+                                   const std::filesystem::path& out) {
+  BankJobOptions job;
+  job.out = out;
+  job.indices = IndexSet{.start = 1, .count = r.count};
+  job.seed = r.seed;
+  if (r.scene != "webcam" && r.scene != "unityeyes")
+    return Status::Error("unknown scene " + r.scene);
+  job.scene = r.scene == "webcam" ? SceneOptions::Webcam() : SceneOptions();
+  GB_ASSIGN_OR_RETURN(job.preset, ParsePreset(r.preset));
+  GB_ASSIGN_OR_RETURN(job.crop, CropGeometry::Parse(r.crop));
+  GB_ASSIGN_OR_RETURN(job.descriptor, DescriptorSpec::Parse(kDefaultBankDescriptor));
+  job.assets_dir = assets;
+  job.chunk = r.chunk;
+  return job;
+}
+
+StatusOr<ExitCode> RunBankDefault(const BankDefaultFlags& f) {
+  GB_ASSIGN_OR_RETURN(const PackChoice choice, FindEyeModelPack(f.assets));
+  GB_ASSIGN_OR_RETURN(const std::string pack, ReadEyeModelPackName(choice.dir));
+  BankRecipe recipe = DefaultBankRecipe();
+  if (f.count > 0) recipe.count = f.count;
+  std::filesystem::path out = f.out;
+  if (out.empty()) {
+    GB_ASSIGN_OR_RETURN(const std::filesystem::path cache, UserCacheDir());
+    out = cache / "banks" / BankRecipeFileName(recipe, pack);
+  }
+  if (f.path_only) {
+    std::printf("%s\n", out.c_str());
+    return kExitOk;
+  }
+  if (f.refresh) {
+    std::error_code ec;
+    std::filesystem::remove_all(out.string() + ".parts", ec);
+    if (std::filesystem::remove(out, ec))
+      GB_LOG_INFO("removed {}; rendering it again", out.string());
+  }
+  GB_LOG_INFO(
+      "default bank for the {} pack: {} ({} samples, seed {}, scene {}, preset {}, crop {})", pack,
+      out.string(), recipe.count, recipe.seed, recipe.scene, recipe.preset, recipe.crop);
+  GB_ASSIGN_OR_RETURN(BankJobOptions job, RecipeJob(recipe, f.assets, out));
+  job.max_chunks = f.max_chunks;
+  GB_ASSIGN_OR_RETURN(const BankJobResult result, RunBankJob(job));
+  if (result.rendered > 0)
+    GB_LOG_INFO("{}: rendered {}, kept {} from an earlier run, in {:.1f} s", out.string(),
+                result.rendered, result.reused, result.seconds);
   return result.complete ? kExitOk : kExitIncomplete;
 }
 
@@ -92,6 +157,27 @@ Runner RegisterBank(CLI::App& app) {
                   "stop after rendering this many chunks; rerun to continue (0 = no limit)")
       ->capture_default_str();
   return [f] { return ExitCodeOf(RunBank(*f)); };
+}
+
+Runner RegisterBankDefault(CLI::App& app) {
+  auto f = std::make_shared<BankDefaultFlags>();
+  const BankRecipe r = DefaultBankRecipe();
+  auto* cmd = app.add_subcommand(
+      "bank-default",
+      fmt::format("render the default bank ({} samples, --scene {}, --preset {}, --crop {}, seed "
+                  "{}) into the user's cache, resuming an interrupted run; --path prints where",
+                  r.count, r.scene, r.preset, r.crop, r.seed));
+  cmd->add_option("--assets", f->assets, kAssetsHelp);
+  cmd->add_flag("--path", f->path_only, "only print the bank's path");
+  cmd->add_flag("--refresh", f->refresh, "render it again from scratch");
+  cmd->add_option("--count", f->count, "samples, instead of the recipe's (a smaller test bank)");
+  cmd->add_option("--out", f->out, "bank file, instead of the one in the cache");
+  cmd->add_option("--max-chunks", f->max_chunks,
+                  fmt::format("stop after rendering this many chunks of {} samples; rerun to "
+                              "continue (0 = no limit)",
+                              r.chunk))
+      ->capture_default_str();
+  return [f] { return ExitCodeOf(RunBankDefault(*f)); };
 }
 
 Runner RegisterBankMerge(CLI::App& app) {

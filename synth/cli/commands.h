@@ -21,6 +21,7 @@ using Runner = std::function<int()>;
 Runner RegisterRender(CLI::App& app);
 Runner RegisterBank(CLI::App& app);
 Runner RegisterBankMerge(CLI::App& app);
+Runner RegisterBankDefault(CLI::App& app);
 Runner RegisterInteractive(CLI::App& app);  // only with GAZEBANK_HAVE_INTERACTIVE
 Runner RegisterBench(CLI::App& app);
 Runner RegisterPack(CLI::App& app);

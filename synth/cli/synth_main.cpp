@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   add(cli::RegisterRender(app));
   add(cli::RegisterBank(app));
   add(cli::RegisterBankMerge(app));
+  add(cli::RegisterBankDefault(app));
 #ifdef GAZEBANK_HAVE_INTERACTIVE
   add(cli::RegisterInteractive(app));
 #endif

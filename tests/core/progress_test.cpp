@@ -25,6 +25,18 @@ TEST(ProgressTest, LineShowsCountRateAndEta) {
   EXPECT_EQ(ProgressReporter::FormatLine("x", 0, 10, 0.0, false).find("nan"), std::string::npos);
 }
 
+TEST(ProgressTest, ResumedWorkIsLeftOutOfTheRate) {
+  // 600 of 1000 kept from an earlier run, 100 rendered in 10 s: 10/s, 300 left, ETA 30 s (not
+  // the 70/s and 4 s that counting the kept work would claim).
+  const std::string line = ProgressReporter::FormatLine("bank", 700, 1000, 10.0, false, 30, 600);
+  EXPECT_NE(line.find("700/1000"), std::string::npos) << line;
+  EXPECT_NE(line.find("10.0/s"), std::string::npos) << line;
+  EXPECT_NE(line.find("ETA 30s"), std::string::npos) << line;
+  // Everything kept and nothing new: no rate, no made-up ETA.
+  const std::string kept = ProgressReporter::FormatLine("bank", 600, 1000, 1.0, false, 30, 600);
+  EXPECT_NE(kept.find("ETA --"), std::string::npos) << kept;
+}
+
 TEST(ProgressTest, DurationFormat) {
   EXPECT_EQ(FormatDuration(12.4), "12s");
   EXPECT_EQ(FormatDuration(185), "3m05s");

@@ -15,6 +15,7 @@
 
 #include "core/angles.h"
 #include "core/file_io.h"
+#include "core/version.h"
 #include "tracker/gaze.h"
 #include "tracker/track_outputs.h"
 
@@ -123,6 +124,13 @@ TEST_F(PipelineTest, OutputsAppearOnlyWhenFinished) {
   EXPECT_EQ(std::count(csv->begin(), csv->end(), '\n'), 6);  // header + 5 frames
   EXPECT_EQ(csv->rfind("frame,face_id,timestamp,confidence,success,gaze_0_x", 0), 0u);
   EXPECT_GT(fs::file_size(paths.video), 0u);
+  // The JSONL opens with a header naming the build that wrote it; then one line per frame.
+  auto jsonl = ReadFile(paths.jsonl);
+  ASSERT_TRUE(jsonl.ok());
+  EXPECT_EQ(std::count(jsonl->begin(), jsonl->end(), '\n'), 6);
+  const auto header = nlohmann::json::parse(jsonl->substr(0, jsonl->find('\n')));
+  EXPECT_EQ(header.at("header").at("format"), "gazebank-track-jsonl");
+  EXPECT_EQ(header.at("header").at("gazebank"), GazebankVersion());
   EXPECT_FALSE(TrackOutputs::Open({dir_, {}, {}}, 25, {64, 48}).ok());  // a folder as output
 }
 

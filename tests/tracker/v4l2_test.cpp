@@ -7,6 +7,9 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include <filesystem>
+#include <fstream>
+
 #include "tests/tracker/fake_v4l2_device.h"
 
 namespace gazebank::tracker {
@@ -174,6 +177,49 @@ TEST(V4l2, ReconnectsAfterAnUnplugWhenAsked) {
   auto r = (*cam.source)->Next(&f);
   ASSERT_TRUE(r.ok()) << r.message();
   EXPECT_TRUE(*r);
+}
+
+TEST(V4l2, ListsVideoDevicesInNumericOrder) {
+  const std::filesystem::path dir =
+      std::filesystem::path(::testing::TempDir()) / "gazebank_v4l2_list";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  for (const char* name : {"video10", "video2", "video0", "videox", "vbi0", "video"})
+    std::ofstream(dir / name) << "";
+  const std::vector<std::string> want = {(dir / "video0").string(), (dir / "video2").string(),
+                                         (dir / "video10").string()};
+  EXPECT_EQ(ListVideoDevices(dir), want);
+  EXPECT_TRUE(ListVideoDevices(dir / "absent").empty());
+  std::filesystem::remove_all(dir);
+}
+
+TEST(V4l2, TheFirstCameraIsTheFirstUsableCaptureDevice) {
+  // A webcam's metadata node (not a capture device), a busy device and a grey-only one come
+  // first; the fourth is a camera.
+  std::vector<FakeCameraConfig> configs(4);
+  configs[0].capture = false;
+  configs[1].open_errno = EBUSY;
+  configs[2].modes = {{V4L2_PIX_FMT_GREY, 640, 480, {30}}};
+  size_t next = 0;
+  auto make = [&]() -> std::unique_ptr<V4l2Device> {
+    return std::make_unique<FakeV4l2Device>(configs.at(next++));
+  };
+  const std::vector<std::string> paths = {"/dev/video0", "/dev/video1", "/dev/video2",
+                                          "/dev/video3"};
+  auto first = FindFirstCamera(paths, make);
+  ASSERT_TRUE(first.ok()) << first.message();
+  EXPECT_EQ(*first, "/dev/video3");
+  // Without the camera: an error that names each device's fault and what to pass instead.
+  next = 0;
+  auto none = FindFirstCamera({paths.begin(), paths.begin() + 3}, make);
+  ASSERT_FALSE(none.ok());
+  for (const char* want :
+       {"/dev/video0", "not a capture device", "busy", "no YUYV or MJPEG", "--input"})
+    EXPECT_NE(none.message().find(want), std::string::npos) << want << "\n" << none.message();
+  auto empty = FindFirstCamera({}, make);
+  ASSERT_FALSE(empty.ok());
+  EXPECT_NE(empty.message().find("no camera"), std::string::npos) << empty.message();
+  EXPECT_NE(empty.message().find("--input"), std::string::npos) << empty.message();
 }
 
 TEST(V4l2, TheKernelPathSaysWhenThereIsNoCamera) {
