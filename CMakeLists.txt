@@ -44,6 +44,7 @@ set(GAZEBANK_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 include(GNUInstallDirs)
 file(RELATIVE_PATH GAZEBANK_INSTALL_DATA_REL ${CMAKE_INSTALL_FULL_BINDIR}
      ${CMAKE_INSTALL_FULL_DATADIR}/gazebank)
+set(GAZEBANK_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/gazebank)
 
 add_subdirectory(core)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/synth/CMakeLists.txt)
@@ -58,6 +59,11 @@ endif()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt AND TARGET gazebank_tracker)
   add_subdirectory(bench)
+endif()
+
+if(TARGET gazebank AND TARGET gazebank-synth)
+  include(cmake/install.cmake)
+  include(cmake/packaging.cmake)
 endif()
 
 if(GAZEBANK_BUILD_TESTS)

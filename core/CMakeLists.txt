@@ -17,7 +17,9 @@ add_library(gazebank_core
   random.cpp
   version.cpp
 )
-target_include_directories(gazebank_core PUBLIC ${GAZEBANK_ROOT})
+target_include_directories(gazebank_core PUBLIC $<BUILD_INTERFACE:${GAZEBANK_ROOT}>
+                           $<INSTALL_INTERFACE:${GAZEBANK_INSTALL_INCLUDEDIR}>)
+set_target_properties(gazebank_core PROPERTIES EXPORT_NAME core)
 # The version header, re-stamped at every build (cmake/version.cmake).
 set(GAZEBANK_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/gazebank_version.h)
 add_custom_target(gazebank_version_header
@@ -31,4 +33,4 @@ target_include_directories(gazebank_core PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(gazebank_core
   PUBLIC opencv_core opencv_imgproc opencv_imgcodecs glm::glm nlohmann_json::nlohmann_json
          spdlog::spdlog fmt::fmt
-  PRIVATE xxhash gazebank_warnings)
+  PRIVATE xxhash $<BUILD_INTERFACE:gazebank_warnings>)

@@ -16,14 +16,16 @@ add_library(gazebank_synth
   bank_job.cpp
   bench.cpp
 )
-target_include_directories(gazebank_synth PUBLIC ${GAZEBANK_ROOT})
+target_include_directories(gazebank_synth PUBLIC $<BUILD_INTERFACE:${GAZEBANK_ROOT}>
+                           $<INSTALL_INTERFACE:${GAZEBANK_INSTALL_INCLUDEDIR}>)
+set_target_properties(gazebank_synth PROPERTIES EXPORT_NAME synth)
 set(GAZEBANK_BUILTIN_PACK_DIR ${CMAKE_BINARY_DIR}/packs/builtin)
 target_compile_definitions(gazebank_synth PRIVATE GAZEBANK_SOURCE_DIR="${GAZEBANK_ROOT}"
   GAZEBANK_BUILTIN_PACK_DIR="${GAZEBANK_BUILTIN_PACK_DIR}"
   GAZEBANK_INSTALL_DATA_REL="${GAZEBANK_INSTALL_DATA_REL}")
 target_link_libraries(gazebank_synth
   PUBLIC gazebank_core OpenGL::OpenGL OpenGL::EGL
-  PRIVATE gazebank_warnings)
+  PRIVATE $<BUILD_INTERFACE:gazebank_warnings>)
 
 # The interactive window (GLFW, legacy GL to show the off-screen render); left out, with a
 # warning, where GLFW is missing.

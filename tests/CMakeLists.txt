@@ -146,6 +146,12 @@ if(TARGET gazebank AND TARGET gazebank-synth)
                    $<TARGET_FILE:gazebank-synth> ${GAZEBANK_ROOT}/.cache/recordings/cap12.mp4
                    ${CMAKE_CURRENT_BINARY_DIR}/default_bank_test)
   set_tests_properties(cli.default_bank PROPERTIES SKIP_RETURN_CODE 77)
+  # cmake --install, find_package(gazebank) from examples/, and the .deb (#16, items 2 and 3).
+  add_test(NAME install.tree_and_deb
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/install_test.sh ${CMAKE_BINARY_DIR}
+                   ${GAZEBANK_ROOT} ${GAZEBANK_ROOT}/.cache/recordings/cap12.mp4
+                   ${CMAKE_CURRENT_BINARY_DIR}/install_test)
+  set_tests_properties(install.tree_and_deb PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 # The live window in a real X server (Xvfb), screenshot checked.

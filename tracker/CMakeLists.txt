@@ -28,8 +28,10 @@ add_library(gazebank_tracker
   knn_study.cpp
   reduction.cpp
 )
-target_include_directories(gazebank_tracker PUBLIC ${GAZEBANK_ROOT})
+target_include_directories(gazebank_tracker PUBLIC $<BUILD_INTERFACE:${GAZEBANK_ROOT}>
+                           $<INSTALL_INTERFACE:${GAZEBANK_INSTALL_INCLUDEDIR}>)
+set_target_properties(gazebank_tracker PROPERTIES EXPORT_NAME tracker)
 target_include_directories(gazebank_tracker SYSTEM PRIVATE ${FLANN_INCLUDE_DIR})
 target_link_libraries(gazebank_tracker
   PUBLIC gazebank_core opencv_videoio opencv_calib3d
-  PRIVATE dlib::dlib OpenMP::OpenMP_CXX faiss xxhash ${LZ4_LIBRARY} gazebank_warnings)
+  PRIVATE dlib::dlib OpenMP::OpenMP_CXX faiss xxhash ${LZ4_LIBRARY} $<BUILD_INTERFACE:gazebank_warnings>)
