@@ -93,9 +93,12 @@ StatusOr<BankSample> RenderBankSample(Renderer& renderer, const EyeModelPack& pa
 
 namespace {
 
+// The first time estimate is the rate between these two samples of a run: by the first, every
+// skin texture has almost surely been decoded once (20 skins drawn at random: a one-off cost that
+// made an estimate over the first 100 samples 2.7 times too long), so the rate is the steady one.
+constexpr uint64_t kEstimateFrom = 150, kEstimateTo = 300;
+
 // A finished bank at `path` whose metadata (provenance aside) equals `expected`.
-// The first time estimate is the rate between these two samples of a run.
-constexpr uint64_t kEstimateFrom = 40, kEstimateTo = 100;
 
 bool IsFinished(const fs::path& path, const json& expected) {
   std::error_code ec;

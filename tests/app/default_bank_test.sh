@@ -4,25 +4,25 @@
 # use the default bank (core/default_bank.h) from the user's cache, rendering it on first use
 # and resuming a render that was stopped; `bank-default --path` says where it is without
 # rendering; with no --input they open the first camera or say there is none. The cache is a
-# scratch XDG_CACHE_HOME and the recipe is shrunk to 600 samples (GAZEBANK_DEFAULT_BANK_COUNT,
+# scratch XDG_CACHE_HOME and the recipe is shrunk to 700 samples (GAZEBANK_DEFAULT_BANK_COUNT,
 # the file name says so), which keeps the test to seconds; everything else is the real recipe.
 # Exit 77 (skipped) when the clip is missing.
 set -uo pipefail
 gazebank=$1 synth=$2 clip=$3 out=$4
 [ -f "$clip" ] || { echo "skipped: needs $clip (scripts/fetch-recordings)"; exit 77; }
 rm -rf "$out" && mkdir -p "$out"
-export XDG_CACHE_HOME=$out/cache GAZEBANK_DEFAULT_BANK_COUNT=600
+export XDG_CACHE_HOME=$out/cache GAZEBANK_DEFAULT_BANK_COUNT=700
 fail() { echo "FAIL: $1"; [ -n "${2:-}" ] && cat "$2"; exit 1; }
 
 pack=$("$synth" pack --name-only) || fail "gazebank-synth pack"
-want=$XDG_CACHE_HOME/gazebank/banks/webcam-paper-600-$pack.bank
+want=$XDG_CACHE_HOME/gazebank/banks/webcam-paper-700-$pack.bank
 path=$("$gazebank" bank-default --path) || fail "bank-default --path"
 [ "$path" = "$want" ] || fail "bank-default --path says $path, expected $want"
 [ ! -e "$path" ] || fail "--path rendered the bank"
 # The cache folder follows the XDG rules: HOME when XDG_CACHE_HOME is unset or relative; neither:
 # a clear refusal.
 [ "$(XDG_CACHE_HOME=relative HOME=/h "$gazebank" bank-default --path)" = \
-  "/h/.cache/gazebank/banks/webcam-paper-600-$pack.bank" ] || fail "relative XDG_CACHE_HOME not ignored"
+  "/h/.cache/gazebank/banks/webcam-paper-700-$pack.bank" ] || fail "relative XDG_CACHE_HOME not ignored"
 env -u XDG_CACHE_HOME -u HOME "$gazebank" bank-default --path >"$out/nohome.log" 2>&1 &&
   fail "no HOME and no XDG_CACHE_HOME accepted" "$out/nohome.log"
 grep -q "no cache folder" "$out/nohome.log" || fail "no clear message without a cache folder" "$out/nohome.log"
