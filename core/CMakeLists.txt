@@ -10,7 +10,9 @@ add_library(gazebank_core
   exit_code.cpp
   eye_sample.cpp
   file_io.cpp
+  image_io.cpp
   index_set.cpp
+  json_limits.cpp
   geometry.cpp
   log.cpp
   progress.cpp

@@ -11,6 +11,7 @@
 
 #include <bit>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <limits>
@@ -21,6 +22,7 @@
 
 #include "core/angles.h"
 #include "core/file_io.h"
+#include "core/json_limits.h"
 
 namespace gazebank {
 namespace fs = std::filesystem;
@@ -58,6 +60,27 @@ Status IoError(const fs::path& path, const char* what) {
 bool WriteAll(FILE* f, const void* data, size_t n) { return std::fwrite(data, 1, n, f) == n; }
 
 }  // namespace
+
+Status CheckBankRecord(const BankRecord& r) {
+  const float* floats[] = {&r.gaze_in_crop[0],   &r.gaze_in_crop[1],   &r.gaze_in_crop[2],
+                           &r.gaze_in_camera[0], &r.gaze_in_camera[1], &r.gaze_in_camera[2],
+                           &r.gaze_pitch_rad,    &r.gaze_yaw_rad,      &r.head_pitch_rad,
+                           &r.head_yaw_rad,      &r.roll_rad};
+  for (const float* f : floats)
+    if (!std::isfinite(*f)) return Status::Error("a value is not finite (NaN or infinite)");
+  for (const float* g : {r.gaze_in_crop, r.gaze_in_camera}) {
+    const double n2 = double{g[0]} * g[0] + double{g[1]} * g[1] + double{g[2]} * g[2];
+    if (n2 > kMaxRecordGazeNorm * kMaxRecordGazeNorm)
+      return Status::Error(
+          fmt::format("a gaze vector of length {:.4g} (at most 1)", std::sqrt(n2)));
+  }
+  for (const float a :
+       {r.gaze_pitch_rad, r.gaze_yaw_rad, r.head_pitch_rad, r.head_yaw_rad, r.roll_rad})
+    if (std::abs(a) > kMaxRecordAngleRad)
+      return Status::Error(fmt::format("an angle of {:.4g} rad (at most 2 pi)", a));
+  if (r.eye > 1) return Status::Error(fmt::format("eye {} (0 left or 1 right)", int{r.eye}));
+  return Status::Ok();
+}
 
 BankRecord MakeBankRecord(const EyeSample& sample, const CropTransform& transform, uint64_t seed,
                           uint64_t index) {
@@ -135,6 +158,8 @@ Status BankWriter::Add(std::span<const uint8_t> descriptor, const BankRecord& re
   Impl& m = *impl_;
   GB_CHECK_MSG(!m.finished, "BankWriter::Add after Finish");
   GB_CHECK_EQ(static_cast<int>(descriptor.size()), m.stride);
+  if (Status ok = CheckBankRecord(record); !ok.ok())
+    return ok.WithContext(fmt::format("record of sample {}", record.index));
   if (!WriteAll(m.main, descriptor.data(), descriptor.size()))
     return IoError(m.tmp, "cannot write");
   if (!WriteAll(m.records, &record, sizeof record)) return IoError(m.records_tmp, "cannot write");
@@ -179,7 +204,10 @@ Status BankWriter::Finish(const json& metadata) {
     copied += n;
   }
   if (copied != count_ * sizeof(BankRecord)) return IoError(m.records_tmp, "short read from");
-  const std::string meta = metadata.dump();
+  // Metadata is always an object (Bank::Open refuses others); none is the empty object.
+  if (!metadata.is_null() && !metadata.is_object())
+    return Status::Error("bank metadata must be a JSON object");
+  const std::string meta = metadata.is_null() ? std::string("{}") : metadata.dump();
   h.metadata_offset = h.records_offset + copied;
   h.metadata_bytes = meta.size();
   if (!WriteAll(m.main, meta.data(), meta.size())) return IoError(m.tmp, "cannot write");
@@ -257,7 +285,9 @@ StatusOr<std::unique_ptr<Bank>> Bank::Open(const fs::path& path, bool verify_pay
   auto fail = [&](const std::string& what) {
     return Status::Error(fmt::format("bank {}: {}", path.string(), what));
   };
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: a FIFO (or a device) named like a bank must not block the open; it is refused
+  // below as not a regular file. Regular files ignore the flag.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) return fail(std::strerror(errno));
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
@@ -304,6 +334,13 @@ StatusOr<std::unique_ptr<Bank>> Bank::Open(const fs::path& path, bool verify_pay
         h.quant_scale, h.quant_offset, kDescriptorQuantScale, kDescriptorQuantOffset));
   if (h.stride != static_cast<uint32_t>(DescriptorStride(crop)))
     return fail("descriptor stride does not match the crop size");
+  // Every size from the header is bounded by the file's own size before it is multiplied or
+  // added, so no product can wrap (a count of 2^58 once made the offsets agree at 0).
+  const uint64_t row_bytes = uint64_t{h.stride} + sizeof(BankRecord);
+  if (h.count > (bytes - kBankHeaderBytes) / row_bytes)
+    return fail(
+        fmt::format("the header's count {} does not fit in a file of {} bytes", h.count, bytes));
+  if (h.metadata_bytes > bytes) return fail("the header's metadata size exceeds the file");
   const uint64_t desc_bytes = h.count * h.stride;
   if (h.descriptors_offset != kBankHeaderBytes ||
       h.records_offset != h.descriptors_offset + desc_bytes ||
@@ -317,9 +354,22 @@ StatusOr<std::unique_ptr<Bank>> Bank::Open(const fs::path& path, bool verify_pay
     const uint64_t got = XXH3_64bits(base + kBankHeaderBytes, h.file_bytes - kBankHeaderBytes);
     if (got != h.payload_hash) return fail("the contents are corrupt (payload hash mismatch)");
   }
-  const std::string meta(reinterpret_cast<const char*>(base + h.metadata_offset), h.metadata_bytes);
-  json metadata = json::parse(meta, nullptr, false);
-  if (metadata.is_discarded()) return fail("the metadata is not valid JSON");
+  const std::string_view meta(reinterpret_cast<const char*>(base + h.metadata_offset),
+                              h.metadata_bytes);
+  auto parsed = ParseJsonLimited(meta, "metadata");
+  if (!parsed.ok()) return fail(parsed.message());
+  json metadata = std::move(parsed).value();
+  if (!metadata.is_object()) return fail("the metadata is not a JSON object");
+  if (auto c = metadata.find("crop");
+      c != metadata.end() && (!c->is_string() || c->get<std::string>() != crop.ToString()))
+    return fail(fmt::format("the metadata's crop {} contradicts the header's {}", c->dump(),
+                            crop.ToString()));
+  // Records hold the answers the tracker returns: a non-finite or non-unit gaze is refused here,
+  // not carried into results.
+  const auto* records = reinterpret_cast<const BankRecord*>(base + h.records_offset);
+  for (uint64_t i = 0; i < h.count; ++i)
+    if (Status r = CheckBankRecord(records[i]); !r.ok())
+      return fail(fmt::format("record {}: {}", i, r.message()));
   bank->info_.crop = crop;
   bank->info_.count = h.count;
   bank->info_.stride = h.stride;

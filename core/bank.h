@@ -49,6 +49,13 @@ struct BankRecord {
 };
 static_assert(sizeof(BankRecord) == 64);
 
+// What a record may hold (Bank::Open and BankWriter::Add refuse others): finite values, gaze
+// vectors no longer than 1 (unit, or zero where a test leaves one unset), angles within +-2 pi,
+// eye 0 or 1.
+inline constexpr double kMaxRecordGazeNorm = 1.001;
+inline constexpr double kMaxRecordAngleRad = 6.2832;
+Status CheckBankRecord(const BankRecord& record);
+
 // The record of a sample aligned by `transform` (labels from its metadata).
 BankRecord MakeBankRecord(const EyeSample& sample, const CropTransform& transform, uint64_t seed,
                           uint64_t index);

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "core/index_set.h"
 #include "core/log.h"
 
 #include "core/paths.h"
@@ -14,10 +15,9 @@ namespace gazebank {
 BankRecipe DefaultBankRecipe() {
   BankRecipe r;
   if (const char* env = std::getenv("GAZEBANK_DEFAULT_BANK_COUNT"); env && *env) {
-    char* end = nullptr;
-    const unsigned long long n = std::strtoull(env, &end, 10);
-    if (end && *end == '\0' && n > 0)
-      r.count = n;
+    auto n = ParseUnsigned(env, kMaxJobSamples);
+    if (n.ok() && *n > 0)
+      r.count = *n;
     else
       GB_LOG_WARN("GAZEBANK_DEFAULT_BANK_COUNT={} is not a positive count; using {}", env, r.count);
   }

@@ -11,6 +11,7 @@
 
 #include "core/angles.h"
 #include "core/file_io.h"
+#include "core/json_limits.h"
 
 namespace gazebank {
 namespace fs = std::filesystem;
@@ -230,10 +231,68 @@ StatusOr<std::vector<double>> ParseTuple(const std::string& text, size_t expecte
   return out;
 }
 
+namespace {
+
+// A texture is named, not pathed: a name that could leave the pack's folder is refused.
+Status CheckTextureName(const std::string& key, const std::string& name) {
+  if (name.empty() || name.size() > kMaxTextureNameLength ||
+      name.find_first_of("/\\") != std::string::npos || name.find("..") != std::string::npos ||
+      name.find('\0') != std::string::npos)
+    return KeyError(key, fmt::format("'{}' is not a texture name (no folders, at most {} "
+                                     "characters)",
+                                     name.substr(0, 64), kMaxTextureNameLength));
+  return Status::Ok();
+}
+
+Status CheckPhysicalRanges(const EyeSample& s) {
+  if (s.image_size.width > kMaxSampleImageSide || s.image_size.height > kMaxSampleImageSide)
+    return Status::Error(fmt::format("image size {}x{} is beyond {} px", s.image_size.width,
+                                     s.image_size.height, kMaxSampleImageSide));
+  const double w = s.image_size.width, h = s.image_size.height;
+  for (const auto* set : {&s.interior_margin, &s.caruncle, &s.iris})
+    for (const ImageLandmark& lm : *set)
+      if (std::abs(lm.px.x - w / 2) > (kMaxLandmarkOutsideImages + 0.5) * w ||
+          std::abs(lm.px.y - h / 2) > (kMaxLandmarkOutsideImages + 0.5) * h ||
+          std::abs(lm.depth_mm) > kMaxLandmarkDepthMm)
+        return Status::Error(
+            fmt::format("a landmark at ({}, {}) px, depth {} mm, is far outside "
+                        "the {}x{} image",
+                        lm.px.x, lm.px.y, lm.depth_mm, w, h));
+  if (std::abs(s.pupil_size) > kMaxAbsPupil)
+    return KeyError("eye_details.pupil_size",
+                    fmt::format("{} is beyond +-{}", s.pupil_size, kMaxAbsPupil));
+  if (!(s.iris_size >= kMinIrisSize && s.iris_size <= kMaxIrisSize))
+    return KeyError("eye_details.iris_size",
+                    fmt::format("{} is outside [{}, {}]", s.iris_size, kMinIrisSize, kMaxIrisSize));
+  for (size_t i = 0; i < s.pca_shape_coeffs.size(); ++i)
+    if (std::abs(s.pca_shape_coeffs[i]) > kMaxAbsShapeCoeffM)
+      return KeyError(
+          fmt::format("eye_region_details.pca_shape_coeffs[{}]", i),
+          fmt::format("{} m is beyond +-{} m", s.pca_shape_coeffs[i], kMaxAbsShapeCoeffM));
+  const auto& l = s.lighting;
+  for (auto [v, key] : {std::pair{l.skybox_exposure, "skybox_exposure"},
+                        std::pair{l.ambient_intensity, "ambient_intensity"},
+                        std::pair{l.light_intensity, "light_intensity"}})
+    if (!(v >= 0 && v <= kMaxLightValue))
+      return KeyError(std::string("lighting_details.") + key,
+                      fmt::format("{} is outside [0, {}]", v, kMaxLightValue));
+  for (double a : {l.skybox_rotation_deg, l.light_rotation_deg.x, l.light_rotation_deg.y,
+                   l.light_rotation_deg.z})
+    if (std::abs(a) > kMaxAbsAngleDeg)
+      return KeyError("lighting_details",
+                      fmt::format("rotation {} deg is beyond +-{}", a, kMaxAbsAngleDeg));
+  GB_RETURN_IF_ERROR(CheckTextureName("eye_details.iris_texture", s.iris_texture));
+  GB_RETURN_IF_ERROR(CheckTextureName("lighting_details.skybox_texture", l.skybox_texture));
+  GB_RETURN_IF_ERROR(
+      CheckTextureName("eye_region_details.primary_skin_texture", s.primary_skin_texture));
+  return Status::Ok();
+}
+
+}  // namespace
+
 StatusOr<EyeSample> ParseEyeSampleJson(const std::string& text,
                                        std::optional<cv::Size> image_size) {
-  json root = json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (root.is_discarded()) return Status::Error("not valid JSON");
+  GB_ASSIGN_OR_RETURN(json root, ParseJsonLimited(text, "sample JSON"));
   if (!root.is_object()) return Status::Error("expected a JSON object at the top level");
 
   EyeSample s;
@@ -269,8 +328,12 @@ StatusOr<EyeSample> ParseEyeSampleJson(const std::string& text,
 
   GB_ASSIGN_OR_RETURN(auto eye, Child(root, "", "eye_details"));
   GB_ASSIGN_OR_RETURN(auto look, GetTuple(*eye, "eye_details", "look_vec", 4));
+  // Each component first, so that the length cannot overflow (1e308 would pass as infinite).
+  for (int i = 0; i < 3; ++i)
+    if (!(std::abs(look[i]) <= 1.0 + kLookVecNormTolerance))
+      return KeyError("eye_details.look_vec", "is not a unit vector");
   const glm::dvec3 look_unity(look[0], look[1], look[2]);
-  if (!(glm::length(look_unity) > 0.5))
+  if (!(std::abs(glm::length(look_unity) - 1.0) <= kLookVecNormTolerance))
     return KeyError("eye_details.look_vec", "is not a unit vector");
   s.gaze_in_camera = glm::normalize(glm::dvec3(look_unity.x, -look_unity.y, look_unity.z));
   GB_ASSIGN_OR_RETURN(auto pupil, GetNumber(*eye, "eye_details", "pupil_size"));
@@ -307,8 +370,13 @@ StatusOr<EyeSample> ParseEyeSampleJson(const std::string& text,
   s.primary_skin_texture = skin;
 
   GB_ASSIGN_OR_RETURN(auto head, GetTuple(root, "", "head_pose", 3));
+  for (size_t i = 0; i < head.size(); ++i)
+    if (std::abs(head[i]) > kMaxAbsAngleDeg)
+      return KeyError("head_pose",
+                      fmt::format("angle {} deg is beyond +-{}", head[i], kMaxAbsAngleDeg));
   s.camera_pitch_rad = DegToRad(WrapAngleDeg(head[0]));
   s.camera_yaw_rad = DegToRad(WrapAngleDeg(head[1] - 180.0));
+  GB_RETURN_IF_ERROR(CheckPhysicalRanges(s));
   return s;
 }
 

@@ -93,6 +93,19 @@ struct EyeSample {
   // banks, the tracker and `gazebank inspect`.
 };
 
+// What ParseEyeSampleJson accepts: the ranges physics and the generator allow, generously (values
+// outside them are corrupt or hostile, and would render NaNs or nonsense without a warning).
+inline constexpr int kMaxSampleImageSide = 16384;                // pixels
+inline constexpr double kMaxLandmarkOutsideImages = 4.0;         // image sizes beyond the frame
+inline constexpr double kMaxLandmarkDepthMm = 10000.0;           // |depth|
+inline constexpr double kLookVecNormTolerance = 0.01;            // | |look_vec| - 1 |
+inline constexpr double kMaxAbsPupil = 2.0;                      // rho = N(0,1)/5: 10 sigma
+inline constexpr double kMinIrisSize = 0.5, kMaxIrisSize = 1.5;  // UnityEyes draws [0.9, 1.0]
+inline constexpr double kMaxAbsShapeCoeffM = 0.5;     // metres; UnityEyes' are within 0.02
+inline constexpr double kMaxAbsAngleDeg = 720.0;      // head_pose, light and skybox rotations
+inline constexpr double kMaxLightValue = 100.0;       // exposure and intensities, >= 0
+inline constexpr size_t kMaxTextureNameLength = 128;  // texture names: no '/', '\\' or ".."
+
 // Parses UnityEyes JSON text. The image size comes from the "gazebank" extras when present, else
 // from `image_size` (original UnityEyes files do not record it); with neither, an error says so.
 StatusOr<EyeSample> ParseEyeSampleJson(const std::string& text,

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "core/index_set.h"
 
+#include <charconv>
+
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
@@ -48,14 +50,31 @@ StatusOr<IndexSet> IndexSet::FromJson(const json& j) {
   return s;
 }
 
+StatusOr<uint64_t> ParseUnsigned(const std::string& text, uint64_t max) {
+  uint64_t v = 0;
+  const char* first = text.data();
+  const char* last = first + text.size();
+  const auto [ptr, ec] = std::from_chars(first, last, v);
+  if (text.empty() || text[0] == '-' || text[0] == '+' || ec == std::errc::invalid_argument ||
+      ptr != last)
+    return Status::Error(fmt::format("'{}' is not a non-negative whole number", text));
+  if (ec == std::errc::result_out_of_range || v > max)
+    return Status::Error(fmt::format("'{}' is more than {}", text, max));
+  return v;
+}
+
 Status ParseShard(const std::string& text, IndexSet* set) {
-  int index = 0, count = 0;
-  char slash = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &index, &slash, &count, &extra) != 3 || slash != '/' ||
-      count < 1 || index < 0 || index >= count)
-    return Status::Error(fmt::format("'{}': expected K/N with 0 <= K < N, e.g. 0/4", text));
-  set->shard_index = index;
-  set->shard_count = count;
+  const auto bad = [&] {
+    return Status::Error(
+        fmt::format("'{}': expected K/N with 0 <= K < N <= {}, e.g. 0/4", text, kMaxShards));
+  };
+  const size_t slash = text.find('/');
+  if (slash == std::string::npos) return bad();
+  auto k = ParseUnsigned(text.substr(0, slash), kMaxShards);
+  auto n = ParseUnsigned(text.substr(slash + 1), kMaxShards);
+  if (!k.ok() || !n.ok() || *n < 1 || *k >= *n) return bad();
+  set->shard_index = static_cast<int>(*k);
+  set->shard_count = static_cast<int>(*n);
   return Status::Ok();
 }
 

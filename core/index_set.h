@@ -29,7 +29,18 @@ struct IndexSet {
   static StatusOr<IndexSet> FromJson(const nlohmann::json& j);
 };
 
-// "K/N" (0 <= K < N): a shard as the CLI's --shard gives it. Sets shard_index and shard_count.
+// Bounds on what a job may ask for: more samples than this in one job, or more shards, is a typo
+// or an attack, not a plan (a 10M bank is 1/1000 of the count).
+inline constexpr uint64_t kMaxJobSamples = 10'000'000'000ULL;
+inline constexpr int kMaxShards = 1'000'000;
+inline constexpr uint64_t kMaxSampleIndex = uint64_t{1} << 53;  // exact in a JSON double
+
+// "K/N" (0 <= K < N <= kMaxShards): a shard as the CLI's --shard gives it. Sets shard_index and
+// shard_count.
 Status ParseShard(const std::string& text, IndexSet* set);
+
+// A non-negative decimal integer of at most `max`: digits only (no sign, no spaces), so that
+// "-1" is refused rather than read as 2^64 - 1 and "99999999999999999999" rather than saturated.
+StatusOr<uint64_t> ParseUnsigned(const std::string& text, uint64_t max);
 
 }  // namespace gazebank

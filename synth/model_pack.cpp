@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/file_io.h"
+#include "core/json_limits.h"
 #include "core/paths.h"
 #include "synth/unity_frame.h"
 
@@ -285,8 +286,9 @@ Status ReadIndexList(const nlohmann::json& topology, const char* key, std::array
 StatusOr<PackDescription> ReadPackJson(const fs::path& path) {
   GB_ASSIGN_OR_RETURN(auto text, ReadFile(path));
   PackDescription d;
+  GB_ASSIGN_OR_RETURN(const nlohmann::json j, ParseJsonLimited(text, path.string()));
+  if (!j.is_object()) return Status::Error(path.string() + ": not a JSON object");
   try {
-    const auto j = nlohmann::json::parse(text);
     if (j.value("format", "") != "gazebank-eye-model-pack")
       return Status::Error(path.string() + ": not a gazebank eye model pack description");
     d.name = fmt::format("{}-v{}", j.at("name").get<std::string>(), j.at("version").get<int>());

@@ -99,6 +99,17 @@ gazebank_cli_failure(bench_bad_size 2 "--size: '400': expected WIDTHxHEIGHT" $<T
 gazebank_cli_failure(track_bad_camera_size 2 "--camera-size" $<TARGET_FILE:gazebank> track --input x --bank ${tmp}/missing.bank --camera-size 0x3)
 gazebank_cli_failure(synth_bank_bad_crop 2 "--crop: crop geometry" $<TARGET_FILE:gazebank-synth> bank --out ${tmp}/x.bank --crop 60x38:50,19,10,19)
 gazebank_cli_failure(synth_render_bad_shard 2 "--shard: '2/2'" $<TARGET_FILE:gazebank-synth> render --out ${tmp}/r --shard 2/2)
+# Unsigned flags are read as such: a sign or an overflow is refused, not wrapped (#14).
+gazebank_cli_failure(synth_render_count_negative 105 "--count: '-1' is not a non-negative whole number" $<TARGET_FILE:gazebank-synth> render --out ${tmp}/r --count -1)
+gazebank_cli_failure(synth_render_count_huge 105 "--count: '99999999999999999999' is more than" $<TARGET_FILE:gazebank-synth> render --out ${tmp}/r --count 99999999999999999999)
+gazebank_cli_failure(synth_render_start_negative 105 "--start: '-5' is not a non-negative" $<TARGET_FILE:gazebank-synth> render --out ${tmp}/r --count 2 --start -5)
+gazebank_cli_failure(synth_render_shard_huge 2 "--shard: '1/99999999999'" $<TARGET_FILE:gazebank-synth> render --out ${tmp}/r --shard 1/99999999999)
+gazebank_cli_failure(synth_bank_count_negative 105 "--count: '-1'" $<TARGET_FILE:gazebank-synth> bank --out ${tmp}/x.bank --count -1)
+# A FIFO named like a bank is refused at once, not waited on in open().
+execute_process(COMMAND rm -f ${tmp}/fifo.bank)
+execute_process(COMMAND mkfifo ${tmp}/fifo.bank)
+gazebank_cli_failure(bank_info_fifo 1 "not a regular file" $<TARGET_FILE:gazebank> bank-info ${tmp}/fifo.bank)
+set_tests_properties(cli.bank_info_fifo PROPERTIES TIMEOUT 30)
 gazebank_cli_failure(synth_render_bad_gaze 2 "--gaze: '0,0,30'" $<TARGET_FILE:gazebank-synth> render --out ${tmp}/r --gaze 0,0,30)
 gazebank_cli_failure(synth_bank_out_is_folder 1 "is a folder" $<TARGET_FILE:gazebank-synth> bank --out ${tmp} --assets ${tmp})
 gazebank_cli_failure(synth_merge_missing 1 "bank .*missing.bank" $<TARGET_FILE:gazebank-synth> bank-merge ${tmp}/missing.bank --out ${tmp}/m.bank)

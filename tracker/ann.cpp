@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 #include "core/bytes.h"
+#include "core/json_limits.h"
 
 #include "core/file_io.h"
 #include "core/log.h"
@@ -221,9 +222,11 @@ StatusOr<std::unique_ptr<AnnIndex>> AnnIndex::Load(const Bank& bank,
   size_t off = sizeof kIndexMagic;
   uint64_t hlen = 0;
   if (!TakeBytes(file, &off, &hlen) || hlen > file.size() - off) return fail("truncated header");
-  const nlohmann::json header = nlohmann::json::parse(file.substr(off, hlen), nullptr, false);
+  auto parsed = ParseJsonLimited(file.substr(off, hlen), "the header");
   off += hlen;
-  if (header.is_discarded() || !header.is_object()) return fail("the header is not valid JSON");
+  if (!parsed.ok()) return fail(parsed.message());
+  const nlohmann::json header = std::move(parsed).value();
+  if (!header.is_object()) return fail("the header is not a JSON object");
   if (header.value("format", 0) != kIndexFormat)
     return fail(fmt::format("format {} is not supported (this build reads {})",
                             header.value("format", 0), kIndexFormat));

@@ -13,6 +13,7 @@
 #include "core/angles.h"
 #include "core/check.h"
 #include "core/eye_sample.h"
+#include "core/image_io.h"
 #include "core/progress.h"
 #include "tracker/dataset.h"
 #include "tracker/gaze.h"
@@ -55,12 +56,12 @@ StatusOr<RealismResult> EvaluateRealism(const Bank& bank, const KnnIndex& index,
     std::vector<PreparedEye> eyes;
     std::vector<size_t> which;
     for (size_t i = b; i < std::min(images.size(), b + o.batch); ++i) {
-      cv::Mat img = cv::imread(images[i].string(), cv::IMREAD_GRAYSCALE);
-      if (img.empty()) {
-        result.invalid.push_back({images[i], "cannot read the image"});
+      auto img = ReadImageFile(images[i], cv::IMREAD_GRAYSCALE);
+      if (!img.ok()) {  // missing, truncated or undecodable: listed, never scored
+        result.invalid.push_back({images[i], img.message()});
         continue;
       }
-      auto eye = PrepareCrop(img, bank.crop());
+      auto eye = PrepareCrop(*img, bank.crop());
       if (!eye.ok()) {
         result.invalid.push_back({images[i], eye.message()});
         continue;

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "tracker/frame_source.h"
 
+#include "core/image_io.h"
+#include "core/log.h"
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -150,10 +153,21 @@ class ImageFolderSource final : public FrameSource {
   ImageFolderSource(fs::path dir, std::vector<fs::path> files)
       : dir_(std::move(dir)), files_(std::move(files)) {}
   StatusOr<bool> Next(Frame* frame) override {
-    if (next_ >= files_.size()) return false;
-    const fs::path& p = files_[next_];
-    cv::Mat img = cv::imread(p.string(), cv::IMREAD_COLOR);
-    if (img.empty()) return Status::Error(fmt::format("{}: cannot read the image", p.string()));
+    // An unreadable or truncated image is reported and skipped (the rest of the folder is still
+    // processed); damage() then says how many were, so the run ends "incomplete" (exit 3).
+    cv::Mat img;
+    while (img.empty()) {
+      if (next_ >= files_.size()) return false;
+      auto read = ReadImageFile(files_[next_], cv::IMREAD_COLOR);
+      if (read.ok()) {
+        img = std::move(read).value();
+        break;
+      }
+      GB_LOG_WARN("skipping {}", read.message());
+      if (skipped_.empty()) first_skipped_ = read.message();
+      skipped_.push_back(files_[next_]);
+      ++next_;
+    }
     frame->bgr = img;
     frame->index = static_cast<int64_t>(next_);
     frame->timestamp_s = next_ / 30.0;
@@ -168,11 +182,18 @@ class ImageFolderSource final : public FrameSource {
     return static_cast<int64_t>(files_.size());
   }
   double nominal_fps() const override { return 30; }
+  std::optional<std::string> damage() const override {
+    if (skipped_.empty()) return std::nullopt;
+    return fmt::format("{} of the {} images could not be read and were skipped (the first: {})",
+                       skipped_.size(), files_.size(), first_skipped_);
+  }
 
  private:
   fs::path dir_;
   std::vector<fs::path> files_;
   size_t next_ = 0;
+  std::vector<fs::path> skipped_;
+  std::string first_skipped_;
 };
 
 }  // namespace

@@ -152,7 +152,9 @@ Runner RegisterBank(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--supersample", f->job.supersample, "canvas = crop size x this")
       ->capture_default_str();
-  cmd->add_option("--chunk", f->job.chunk, "samples per resumable chunk")->capture_default_str();
+  cmd->add_option("--chunk", f->job.chunk, "samples per resumable chunk")
+      ->check(UnsignedAtMost(kMaxJobSamples))
+      ->capture_default_str();
   cmd->add_option("--max-chunks", f->job.max_chunks,
                   "stop after rendering this many chunks; rerun to continue (0 = no limit)")
       ->capture_default_str();
@@ -170,7 +172,8 @@ Runner RegisterBankDefault(CLI::App& app) {
   cmd->add_option("--assets", f->assets, kAssetsHelp);
   cmd->add_flag("--path", f->path_only, "only print the bank's path");
   cmd->add_flag("--refresh", f->refresh, "render it again from scratch");
-  cmd->add_option("--count", f->count, "samples, instead of the recipe's (a smaller test bank)");
+  cmd->add_option("--count", f->count, "samples, instead of the recipe's (a smaller test bank)")
+      ->check(UnsignedAtMost(kMaxJobSamples));
   cmd->add_option("--out", f->out, "bank file, instead of the one in the cache");
   cmd->add_option("--max-chunks", f->max_chunks,
                   fmt::format("stop after rendering this many chunks of {} samples; rerun to "

@@ -44,6 +44,17 @@ struct DistributionFlags {
   Status Parse(IndexSet* indices, SceneOptions* scene, Preset* preset) const;
 };
 
+// A check for an unsigned flag (core/index_set.h ParseUnsigned): "-1" is refused with the flag's
+// name, not wrapped to 2^64 - 1 by the conversion.
+inline CLI::Validator UnsignedAtMost(uint64_t max) {
+  return CLI::Validator(
+      [max](std::string& text) {
+        auto v = ParseUnsigned(text, max);
+        return v.ok() ? std::string() : v.message();
+      },
+      "UINT");
+}
+
 // A "WxH" flag value; errors name the flag.
 StatusOr<cv::Size> ParseSizeFlag(const std::string& text, const std::string& flag);
 

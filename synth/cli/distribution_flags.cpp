@@ -6,11 +6,17 @@
 namespace gazebank::synth::cli {
 
 void DistributionFlags::Add(CLI::App* cmd) {
-  cmd->add_option("--count", count, "number of samples")->capture_default_str();
-  cmd->add_option("--start", start, "first sample index (file number)")->capture_default_str();
+  cmd->add_option("--count", count, "number of samples")
+      ->check(UnsignedAtMost(kMaxJobSamples))
+      ->capture_default_str();
+  cmd->add_option("--start", start, "first sample index (file number)")
+      ->check(UnsignedAtMost(kMaxSampleIndex))
+      ->capture_default_str();
   cmd->add_option("--shard", shard, "only shard K of N (indices i with i mod N == K)")
       ->capture_default_str();
-  cmd->add_option("--seed", seed, "random seed")->capture_default_str();
+  cmd->add_option("--seed", seed, "random seed")
+      ->check(UnsignedAtMost(UINT64_MAX))
+      ->capture_default_str();
   cmd->add_option("--scene", scene,
                   "distributions: unityeyes (the paper's) or webcam (people at a laptop or "
                   "desktop webcam, with its capture model); --gaze, --camera, --capture override")

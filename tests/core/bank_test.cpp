@@ -2,12 +2,15 @@
 #include "core/bank.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <xxhash.h>
 
+#include <cstddef>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 
 #include "core/file_io.h"
@@ -54,6 +57,18 @@ class BankTest : public ::testing::Test {
     if (extra.is_object()) meta.update(extra);
     EXPECT_TRUE((*w)->Finish(meta).ok());
     return p;
+  }
+
+  static std::string ReadBytes(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }
+  // Writes `content` as a bank file and opens it: "ok", or the error message.
+  std::string Reopen(const std::string& content) const {
+    const fs::path q = dir_ / "mod.bank";
+    std::ofstream(q, std::ios::binary) << content;
+    auto b = Bank::Open(q);
+    return b.ok() ? std::string("ok") : b.message();
   }
 
   fs::path dir_;
@@ -103,17 +118,8 @@ TEST_F(BankTest, AbandonedWriterLeavesNothingBehind) {
 TEST_F(BankTest, RefusesTruncatedCorruptForeignAndWrongVersionFiles) {
   std::vector<uint64_t> idx = {1, 2, 3};
   const fs::path p = Write("a.bank", idx, {1, 3, 0, 1});
-  std::string bytes;
-  {
-    std::ifstream in(p, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), {});
-  }
-  auto reopen = [&](const std::string& content) {
-    const fs::path q = dir_ / "mod.bank";
-    std::ofstream(q, std::ios::binary) << content;
-    auto b = Bank::Open(q);
-    return b.ok() ? std::string("ok") : b.message();
-  };
+  const std::string bytes = ReadBytes(p);
+  auto reopen = [&](const std::string& content) { return Reopen(content); };
   EXPECT_EQ(reopen(bytes), "ok");
   EXPECT_NE(reopen(bytes.substr(0, bytes.size() - 10)).find("truncated"), std::string::npos);
   EXPECT_NE(reopen(bytes.substr(0, 100)).find("too short"), std::string::npos);
@@ -142,6 +148,101 @@ TEST_F(BankTest, RefusesTruncatedCorruptForeignAndWrongVersionFiles) {
   auto missing = Bank::Open(dir_ / "nope.bank");
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.message().find("No such file"), std::string::npos);
+}
+
+// Header field offsets (core/bank.cpp, HeaderV1).
+constexpr size_t kCountOffset = 16, kRecordsOffsetOffset = 88, kMetadataOffsetOffset = 96,
+                 kMetadataBytesOffset = 104, kFileBytesOffset = 112, kPayloadHashOffset = 120;
+
+template <typename T>
+T Field(const std::string& b, size_t at) {
+  T v;
+  std::memcpy(&v, &b[at], sizeof v);
+  return v;
+}
+template <typename T>
+void SetField(std::string* b, size_t at, T v) {
+  std::memcpy(&(*b)[at], &v, sizeof v);
+}
+// Recomputes the payload and header hashes, as a crafted file would carry them.
+void Rehash(std::string* b) {
+  SetField<uint64_t>(b, kPayloadHashOffset,
+                     XXH3_64bits(b->data() + kBankHeaderBytes, b->size() - kBankHeaderBytes));
+  SetField<uint64_t>(b, kBankHeaderBytes - 8, XXH3_64bits(b->data(), kBankHeaderBytes - 8));
+}
+// The bank with its metadata replaced by `text` (sizes and hashes made consistent).
+std::string WithMetadata(const std::string& bytes, const std::string& text) {
+  const auto at = Field<uint64_t>(bytes, kMetadataOffsetOffset);
+  std::string b = bytes.substr(0, at) + text;
+  SetField<uint64_t>(&b, kMetadataBytesOffset, text.size());
+  SetField<uint64_t>(&b, kFileBytesOffset, b.size());
+  Rehash(&b);
+  return b;
+}
+
+TEST_F(BankTest, RefusesHostileHeadersMetadataAndRecordsWithConsistentHashes) {
+  const fs::path p = Write("a.bank", {1, 2, 3}, {1, 3, 0, 1});
+  const std::string bytes = ReadBytes(p);
+  auto reopen = [&](const std::string& content) { return Reopen(content); };
+  ASSERT_EQ(reopen(WithMetadata(bytes, R"({"seed": 7})")), "ok");
+  // A count whose size products wrap to small numbers (2^58 x 2112 = 0 mod 2^64).
+  for (const uint64_t count : {uint64_t{1} << 58, uint64_t{1} << 40, ~uint64_t{0}}) {
+    std::string big = bytes;
+    SetField<uint64_t>(&big, kCountOffset, count);
+    Rehash(&big);
+    EXPECT_NE(reopen(big).find("does not fit"), std::string::npos) << count;
+  }
+  // Quantisation scales that are not numbers, zero or infinite.
+  for (const float scale :
+       {std::numeric_limits<float>::quiet_NaN(), 0.0f, std::numeric_limits<float>::infinity()}) {
+    std::string q = bytes;
+    SetField<float>(&q, kQuantScaleOffset, scale);
+    Rehash(&q);
+    EXPECT_NE(reopen(q).find("quantised with"), std::string::npos) << scale;
+  }
+  // Metadata that is not an object, is nested 100000 deep, or contradicts the header.
+  EXPECT_NE(reopen(WithMetadata(bytes, "42")).find("not a JSON object"), std::string::npos);
+  EXPECT_NE(reopen(WithMetadata(bytes, "null")).find("not a JSON object"), std::string::npos);
+  EXPECT_NE(reopen(WithMetadata(bytes, std::string(100000, '[') + std::string(100000, ']')))
+                .find("deeper than"),
+            std::string::npos);
+  EXPECT_NE(reopen(WithMetadata(bytes, R"({"crop": "60x36:10,20,50,20"})")).find("contradicts"),
+            std::string::npos);
+  EXPECT_EQ(reopen(WithMetadata(bytes, "{\"crop\": \"" + crop_.ToString() + "\"}")), "ok");
+  // Records: a NaN gaze, an absurd angle, an eye that is neither.
+  const auto records = Field<uint64_t>(bytes, kRecordsOffsetOffset);
+  std::string nan_gaze = bytes;
+  SetField<float>(&nan_gaze, records + 64 + 4, std::numeric_limits<float>::quiet_NaN());
+  Rehash(&nan_gaze);
+  EXPECT_NE(reopen(nan_gaze).find("record 1: a value is not finite"), std::string::npos);
+  std::string far = bytes;
+  SetField<float>(&far, records + offsetof(BankRecord, gaze_pitch_rad), 1e9f);
+  Rehash(&far);
+  EXPECT_NE(reopen(far).find("record 0: an angle"), std::string::npos);
+  std::string eye = bytes;
+  eye[records + 2 * 64 + offsetof(BankRecord, eye)] = 7;
+  Rehash(&eye);
+  EXPECT_NE(reopen(eye).find("record 2: eye 7"), std::string::npos);
+}
+
+TEST_F(BankTest, AFifoNamedLikeABankIsRefusedAtOnce) {
+  const fs::path fifo = dir_ / "f.bank";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  auto b = Bank::Open(fifo);  // would block in open() without a writer, before the fix
+  ASSERT_FALSE(b.ok());
+  EXPECT_NE(b.message().find("not a regular file"), std::string::npos) << b.message();
+}
+
+TEST_F(BankTest, WriterRefusesRecordsItCouldNotReadBack) {
+  auto w = BankWriter::Create(dir_ / "w.bank", crop_);
+  ASSERT_TRUE(w.ok());
+  std::vector<uint8_t> d(DescriptorStride(crop_), 1);
+  BankRecord r{};
+  r.gaze_in_crop[0] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_FALSE((*w)->Add(d, r).ok());
+  r.gaze_in_crop[0] = 3.0f;
+  EXPECT_FALSE((*w)->Add(d, r).ok());
+  EXPECT_FALSE((*w)->Finish(nlohmann::json(42)).ok());
 }
 
 TEST_F(BankTest, WriterRefusesADirectoryOrMissingFolder) {
@@ -186,6 +287,20 @@ TEST_F(BankTest, MergeJoinsShardsInIndexOrderAndChecksCoverage) {
   EXPECT_NE(foreign.message().find("settings"), std::string::npos);
   EXPECT_FALSE(fs::exists(bad));
   EXPECT_FALSE(fs::exists(TempPathFor(bad)));
+}
+
+TEST(IndexSet, UnsignedValuesAndShardsAreReadStrictly) {
+  EXPECT_EQ(ParseUnsigned("0", 10).value(), 0u);
+  EXPECT_EQ(ParseUnsigned("18446744073709551615", UINT64_MAX).value(), UINT64_MAX);
+  for (const char* bad : {"-1", "+1", " 1", "1 ", "", "1e3", "0x10", "18446744073709551616"})
+    EXPECT_FALSE(ParseUnsigned(bad, UINT64_MAX).ok()) << bad;
+  EXPECT_FALSE(ParseUnsigned("11", 10).ok());
+  IndexSet set;
+  ASSERT_TRUE(ParseShard("3/4", &set).ok());
+  EXPECT_EQ(set.shard_index, 3);
+  EXPECT_EQ(set.shard_count, 4);
+  for (const char* bad : {"4/4", "1/0", "-1/4", "1/99999999999", "1/2x", "1", "/", "1/2/3"})
+    EXPECT_FALSE(ParseShard(bad, &set).ok()) << bad;
 }
 
 TEST(IndexSet, CountsByTheShardRule) {

@@ -148,6 +148,17 @@ struct Corruption {
   std::string expected_key;
 };
 
+// Each corruption of a valid sample's JSON is refused with a message naming its key.
+void ExpectEachRefused(const std::vector<Corruption>& cases) {
+  for (const auto& c : cases) {
+    auto j = nlohmann::ordered_json::parse(EyeSampleToJson(MakeSample(true)));
+    c.apply(j);
+    auto r = ParseEyeSampleJson(j.dump());
+    ASSERT_FALSE(r.ok()) << c.name;
+    EXPECT_NE(r.message().find(c.expected_key), std::string::npos) << c.name << ": " << r.message();
+  }
+}
+
 TEST(EyeSampleTest, MalformedJsonNamesTheKey) {
   const std::vector<Corruption> cases = {
       {"missing look_vec", [](auto& j) { j["eye_details"].erase("look_vec"); },
@@ -168,13 +179,40 @@ TEST(EyeSampleTest, MalformedJsonNamesTheKey) {
       {"missing image size", [](auto& j) { j["gazebank"].erase("image_size"); },
        "gazebank.image_size"},
   };
-  for (const auto& c : cases) {
-    auto j = nlohmann::ordered_json::parse(EyeSampleToJson(MakeSample(true)));
-    c.apply(j);
-    auto r = ParseEyeSampleJson(j.dump());
-    ASSERT_FALSE(r.ok()) << c.name;
-    EXPECT_NE(r.message().find(c.expected_key), std::string::npos) << c.name << ": " << r.message();
-  }
+  ExpectEachRefused(cases);
+}
+
+// Values that parse as numbers but no generator or physics would produce: refused with the key,
+// not rendered into NaNs (look_vec of 1e308 once passed the unit check as an infinite length).
+TEST(EyeSampleTest, PhysicallyImpossibleValuesAreRefused) {
+  const std::vector<Corruption> cases = {
+      {"huge look_vec", [](auto& j) { j["eye_details"]["look_vec"] = "(1e308, 1e308, -1e308, 0)"; },
+       "eye_details.look_vec"},
+      {"long look_vec", [](auto& j) { j["eye_details"]["look_vec"] = "(0.9, 0.9, 0.9, 0)"; },
+       "eye_details.look_vec"},
+      {"huge head pose", [](auto& j) { j["head_pose"] = "(1e30, 180, 0)"; }, "head_pose"},
+      {"huge coefficient", [](auto& j) { j["eye_region_details"]["pca_shape_coeffs"][2] = "1e30"; },
+       "eye_region_details.pca_shape_coeffs[2]"},
+      {"huge pupil", [](auto& j) { j["eye_details"]["pupil_size"] = "1e30"; },
+       "eye_details.pupil_size"},
+      {"zero iris", [](auto& j) { j["eye_details"]["iris_size"] = "0"; }, "eye_details.iris_size"},
+      {"negative iris", [](auto& j) { j["eye_details"]["iris_size"] = "-3"; },
+       "eye_details.iris_size"},
+      {"far corner", [](auto& j) { j["interior_margin_2d"][0] = "(1e300, 2.0, 3.0)"; },
+       "far outside"},
+      {"negative light", [](auto& j) { j["lighting_details"]["light_intensity"] = "-1"; },
+       "lighting_details.light_intensity"},
+      {"path as iris", [](auto& j) { j["eye_details"]["iris_texture"] = "../../../../etc/passwd"; },
+       "eye_details.iris_texture"},
+      {"path as skin",
+       [](auto& j) { j["eye_region_details"]["primary_skin_texture"] = "/etc/passwd"; },
+       "eye_region_details.primary_skin_texture"},
+  };
+  ExpectEachRefused(cases);
+  // Nesting that would exhaust the stack is refused before parsing.
+  auto deep = ParseEyeSampleJson(std::string(100000, '[') + std::string(100000, ']'));
+  ASSERT_FALSE(deep.ok());
+  EXPECT_NE(deep.message().find("deeper than"), std::string::npos) << deep.message();
 }
 
 TEST(EyeSampleTest, NotJsonAtAll) {

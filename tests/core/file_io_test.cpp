@@ -1,6 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "core/file_io.h"
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/image_io.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -55,6 +60,31 @@ TEST_F(FileIoTest, EnsureDirectoryRefusesAFile) {
   auto s = EnsureDirectory(dir_ / "file");
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("not a directory"), std::string::npos);
+}
+
+// Images are read whole or refused: OpenCV alone decodes a half JPEG as a whole image, its lost
+// rows filled with grey.
+TEST_F(FileIoTest, TruncatedImagesAreRefusedWholeOnesRead) {
+  cv::Mat img(40, 60, CV_8UC3);
+  cv::randu(img, 0, 255);
+  for (const char* ext : {".jpg", ".png"}) {
+    std::vector<uint8_t> bytes;
+    ASSERT_TRUE(cv::imencode(ext, img, bytes));
+    const std::string whole(bytes.begin(), bytes.end());
+    ASSERT_TRUE(WriteFileAtomic(dir_ / (std::string("whole") + ext), whole).ok());
+    auto good = ReadImageFile(dir_ / (std::string("whole") + ext), cv::IMREAD_COLOR);
+    ASSERT_TRUE(good.ok()) << good.message();
+    EXPECT_EQ(good->size(), img.size());
+    const std::string half = whole.substr(0, whole.size() / 2);
+    EXPECT_NE(ImageTruncation(half), "") << ext;
+    ASSERT_TRUE(WriteFileAtomic(dir_ / (std::string("half") + ext), half).ok());
+    auto bad = ReadImageFile(dir_ / (std::string("half") + ext), cv::IMREAD_COLOR);
+    ASSERT_FALSE(bad.ok()) << ext;
+    EXPECT_NE(bad.message().find("truncated"), std::string::npos) << bad.message();
+  }
+  ASSERT_TRUE(WriteFileAtomic(dir_ / "text.jpg", "not an image").ok());
+  EXPECT_FALSE(ReadImageFile(dir_ / "text.jpg", cv::IMREAD_COLOR).ok());
+  EXPECT_FALSE(ReadImageFile(dir_ / "missing.png", cv::IMREAD_COLOR).ok());
 }
 
 }  // namespace
