@@ -14,6 +14,15 @@ option(GAZEBANK_NATIVE "Compile for the host CPU (-march=native); dlib's templat
 option(GAZEBANK_WERROR "Treat warnings as errors" OFF)
 option(GAZEBANK_BUILD_TESTS "Build the tests" ON)
 option(GAZEBANK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(GAZEBANK_FUZZ "Build the libFuzzer targets (tests/fuzz), everything with ASan+UBSan; needs clang (scripts/fuzz)" OFF)
+if(GAZEBANK_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GAZEBANK_FUZZ needs clang (CXX=clang++); scripts/fuzz configures it")
+  endif()
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Warnings for our own targets only (never for third-party headers).
 add_library(gazebank_warnings INTERFACE)
@@ -64,6 +73,10 @@ endif()
 if(TARGET gazebank AND TARGET gazebank-synth)
   include(cmake/install.cmake)
   include(cmake/packaging.cmake)
+endif()
+
+if(GAZEBANK_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(GAZEBANK_BUILD_TESTS)

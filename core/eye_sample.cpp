@@ -151,12 +151,16 @@ StatusOr<SampleExtras> ParseExtras(const json& g) {
     e.seed = it->get<uint64_t>();
   } else {
     GB_ASSIGN_OR_RETURN(seed, GetNumber(g, "gazebank", "seed"));
+    if (!(seed >= 0 && seed < 0x1p64 && seed == std::floor(seed)))
+      return KeyError("gazebank.seed", "is not a non-negative whole number");
     e.seed = static_cast<uint64_t>(seed);
   }
   if (auto it = g.find("index"); it != g.end() && it->is_number_unsigned()) {
     e.index = it->get<uint64_t>();
   } else {
     GB_ASSIGN_OR_RETURN(index, GetNumber(g, "gazebank", "index"));
+    if (!(index >= 0 && index < 0x1p64 && index == std::floor(index)))
+      return KeyError("gazebank.index", "is not a non-negative whole number");
     e.index = static_cast<uint64_t>(index);
   }
   GB_ASSIGN_OR_RETURN(auto side, GetString(g, "gazebank", "eye_side"));
@@ -300,8 +304,8 @@ StatusOr<EyeSample> ParseEyeSampleJson(const std::string& text,
     GB_ASSIGN_OR_RETURN(auto extras, ParseExtras(*it));
     s.extras = std::move(extras);
     if (auto sz = it->find("image_size"); sz != it->end() && sz->is_array() && sz->size() == 2 &&
-                                          (*sz)[0].is_number_integer() &&
-                                          (*sz)[1].is_number_integer()) {
+                                          JsonInteger((*sz)[0], 1, kMaxSampleImageSide).ok() &&
+                                          JsonInteger((*sz)[1], 1, kMaxSampleImageSide).ok()) {
       s.image_size = cv::Size((*sz)[0].get<int>(), (*sz)[1].get<int>());
     } else {
       return KeyError("gazebank.image_size", "expected [width, height] in pixels");

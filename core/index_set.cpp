@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "core/index_set.h"
 
+#include "core/json_limits.h"
+
 #include <charconv>
 
 #include <fmt/format.h>
@@ -38,14 +40,18 @@ StatusOr<IndexSet> IndexSet::FromJson(const json& j) {
   if (!j.is_object() || !j.contains("start") || !j.contains("count") ||
       !j.contains("shard_index") || !j.contains("shard_count"))
     return Status::Error("metadata 'indices' is missing start, count, shard_index or shard_count");
-  try {
-    s.start = j.at("start").get<uint64_t>();
-    s.count = j.at("count").get<uint64_t>();
-    s.shard_index = j.at("shard_index").get<int>();
-    s.shard_count = j.at("shard_count").get<int>();
-  } catch (const json::exception&) {
-    return Status::Error("metadata 'indices' has a value of the wrong type");
-  }
+  // Integers only: a float such as 4e92 read with get<uint64_t>() is undefined behaviour (found
+  // by fuzz_values).
+  auto start = JsonUnsigned(j.at("start"), kMaxSampleIndex);
+  auto count = JsonUnsigned(j.at("count"), kMaxSampleIndex);
+  auto index = JsonInteger(j.at("shard_index"), 0, kMaxShards);
+  auto shards = JsonInteger(j.at("shard_count"), 1, kMaxShards);
+  for (const Status* st : {&start.status(), &count.status(), &index.status(), &shards.status()})
+    if (!st->ok()) return st->WithContext("metadata 'indices'");
+  s.start = *start;
+  s.count = *count;
+  s.shard_index = static_cast<int>(*index);
+  s.shard_count = static_cast<int>(*shards);
   GB_RETURN_IF_ERROR(s.Check().WithContext("metadata 'indices'"));
   return s;
 }

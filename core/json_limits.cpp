@@ -42,4 +42,35 @@ StatusOr<nlohmann::json> ParseJsonLimited(std::string_view text, const std::stri
   return j;
 }
 
+StatusOr<int64_t> JsonInteger(const nlohmann::json& v, int64_t lo, int64_t hi) {
+  if (v.is_number_unsigned()) {
+    const uint64_t u = v.get<uint64_t>();
+    if (hi < 0 || u > static_cast<uint64_t>(hi))
+      return Status::Error(fmt::format("{} is outside [{}, {}]", u, lo, hi));
+    const auto i = static_cast<int64_t>(u);
+    if (i < lo) return Status::Error(fmt::format("{} is outside [{}, {}]", i, lo, hi));
+    return i;
+  }
+  if (!v.is_number_integer()) return Status::Error(fmt::format("{} is not an integer", v.dump()));
+  const int64_t i = v.get<int64_t>();
+  if (i < lo || i > hi) return Status::Error(fmt::format("{} is outside [{}, {}]", i, lo, hi));
+  return i;
+}
+
+StatusOr<uint64_t> JsonUnsigned(const nlohmann::json& v, uint64_t max) {
+  if (!v.is_number_unsigned())
+    return Status::Error(fmt::format("{} is not a non-negative integer", v.dump()));
+  const uint64_t u = v.get<uint64_t>();
+  if (u > max) return Status::Error(fmt::format("{} is more than {}", u, max));
+  return u;
+}
+
+bool JsonNumbersAreIntegers(const nlohmann::json& v) {
+  if (v.is_number()) return v.is_number_integer();
+  if (v.is_structured())
+    for (const auto& item : v)
+      if (!JsonNumbersAreIntegers(item)) return false;
+  return true;
+}
+
 }  // namespace gazebank

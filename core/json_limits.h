@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -25,5 +26,15 @@ int JsonNestingDepth(std::string_view text, int limit = kMaxJsonDepth);
 // Parses `text` as JSON within the limits; errors say what was refused. `what` names the text in
 // messages ("bank metadata").
 StatusOr<nlohmann::json> ParseJsonLimited(std::string_view text, const std::string& what);
+
+// A JSON integer (not a float: nlohmann's get<int>() of 4e92 is undefined behaviour) within
+// [lo, hi]; errors say why.
+StatusOr<int64_t> JsonInteger(const nlohmann::json& value, int64_t lo, int64_t hi);
+// A non-negative JSON integer of at most `max`.
+StatusOr<uint64_t> JsonUnsigned(const nlohmann::json& value, uint64_t max = UINT64_MAX);
+
+// True when every number inside `value` (recursively) is an integer: for objects that hold only
+// integer options, checked before any get<int>().
+bool JsonNumbersAreIntegers(const nlohmann::json& value);
 
 }  // namespace gazebank

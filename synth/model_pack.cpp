@@ -288,6 +288,10 @@ StatusOr<PackDescription> ReadPackJson(const fs::path& path) {
   PackDescription d;
   GB_ASSIGN_OR_RETURN(const nlohmann::json j, ParseJsonLimited(text, path.string()));
   if (!j.is_object()) return Status::Error(path.string() + ": not a JSON object");
+  // Counts, indices and the version are integers; a float read as int is undefined behaviour.
+  if (!JsonNumbersAreIntegers(j.value("topology", nlohmann::json::object())) ||
+      !j.value("version", nlohmann::json(1)).is_number_integer())
+    return Status::Error(path.string() + ": the version and topology must be integers");
   try {
     if (j.value("format", "") != "gazebank-eye-model-pack")
       return Status::Error(path.string() + ": not a gazebank eye model pack description");

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "synth/scene.h"
 
+#include "core/log.h"
+
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
@@ -301,12 +303,23 @@ StatusOr<SceneParams> SceneFromSample(const EyeSample& sample, const EyeModelPac
                                        : 0.0);
   s.iris_scale = sample.iris_size;
   s.pupil = sample.pupil_size;
-  s.skin = 0;
+  // A texture this pack lacks (a sample of another pack) is replaced by its first, and said so.
+  s.skin = -1;
   for (size_t i = 0; i < pack.skins.size(); ++i)
     if (pack.skins[i].id + "_color" == sample.primary_skin_texture) s.skin = static_cast<int>(i);
-  s.iris = 0;
+  if (s.skin < 0) {
+    s.skin = 0;
+    GB_LOG_WARN("skin texture '{}' is not in the {} pack; using '{}_color'",
+                sample.primary_skin_texture, pack.name, pack.skins.empty() ? "" : pack.skins[0].id);
+  }
+  s.iris = -1;
   for (size_t i = 0; i < pack.irises.size(); ++i)
     if (pack.irises[i].name == sample.iris_texture) s.iris = static_cast<int>(i);
+  if (s.iris < 0) {
+    s.iris = 0;
+    GB_LOG_WARN("iris texture '{}' is not in the {} pack; using '{}'", sample.iris_texture,
+                pack.name, pack.irises.empty() ? "" : pack.irises[0].name);
+  }
   LightingParams& l = s.lighting;
   l.environment = environment_names.empty() ? -1 : 0;
   l.environment_name = environment_names.empty() ? "none" : environment_names[0];
@@ -326,8 +339,14 @@ StatusOr<SceneParams> SceneFromSample(const EyeSample& sample, const EyeModelPac
   l.light_color = glm::dvec3(1.0);
   if (sample.extras && sample.extras->details.contains("light_color")) {
     const auto& c = sample.extras->details["light_color"];
-    if (c.is_array() && c.size() == 3)
+    if (c.is_array() && c.size() == 3 && c[0].is_number() && c[1].is_number() && c[2].is_number())
       l.light_color = {c[0].get<double>(), c[1].get<double>(), c[2].get<double>()};
+    for (int k = 0; k < 3; ++k)
+      if (!(l.light_color[k] >= 0 && l.light_color[k] <= kMaxLightValue))
+        return Status::Error(
+            fmt::format("gazebank.details.light_color: component {} is outside "
+                        "[0, {}]",
+                        l.light_color[k], kMaxLightValue));
   }
   return s;
 }

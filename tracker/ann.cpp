@@ -243,6 +243,8 @@ StatusOr<std::unique_ptr<AnnIndex>> AnnIndex::Load(const Bank& bank,
         header.contains("bank") ? header["bank"].dump() : "unknown", want.dump(),
         bank.path().string()));
   AnnOptions o = search;
+  if (!header.contains("build") || !JsonNumbersAreIntegers(header["build"]))
+    return fail("the build options are missing or not integers");
   try {
     const nlohmann::json& b = header.at("build");
     o.kind = b.at("kind").get<std::string>();

@@ -301,6 +301,16 @@ TEST(IndexSet, UnsignedValuesAndShardsAreReadStrictly) {
   EXPECT_EQ(set.shard_count, 4);
   for (const char* bad : {"4/4", "1/0", "-1/4", "1/99999999999", "1/2x", "1", "/", "1/2/3"})
     EXPECT_FALSE(ParseShard(bad, &set).ok()) << bad;
+  // Bank metadata 'indices' with floats or negatives: refused (fuzz_values found 4e92 read as an
+  // integer, undefined behaviour; its input is a seed in tests/fuzz/corpus/values/).
+  for (const char* bad : {R"({"start":1,"count":4e92,"shard_index":0,"shard_count":1})",
+                          R"({"start":-1,"count":3,"shard_index":0,"shard_count":1})",
+                          R"({"start":1,"count":3,"shard_index":0.5,"shard_count":1})",
+                          R"({"start":1,"count":3,"shard_index":0,"shard_count":1e12})"})
+    EXPECT_FALSE(IndexSet::FromJson(nlohmann::json::parse(bad)).ok()) << bad;
+  EXPECT_TRUE(IndexSet::FromJson(
+                  nlohmann::json::parse(R"({"start":1,"count":3,"shard_index":0,"shard_count":1})"))
+                  .ok());
 }
 
 TEST(IndexSet, CountsByTheShardRule) {
