@@ -66,18 +66,19 @@ StatusOr<int> RunSynth(const std::vector<std::string>& args, std::string* stdout
 
 namespace {
 
-std::vector<std::string> AssetsArgs(const std::string& assets) {
-  if (assets.empty()) return {};
-  return {"--assets", assets};
+// `gazebank-synth bank-default FLAGS... [--assets ASSETS]`'s arguments.
+std::vector<std::string> BankDefaultArgs(std::vector<std::string> flags,
+                                         const std::string& assets) {
+  flags.insert(flags.begin(), "bank-default");
+  if (!assets.empty()) flags.insert(flags.end(), {"--assets", assets});
+  return flags;
 }
 
 }  // namespace
 
 StatusOr<fs::path> DefaultBankFor(const std::string& assets) {
-  std::vector<std::string> args = {"bank-default", "--path"};
-  for (const std::string& a : AssetsArgs(assets)) args.push_back(a);
   std::string out;
-  GB_ASSIGN_OR_RETURN(const int code, RunSynth(args, &out));
+  GB_ASSIGN_OR_RETURN(const int code, RunSynth(BankDefaultArgs({"--path"}, assets), &out));
   while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
   if (code != 0 || out.empty())
     return Status::Error(
@@ -99,9 +100,7 @@ StatusOr<fs::path> EnsureDefaultBank(const std::string& assets) {
       "no --bank given and the default bank is not rendered yet: {} it into {} (once; "
       "Ctrl-C stops it, and the next run continues where it stopped)",
       resuming ? "continuing to render" : "rendering", path.string());
-  std::vector<std::string> args = {"bank-default"};
-  for (const std::string& a : AssetsArgs(assets)) args.push_back(a);
-  GB_ASSIGN_OR_RETURN(const int code, RunSynth(args));
+  GB_ASSIGN_OR_RETURN(const int code, RunSynth(BankDefaultArgs({}, assets)));
   if (code != kExitOk || !fs::is_regular_file(path, ec))
     return Status::Error(fmt::format(
         "rendering the default bank did not finish (gazebank-synth exit {}); run the same command "
@@ -136,11 +135,10 @@ struct BankDefaultFlags {
 };
 
 StatusOr<ExitCode> RunBankDefault(const BankDefaultFlags& f) {
-  std::vector<std::string> args = {"bank-default"};
-  if (f.path_only) args.push_back("--path");
-  if (f.refresh) args.push_back("--refresh");
-  for (const std::string& a : AssetsArgs(f.assets)) args.push_back(a);
-  GB_ASSIGN_OR_RETURN(const int code, RunSynth(args));
+  std::vector<std::string> flags;
+  if (f.path_only) flags.push_back("--path");
+  if (f.refresh) flags.push_back("--refresh");
+  GB_ASSIGN_OR_RETURN(const int code, RunSynth(BankDefaultArgs(flags, f.assets)));
   return static_cast<ExitCode>(code);
 }
 

@@ -20,8 +20,8 @@ struct BankRecipe {
   std::string scene = "webcam";  // people at a laptop or desktop webcam, with its capture model
   std::string preset = "fast";   // render preset (fast is what a 2-core laptop renders in minutes)
   std::string crop = "paper";    // the paper's 60x36 crop geometry
-  // Samples per resumable chunk: an interrupted render loses at most one chunk (about 12 s on a
-  // 2-core laptop). Not part of the bank: any chunking renders the same bank.
+  // Samples per resumable chunk: an interrupted render loses at most one chunk (about 4 s at the
+  // 135 samples/s measured on 2 cores). Not part of the bank: any chunking renders the same bank.
   uint64_t chunk = 500;
   // The match descriptor is the bank command's default (synth/bank_job.h).
 };
