@@ -141,6 +141,15 @@ if(TARGET gazebank-synth)
   add_test(NAME cli.synth_seed
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/seed_test.sh $<TARGET_FILE:gazebank-synth>
                    ${CMAKE_CURRENT_BINARY_DIR}/seed_test)
+  # The recordings manifest is checked line by line before anything is fetched (#14).
+  add_test(NAME cli.recordings_manifest
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/manifest_test.sh ${GAZEBANK_ROOT}
+                   ${CMAKE_CURRENT_BINARY_DIR}/manifest_test)
+  # A bank rendered on a real single-node Slurm cluster, killed, requeued and merged (#14, item 1).
+  add_test(NAME cluster.slurm_bank
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/slurm_test.sh ${GAZEBANK_ROOT}
+                   $<TARGET_FILE:gazebank-synth> ${CMAKE_CURRENT_BINARY_DIR}/slurm_test)
+  set_tests_properties(cluster.slurm_bank PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 endif()
 if(TARGET gazebank)
   # A folder of images as a frame sequence and, with --stills, as unrelated photos.
