@@ -24,6 +24,15 @@ if(GAZEBANK_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# AddressSanitizer + UndefinedBehaviorSanitizer for the whole build, any compiler
+# (`scripts/test --sanitize` builds the unit tests so, in build-sanitize/).
+option(GAZEBANK_SANITIZE "Build everything with ASan+UBSan (scripts/test --sanitize)" OFF)
+if(GAZEBANK_SANITIZE AND NOT GAZEBANK_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Warnings for our own targets only (never for third-party headers).
 add_library(gazebank_warnings INTERFACE)
 target_compile_options(gazebank_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow

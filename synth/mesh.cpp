@@ -7,6 +7,7 @@
 
 #include <glm/geometric.hpp>
 
+#include <cmath>
 #include <cstring>
 
 #include <fmt/format.h>
@@ -20,7 +21,13 @@ class Reader {
  public:
   Reader(const std::string& data, std::string path) : data_(data), path_(std::move(path)) {}
 
-  Status ParseChunks(size_t begin, size_t end, Mesh* mesh, std::vector<Mesh>* out) {
+  // Containers nest a few levels in real files; a file of nothing but nested headers would
+  // otherwise recurse once per 6 bytes.
+  static constexpr int kMaxDepth = 16;
+
+  Status ParseChunks(size_t begin, size_t end, Mesh* mesh, std::vector<Mesh>* out, int depth = 0) {
+    if (depth > kMaxDepth)
+      return Status::Error(fmt::format("{}: chunks nested deeper than {}", path_, kMaxDepth));
     size_t pos = begin;
     while (pos + 6 <= end) {
       const uint16_t id = U16(pos);
@@ -32,27 +39,33 @@ class Reader {
         case 0x4D4D:
         case 0x3D3D:
         case 0x4100:
-          GB_RETURN_IF_ERROR(ParseChunks(body, stop, mesh, out));
+          GB_RETURN_IF_ERROR(ParseChunks(body, stop, mesh, out, depth + 1));
           break;
         case 0x4000: {
           Mesh m;
           size_t p = body;
           while (p < stop && data_[p] != '\0') m.name += data_[p++];
-          GB_RETURN_IF_ERROR(ParseChunks(p + 1, stop, &m, out));
+          GB_RETURN_IF_ERROR(ParseChunks(p + 1, stop, &m, out, depth + 1));
           if (!m.positions.empty()) out->push_back(std::move(m));
           break;
         }
         case 0x4110: {
           if (!mesh) break;
+          if (body + 2 > stop) return Truncated(id);
           const uint16_t n = U16(body);
           if (body + 2 + size_t{n} * 12 > stop) return Truncated(id);
-          for (uint16_t i = 0; i < n; ++i)
-            mesh->positions.push_back(
-                {F32(body + 2 + i * 12), F32(body + 6 + i * 12), F32(body + 10 + i * 12)});
+          for (uint16_t i = 0; i < n; ++i) {
+            const glm::dvec3 v{F32(body + 2 + i * 12), F32(body + 6 + i * 12),
+                               F32(body + 10 + i * 12)};
+            if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
+              return NotFinite(id, i);
+            mesh->positions.push_back(v);
+          }
           break;
         }
         case 0x4120: {
           if (!mesh) break;
+          if (body + 2 > stop) return Truncated(id);
           const uint16_t n = U16(body);
           if (body + 2 + size_t{n} * 8 > stop) return Truncated(id);
           for (uint16_t i = 0; i < n; ++i) {
@@ -63,10 +76,14 @@ class Reader {
         }
         case 0x4140: {
           if (!mesh) break;
+          if (body + 2 > stop) return Truncated(id);
           const uint16_t n = U16(body);
           if (body + 2 + size_t{n} * 8 > stop) return Truncated(id);
-          for (uint16_t i = 0; i < n; ++i)
-            mesh->uvs.push_back({F32(body + 2 + i * 8), F32(body + 6 + i * 8)});
+          for (uint16_t i = 0; i < n; ++i) {
+            const glm::dvec2 uv{F32(body + 2 + i * 8), F32(body + 6 + i * 8)};
+            if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) return NotFinite(id, i);
+            mesh->uvs.push_back(uv);
+          }
           break;
         }
         default:
@@ -78,6 +95,10 @@ class Reader {
   }
 
  private:
+  Status NotFinite(uint16_t id, int element) const {
+    return Status::Error(
+        fmt::format("{}: chunk 0x{:04X} element {} is not a finite number", path_, id, element));
+  }
   Status Truncated(uint16_t id) const {
     return Status::Error(
         fmt::format("{}: chunk 0x{:04X} is shorter than its element count", path_, id));

@@ -30,7 +30,8 @@ namespace gazebank::synth {
 namespace fs = std::filesystem;
 namespace {
 
-// Parses every number in a text file (separators: space, comma, newline).
+// Parses every number in a text file (separators: space, comma, newline); a NaN or infinity
+// (which from_chars reads as numbers) is refused.
 StatusOr<std::vector<double>> ReadNumbers(const fs::path& path, size_t* rows = nullptr) {
   GB_ASSIGN_OR_RETURN(auto text, ReadFile(path));
   std::vector<double> out;
@@ -48,6 +49,9 @@ StatusOr<std::vector<double>> ReadNumbers(const fs::path& path, size_t* rows = n
     if (ec != std::errc())
       return Status::Error(
           fmt::format("{}: not a number at byte {}", path.string(), p - text.data()));
+    if (!std::isfinite(v))
+      return Status::Error(
+          fmt::format("{}: not a finite number at byte {}", path.string(), p - text.data()));
     out.push_back(v);
     p = next;
   }
@@ -68,9 +72,10 @@ StatusOr<Subdivision> ReadSubdivision(const fs::path& dir, const std::string& na
   s.max_terms = static_cast<int>(idx.size() / rows);
   s.control_count = control_count;
   for (double v : idx) {
-    if (v < 0 || v >= control_count)
-      return Status::Error(fmt::format("{}: subdivision index {} outside the {} control vertices",
-                                       dir.string(), v, control_count));
+    if (v < 0 || v >= control_count || v != std::floor(v))
+      return Status::Error(
+          fmt::format("{}: subdivision index {} is not one of the {} control vertices",
+                      dir.string(), v, control_count));
     s.indices.push_back(static_cast<uint32_t>(v));
   }
   s.weights = std::move(w);
@@ -95,9 +100,9 @@ StatusOr<Subdivision> ReadSubdivision(const fs::path& dir, const std::string& na
     std::array<uint32_t, 3> t;
     for (int k = 0; k < 3; ++k) {
       const double v = tris[i + k];
-      if (v < 0 || v >= rows)
-        return Status::Error(
-            fmt::format("{}: new_tris_{} index {} past {} vertices", dir.string(), name, v, rows));
+      if (v < 0 || v >= rows || v != std::floor(v))
+        return Status::Error(fmt::format("{}: new_tris_{} index {} is not one of the {} vertices",
+                                         dir.string(), name, v, rows));
       t[k] = static_cast<uint32_t>(v);
     }
     s.triangles.push_back(t);
@@ -348,6 +353,10 @@ Status LoadShapeModel(const fs::path& dir, EyeModelPack* pack_out) {
         fmt::format("{}: PCA files disagree in size ({} mean values, {} component "
                     "values, {} stds)",
                     pca.string(), mean.size(), comps.size(), k));
+  for (double sd : cstd)
+    if (sd < 0)
+      return Status::Error(
+          fmt::format("{}: transformed_std.txt holds a negative deviation {}", pca.string(), sd));
   pack.shape.coeff_mean = cmean;
   pack.shape.coeff_std = cstd;
   const glm::dvec3 offset(0.0, 0.0, pack.skin_offset_z_m);

@@ -29,7 +29,7 @@ function(gazebank_test name)
                              GB_TEST_SHARED_DIR="${GAZEBANK_SHARED_DIR}"
                              GB_TEST_BANK_PATH="${GAZEBANK_TEST_BANK}")
   gtest_discover_tests(${name}
-    PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" ${fixture}
+    PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS gtest_exe=${name} ${fixture}
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -49,6 +49,14 @@ gazebank_test(synth_builtin_pack_test
   LIBS gazebank_synth gazebank_builtin_pack)
 add_dependencies(synth_builtin_pack_test builtin_pack)
 
+# The fuzz targets' seed and regression inputs, replayed in the normal build (#14).
+gazebank_test(fuzz_corpus_test
+  SOURCES fuzz/corpus_test.cpp
+  LIBS gazebank_synth gazebank_tracker)
+add_dependencies(fuzz_corpus_test builtin_pack)
+target_compile_definitions(fuzz_corpus_test PRIVATE
+                           GB_TEST_BUILTIN_PACK_DIR="${CMAKE_BINARY_DIR}/packs/builtin")
+
 gazebank_test(synth_render_test
   SOURCES synth/render_test.cpp
   LIBS gazebank_synth)
@@ -59,7 +67,7 @@ gazebank_test(synth_bank_test
 
 gazebank_test(tracker_knn_test
   SOURCES tracker/knn_test.cpp
-  LIBS gazebank_tracker)
+  LIBS gazebank_tracker xxhash)
 
 gazebank_test(tracker_eval_test NEEDS_BANK
   SOURCES tracker/eval_test.cpp

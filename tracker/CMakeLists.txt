@@ -4,6 +4,7 @@ find_package(dlib REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
 find_path(FLANN_INCLUDE_DIR flann/flann.hpp REQUIRED)
 find_library(LZ4_LIBRARY lz4 REQUIRED)  # FLANN's headers use LZ4 for index serialisation
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # HMAC-SHA256 of saved indexes
 find_package(faiss REQUIRED)  # Debian's libfaiss-dev: a static CPU build with its CMake config
 
 add_library(gazebank_tracker
@@ -24,6 +25,7 @@ add_library(gazebank_tracker
   video_eval.cpp
   gaze.cpp
   head_pose.cpp
+  index_key.cpp
   knn.cpp
   knn_study.cpp
   reduction.cpp
@@ -34,4 +36,4 @@ set_target_properties(gazebank_tracker PROPERTIES EXPORT_NAME tracker)
 target_include_directories(gazebank_tracker SYSTEM PRIVATE ${FLANN_INCLUDE_DIR})
 target_link_libraries(gazebank_tracker
   PUBLIC gazebank_core opencv_videoio opencv_calib3d
-  PRIVATE dlib::dlib OpenMP::OpenMP_CXX faiss xxhash ${LZ4_LIBRARY} $<BUILD_INTERFACE:gazebank_warnings>)
+  PRIVATE dlib::dlib OpenMP::OpenMP_CXX OpenSSL::Crypto faiss xxhash ${LZ4_LIBRARY} $<BUILD_INTERFACE:gazebank_warnings>)

@@ -2,6 +2,7 @@
 #include "tracker/ann.h"
 
 #include <omp.h>
+#include <openssl/crypto.h>
 #include <xxhash.h>
 
 #include <algorithm>
@@ -19,6 +20,7 @@
 #include "core/log.h"
 #include "core/version.h"
 #include "tracker/ann_backend.h"
+#include "tracker/index_key.h"
 
 namespace gazebank::tracker {
 
@@ -32,7 +34,7 @@ namespace {
 bool IsFaiss(const std::string& kind) { return kind.rfind("faiss-", 0) == 0; }
 
 constexpr char kIndexMagic[8] = {'G', 'Z', 'B', 'A', 'N', 'N', '1', '\n'};
-constexpr int kIndexFormat = 1;
+constexpr int kIndexFormat = 2;  // 2: signed (tracker/index_key.h)
 
 nlohmann::json BankIdentity(const Bank& bank) {
   return {{"payload_hash", fmt::format("{:016x}", bank.info().payload_hash)},
@@ -181,8 +183,10 @@ std::unique_ptr<KnnIndex> AnnIndex::WithSearchOptions(const AnnOptions& search) 
 
 // ---------------------------------------------------------------------------------------------
 // Saved indexes: magic, u64 header length, header JSON (format, build options, the bank it was
-// built for), u64 payload length, u64 XXH3-64 of the payload, payload (the PCA basis, then the
-// backend's bytes).
+// built for), u64 payload length, u64 XXH3-64 of the payload, the HMAC-SHA256 of header and
+// payload under this user's key (tracker/index_key.h), payload (the PCA basis, then the backend's
+// bytes). The hash names corruption; the signature keeps files this user did not write away from
+// the FAISS and FLANN deserialisers, which are not safe on crafted input.
 
 std::filesystem::path DefaultIndexPath(const std::filesystem::path& bank_path,
                                        const std::string& kind) {
@@ -200,11 +204,15 @@ Status AnnIndex::Save(const std::filesystem::path& path) const {
                                  {"build_seconds", build_seconds_},
                                  {"gazebank", GazebankVersion()}};
   const std::string h = header.dump();
+  GB_ASSIGN_OR_RETURN(const std::string key, IndexSigningKey());
+  const std::string mac = IndexMac(key, h, payload);
+  if (mac.size() != kIndexMacBytes) return Status::Error("cannot sign the index (OpenSSL HMAC)");
   std::string file(kIndexMagic, sizeof kIndexMagic);
   AppendBytes(&file, static_cast<uint64_t>(h.size()));
   file += h;
   AppendBytes(&file, static_cast<uint64_t>(payload.size()));
   AppendBytes(&file, static_cast<uint64_t>(XXH3_64bits(payload.data(), payload.size())));
+  file += mac;
   file += payload;
   return WriteFileAtomic(path, std::string_view(file));
 }
@@ -222,19 +230,38 @@ StatusOr<std::unique_ptr<AnnIndex>> AnnIndex::Load(const Bank& bank,
   size_t off = sizeof kIndexMagic;
   uint64_t hlen = 0;
   if (!TakeBytes(file, &off, &hlen) || hlen > file.size() - off) return fail("truncated header");
-  auto parsed = ParseJsonLimited(file.substr(off, hlen), "the header");
+  const std::string_view header_text = std::string_view(file).substr(off, hlen);
+  auto parsed = ParseJsonLimited(header_text, "the header");
   off += hlen;
   if (!parsed.ok()) return fail(parsed.message());
   const nlohmann::json header = std::move(parsed).value();
   if (!header.is_object()) return fail("the header is not a JSON object");
-  if (header.value("format", 0) != kIndexFormat)
-    return fail(fmt::format("format {} is not supported (this build reads {})",
-                            header.value("format", 0), kIndexFormat));
+  const nlohmann::json format = header.value("format", nlohmann::json(0));
+  if (format != kIndexFormat)
+    return fail(fmt::format("format {} is not supported (this build reads {}{})", format.dump(),
+                            kIndexFormat, format == 1 ? ", signed; format 1 was unsigned" : ""));
   uint64_t plen = 0, phash = 0;
-  if (!TakeBytes(file, &off, &plen) || !TakeBytes(file, &off, &phash) || plen != file.size() - off)
+  if (!TakeBytes(file, &off, &plen) || !TakeBytes(file, &off, &phash) ||
+      file.size() - off < kIndexMacBytes || plen != file.size() - off - kIndexMacBytes)
     return fail("truncated or trailing data");
+  const std::string_view stored_mac = std::string_view(file).substr(off, kIndexMacBytes);
+  off += kIndexMacBytes;
   if (XXH3_64bits(file.data() + off, plen) != phash)
     return fail("the contents are corrupt (payload hash mismatch)");
+  {
+    auto key = IndexSigningKey();
+    if (!key.ok()) return fail(key.message());
+    const std::string mac = IndexMac(*key, header_text, std::string_view(file).substr(off));
+    if (mac.size() != kIndexMacBytes ||
+        CRYPTO_memcmp(mac.data(), stored_mac.data(), mac.size()) != 0) {
+      auto where = IndexKeyPath();
+      return fail(fmt::format(
+          "it was not written with this user's index signing key ({}), so it is not read: "
+          "indexes are only loaded from files this user's gazebank wrote; rebuild it with "
+          "`gazebank index-build --bank {} --index ...`",
+          where.ok() ? where->string() : "none", bank.path().string()));
+    }
+  }
   const nlohmann::json want = BankIdentity(bank);
   if (!header.contains("bank") || header["bank"] != want)
     return fail(fmt::format(

@@ -39,6 +39,7 @@ struct ViewReader final : faiss::IOReader {
   size_t operator()(void* ptr, size_t size, size_t nitems) override {
     if (size == 0) return 0;
     const size_t items = std::min(nitems, (bytes_.size() - at_) / size);
+    if (items == 0) return 0;  // FAISS asks for empty arrays with a null pointer
     std::memcpy(ptr, bytes_.data() + at_, items * size);
     at_ += items * size;
     return items;

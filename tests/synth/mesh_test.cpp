@@ -7,6 +7,7 @@
 #include <unistd.h>
 #include <glm/geometric.hpp>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <string>
@@ -92,6 +93,41 @@ TEST_F(MeshTest, AFaceIndexPastTheVerticesIsRefused) {
   auto r = Read3ds(Write("bad.3ds", QuadFile({0, 1, 2, 0, 0, 2, 9, 0})));
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.message().find("face index 9"), std::string::npos) << r.message();
+}
+
+// Found by fuzz_3ds: a NaN coordinate was read as a vertex and reached the renderer.
+TEST_F(MeshTest, NonFiniteVerticesAndUvsAreRefused) {
+  std::string file = QuadFile();
+  const float nan = std::nanf(""), inf = INFINITY;
+  // The first vertex's y: after the headers of 0x4D4D, 0x3D3D, 0x4000 + "quad\0", 0x4100, 0x4110
+  // and its u16 count.
+  const size_t first_vertex = 6 + 6 + 6 + 5 + 6 + 6 + 2;
+  std::string bad = file;
+  std::memcpy(&bad[first_vertex + 4], &nan, 4);
+  auto r = Read3ds(Write("nan.3ds", bad));
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("not a finite number"), std::string::npos) << r.message();
+  // The last UV (the file ends with the UV chunk's body, then the 13-byte skipped chunk).
+  bad = file;
+  std::memcpy(&bad[file.size() - 13 - 4], &inf, 4);
+  r = Read3ds(Write("inf.3ds", bad));
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("not a finite number"), std::string::npos) << r.message();
+}
+
+TEST_F(MeshTest, DeeplyNestedChunksAndEmptyCountChunksAreRefused) {
+  std::string nested = Chunk(0x4100, "");
+  for (int i = 0; i < 40; ++i) nested = Chunk(0x3D3D, nested);  // 16 levels are allowed
+  auto r = Read3ds(Write("deep.3ds", Chunk(0x4D4D, nested)));
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("nested deeper"), std::string::npos) << r.message();
+  // A vertex chunk too short to hold its own count, at the very end of the file.
+  const std::string empty_count = Chunk(
+      0x4D4D,
+      Chunk(0x3D3D, Chunk(0x4000, std::string("e") + '\0' + Chunk(0x4100, Chunk(0x4110, "")))));
+  r = Read3ds(Write("short.3ds", empty_count));
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("shorter than its element count"), std::string::npos) << r.message();
 }
 
 TEST(VertexNormals, FlatQuadFacesTheWayAsked) {

@@ -2,11 +2,14 @@
 #include "tracker/knn.h"
 
 #include "tracker/ann.h"
+#include "tracker/index_key.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
+#include <xxhash.h>
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -277,6 +280,72 @@ TEST_F(KnnTest, ASavedIndexIsRefusedForAnotherBankACorruptFileOrAnotherKind) {
   EXPECT_FALSE(AnnIndex::Load(*bank_, file, o).ok());
   fs::remove(file);
   EXPECT_FALSE(AnnIndex::Load(*bank_, file, o).ok());  // missing
+}
+
+// A saved index reaches FAISS or FLANN only when signed with this user's key: a file crafted to
+// pass the payload hash, or one signed with another key, is refused before they parse it.
+TEST_F(KnnTest, AnIndexIsLoadedOnlyWhenSignedWithThisUsersKey) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("gazebank_key_test_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const fs::path key_a = dir / "a" / "index.key", key_b = dir / "b" / "index.key";
+  setenv("GAZEBANK_INDEX_KEY_FILE", key_a.c_str(), 1);
+  AnnOptions o;
+  o.kind = "faiss-hnsw";
+  auto built = AnnIndex::Build(*bank_, o);
+  ASSERT_TRUE(built.ok());
+  const fs::path file = dir / "bank.faiss-hnsw";
+  ASSERT_TRUE((*built)->Save(file).ok());
+  // The key was made on first use, 32 bytes that only the user may read.
+  ASSERT_TRUE(fs::exists(key_a));
+  EXPECT_EQ(fs::file_size(key_a), kIndexKeyBytes);
+  EXPECT_EQ(fs::status(key_a).permissions() & (fs::perms::group_all | fs::perms::others_all),
+            fs::perms::none);
+  ASSERT_TRUE(AnnIndex::Load(*bank_, file, o).ok());
+
+  // Crafted: a payload byte changed and the payload hash recomputed to match.
+  std::string bytes;
+  {
+    std::ifstream in(file, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  uint64_t hlen = 0;
+  std::memcpy(&hlen, bytes.data() + 8, 8);
+  const size_t hash_at = 8 + 8 + hlen + 8, payload_at = hash_at + 8 + kIndexMacBytes;
+  std::string crafted = bytes;
+  crafted[crafted.size() - 100] ^= 0x20;
+  const uint64_t hash = XXH3_64bits(crafted.data() + payload_at, crafted.size() - payload_at);
+  std::memcpy(crafted.data() + hash_at, &hash, 8);
+  const fs::path crafted_file = dir / "crafted.faiss-hnsw";
+  std::ofstream(crafted_file, std::ios::binary | std::ios::trunc) << crafted;
+  auto refused = AnnIndex::Load(*bank_, crafted_file, o);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find("not written with this user's index signing key"),
+            std::string::npos)
+      << refused.message();
+
+  // Another user's key: the untouched file is refused the same way.
+  setenv("GAZEBANK_INDEX_KEY_FILE", key_b.c_str(), 1);
+  auto foreign = AnnIndex::Load(*bank_, file, o);
+  ASSERT_FALSE(foreign.ok());
+  EXPECT_NE(foreign.message().find("not written with this user's index signing key"),
+            std::string::npos)
+      << foreign.message();
+
+  // A key others may read, or of the wrong size, is not used at all.
+  fs::permissions(key_b, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
+  auto readable = IndexSigningKey();
+  ASSERT_FALSE(readable.ok());
+  EXPECT_NE(readable.message().find("may be read by others"), std::string::npos)
+      << readable.message();
+  fs::permissions(key_b, fs::perms::owner_read | fs::perms::owner_write);
+  std::ofstream(key_b, std::ios::binary | std::ios::trunc) << "short";
+  auto short_key = IndexSigningKey();
+  ASSERT_FALSE(short_key.ok());
+  EXPECT_NE(short_key.message().find("holds 32 bytes, not 5"), std::string::npos)
+      << short_key.message();
+  unsetenv("GAZEBANK_INDEX_KEY_FILE");
+  fs::remove_all(dir);
 }
 
 TEST_F(KnnTest, ApproximateIndexesRefuseBadOptions) {
