@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -92,9 +93,13 @@ std::string IndexMac(std::string_view key, std::string_view header, std::string_
   char digest[] = "SHA256";
   const OSSL_PARAM params[] = {OSSL_PARAM_construct_utf8_string("digest", digest, 0),
                                OSSL_PARAM_construct_end()};
+  // The header's length first, so that no byte can move between header and payload unnoticed.
+  const uint64_t header_length = header.size();
   const bool ok =
       ctx &&
       EVP_MAC_init(ctx, reinterpret_cast<const unsigned char*>(key.data()), key.size(), params) &&
+      EVP_MAC_update(ctx, reinterpret_cast<const unsigned char*>(&header_length),
+                     sizeof header_length) &&
       EVP_MAC_update(ctx, reinterpret_cast<const unsigned char*>(header.data()), header.size()) &&
       EVP_MAC_update(ctx, reinterpret_cast<const unsigned char*>(payload.data()), payload.size()) &&
       EVP_MAC_final(ctx, reinterpret_cast<unsigned char*>(mac.data()), &len, mac.size());

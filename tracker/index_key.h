@@ -27,7 +27,8 @@ StatusOr<std::filesystem::path> IndexKeyPath();
 // The key, read from IndexKeyPath(), created there when missing; a file of another size, or one
 // that others may read, is refused.
 StatusOr<std::string> IndexSigningKey();
-// HMAC-SHA256 under `key` of `header` then `payload` (kIndexMacBytes bytes).
+// HMAC-SHA256 under `key` of the header's length (u64), `header`, then `payload`
+// (kIndexMacBytes bytes; empty if OpenSSL fails, which matches no stored signature).
 std::string IndexMac(std::string_view key, std::string_view header, std::string_view payload);
 
 }  // namespace gazebank::tracker
