@@ -156,7 +156,7 @@ constexpr int kBenchWarmupFrames = 10;
 
 struct TrackBenchFlags {
   std::string input, bank, size = "640x480";
-  int frames = 300, k = 5;
+  int frames = 300, k = tracker::kDefaultNeighbours;
   uint64_t tile_to = 0;
   IndexFlags index;
   CameraFlags camera;

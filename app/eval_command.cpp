@@ -9,7 +9,7 @@
 
 #include <chrono>
 #include <cmath>
-#include <fstream>
+#include <optional>
 #include <string>
 
 #include "app/camera_flags.h"
@@ -20,6 +20,7 @@
 #include "core/file_io.h"
 #include "core/log.h"
 #include "core/progress.h"
+#include "tracker/corner_noise_study.h"
 #include "tracker/dataset.h"
 #include "tracker/eval.h"
 #include "tracker/frame_source.h"
@@ -128,9 +129,80 @@ struct GazeFlags {
   int k = 1;
   bool json = false;
   IndexFlags index;
+  // Landmark-noise study (tracker/corner_noise_study.h), when corner_noise is given.
+  std::optional<double> corner_noise;
+  tracker::CornerNoiseOptions noise;
+  bool no_corner_filter = false, no_gaze_filter = false;
 };
 
+// What every `eval gaze --json` line says about the run.
+nlohmann::json RunFacts(const GazeFlags& f, const Bank& bank, const tracker::KnnIndex& index,
+                        size_t invalid, double secs) {
+  return {
+      {"invalid", invalid},        {"k", f.k},       {"bank", f.bank}, {"bank_size", bank.size()},
+      {"index", index.Describe()}, {"seconds", secs}};
+}
+
+StatusOr<ExitCode> RunGazeUnderCornerNoise(const GazeFlags& f) {
+  tracker::CornerNoiseOptions o = f.noise;
+  o.sigma = *f.corner_noise;
+  o.k = f.k;
+  o.filter_corners = !f.no_corner_filter;
+  o.filter_gaze = !f.no_gaze_filter;
+  o.progress = !f.json;
+  if (auto st = o.Check(); !st.ok()) return UsageError(st);
+  if (!f.csv.empty() || !f.size.empty())
+    return UsageError(Status::Error("--csv and --size do not apply with --corner-noise"));
+  GB_ASSIGN_OR_RETURN(auto bank, OpenLimited(f.bank, f.limit, f.index));
+  GB_ASSIGN_OR_RETURN(auto index, f.index.Build(*bank));
+  const auto t0 = std::chrono::steady_clock::now();
+  GB_ASSIGN_OR_RETURN(auto r, tracker::EvaluateGazeUnderCornerNoise(*bank, *index, f.dataset, o));
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (const auto& [file, why] : r.invalid) GB_LOG_WARN("{}: {}", file.string(), why);
+  if (r.error.n == 0)
+    return Status::Error(fmt::format("{}: no frame could be evaluated", f.dataset));
+  const std::string filters = fmt::format(
+      "corners {}, gaze {}",
+      o.filter_corners ? fmt::format("filtered ({} Hz, beta {})", o.corner_filter.min_cutoff_hz,
+                                     o.corner_filter.beta)
+                       : "raw",
+      o.filter_gaze ? "filtered" : "raw");
+  if (f.json) {
+    nlohmann::json j = {{"median_gaze_error_deg", r.error.median},
+                        {"mean_gaze_error_deg", r.error.mean},
+                        {"median_jitter_deg", r.jitter.median},
+                        {"mean_corner_error", r.mean_corner_error},
+                        {"frames_measured", r.error.n},
+                        {"corner_noise", o.sigma},
+                        {"frames", o.frames},
+                        {"fps", o.fps},
+                        {"motion", o.motion},
+                        {"sensor_eye_px", o.sensor_eye_px},
+                        {"filter_corners", o.filter_corners},
+                        {"corner_min_cutoff_hz", o.corner_filter.min_cutoff_hz},
+                        {"corner_beta", o.corner_filter.beta},
+                        {"filter_gaze", o.filter_gaze},
+                        {"seed", o.seed}};
+    j.update(RunFacts(f, *bank, *index, r.invalid.size(), secs));
+    fmt::print("{}\n", j.dump());
+    return kExitOk;
+  }
+  fmt::print(
+      "gaze under corner noise {:.3f} (x corner distance), {}, {} frames at {} fps, motion {} /s, "
+      "{}; {} bank crops ({}, k={}; {:.1f} s)\n",
+      o.sigma,
+      o.sensor_eye_px > 0 ? fmt::format("rounded to a {} px eye's pixels", o.sensor_eye_px)
+                          : std::string("not rounded"),
+      o.frames, o.fps, o.motion, filters, bank->size(), index->Describe(), f.k, secs);
+  fmt::print(
+      "median_gaze_error_deg={:.3f} mean_gaze_error_deg={:.3f} median_jitter_deg={:.3f} "
+      "mean_corner_error={:.4f} frames={}\n",
+      r.error.median, r.error.mean, r.jitter.median, r.mean_corner_error, r.error.n);
+  return kExitOk;
+}
+
 StatusOr<ExitCode> RunGaze(const GazeFlags& f) {
+  if (f.corner_noise) return RunGazeUnderCornerNoise(f);
   tracker::GazeEvalOptions o;
   o.k = f.k;
   o.progress = !f.json;
@@ -145,13 +217,13 @@ StatusOr<ExitCode> RunGaze(const GazeFlags& f) {
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (const auto& [file, why] : r.invalid) GB_LOG_WARN("{}: {}", file.string(), why);
   if (!f.csv.empty()) {
-    std::ofstream out(f.csv);
-    out << "json,error_deg,pixel_error,true_pitch_deg,true_yaw_deg,est_pitch_deg,est_yaw_deg\n";
+    std::string text =
+        "json,error_deg,pixel_error,true_pitch_deg,true_yaw_deg,est_pitch_deg,est_yaw_deg\n";
     for (const auto& s : r.samples)
-      out << fmt::format("{},{:.4f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f}\n", s.json.string(),
-                         s.error_deg, s.pixel_error, s.true_pitch_deg, s.true_yaw_deg,
-                         s.est_pitch_deg, s.est_yaw_deg);
-    if (!out) return Status::Error(fmt::format("cannot write {}", f.csv));
+      text += fmt::format("{},{:.4f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f}\n", s.json.string(),
+                          s.error_deg, s.pixel_error, s.true_pitch_deg, s.true_yaw_deg,
+                          s.est_pitch_deg, s.est_yaw_deg);
+    GB_RETURN_IF_ERROR(WriteFileAtomic(f.csv, text));
   }
   const auto& s = r.summary;
   if (s.n == 0) return Status::Error(fmt::format("{}: no sample could be evaluated", f.dataset));
@@ -159,13 +231,8 @@ StatusOr<ExitCode> RunGaze(const GazeFlags& f) {
     nlohmann::json j = {{"median_gaze_error_deg", s.median},
                         {"mean_gaze_error_deg", s.mean},
                         {"p90_gaze_error_deg", s.p90},
-                        {"n", s.n},
-                        {"invalid", r.invalid.size()},
-                        {"k", f.k},
-                        {"bank", f.bank},
-                        {"bank_size", bank->size()},
-                        {"index", index->Describe()},
-                        {"seconds", secs}};
+                        {"n", s.n}};
+    j.update(RunFacts(f, *bank, *index, r.invalid.size(), secs));
     fmt::print("{}\n", j.dump());
     return kExitOk;
   }
@@ -178,10 +245,11 @@ StatusOr<ExitCode> RunGaze(const GazeFlags& f) {
 
 struct VideoFlags {
   std::string input, bank, looks_at, sheet, csv, landmarks = tracker::kDefaultShapePredictor;
-  int k = 5, sheet_pairs = 24;
+  int k = tracker::kDefaultNeighbours, sheet_pairs = 24;
   int64_t max_frames = 0;
   double medial_offset = 0;
-  bool json = false, no_smooth = false;
+  bool json = false, no_smooth = false, no_landmark_filter = false;
+  bool whole_pixel_landmarks = false;
   IndexFlags index;
   CameraFlags camera;
 };
@@ -208,6 +276,8 @@ StatusOr<ExitCode> RunVideo(const VideoFlags& f) {
   tracker::PipelineOptions po;
   po.k = f.k;
   po.smooth = !f.no_smooth;
+  po.smooth_landmarks = !f.no_smooth && !f.no_landmark_filter;
+  po.landmarks.subpixel = !f.whole_pixel_landmarks;
   po.keep_crops = true;
   po.landmarks.model_path = f.landmarks;
   po.camera = *camera;
@@ -271,14 +341,15 @@ StatusOr<ExitCode> RunVideo(const VideoFlags& f) {
     std::string text =
         "frame,face,eye0_measured,eye1_measured,eye0_pitch_deg,eye0_yaw_deg,eye1_pitch_deg,"
         "eye1_yaw_deg,eye0_pixel_error,eye1_pixel_error,disagreement_deg,jitter_deg,"
-        "camera_angle_deg,yaw_offset_deg,pitch_offset_deg\n";
+        "camera_angle_deg,yaw_offset_deg,pitch_offset_deg,eye0_neighbor_row,eye1_neighbor_row\n";
     for (const auto& m : evaluator.frames())
-      text += fmt::format(
-          "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", m.frame, int(m.face),
-          int(m.measured[0]), int(m.measured[1]), Num(m.pitch_deg[0], 3), Num(m.yaw_deg[0], 3),
-          Num(m.pitch_deg[1], 3), Num(m.yaw_deg[1], 3), Num(m.pixel_error[0], 4),
-          Num(m.pixel_error[1], 4), Num(m.disagreement_deg, 3), Num(m.jitter_deg, 3),
-          Num(m.camera_angle_deg, 3), Num(m.yaw_offset_deg, 3), Num(m.pitch_offset_deg, 3));
+      text += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", m.frame,
+                          int(m.face), int(m.measured[0]), int(m.measured[1]),
+                          Num(m.pitch_deg[0], 3), Num(m.yaw_deg[0], 3), Num(m.pitch_deg[1], 3),
+                          Num(m.yaw_deg[1], 3), Num(m.pixel_error[0], 4), Num(m.pixel_error[1], 4),
+                          Num(m.disagreement_deg, 3), Num(m.jitter_deg, 3),
+                          Num(m.camera_angle_deg, 3), Num(m.yaw_offset_deg, 3),
+                          Num(m.pitch_offset_deg, 3), m.neighbor_row[0], m.neighbor_row[1]);
     GB_RETURN_IF_ERROR(WriteFileAtomic(f.csv, text));
     GB_LOG_INFO("wrote {}", f.csv);
   }
@@ -306,6 +377,8 @@ StatusOr<ExitCode> RunVideo(const VideoFlags& f) {
       {"median_jitter_deg", JsonNum(s.median_jitter_deg)},
       {"median_yaw_deg", {JsonNum(s.median_yaw_deg[0]), JsonNum(s.median_yaw_deg[1])}},
       {"median_pitch_deg", {JsonNum(s.median_pitch_deg[0]), JsonNum(s.median_pitch_deg[1])}},
+      {"top_neighbor_share", {JsonNum(s.top_neighbor_share[0]), JsonNum(s.top_neighbor_share[1])}},
+      {"distinct_neighbors", {s.distinct_neighbors[0], s.distinct_neighbors[1]}},
       {"bank", f.bank},
       {"bank_size", bank->size()},
       {"descriptor", bank->descriptor_spec().ToString()},
@@ -328,11 +401,17 @@ StatusOr<ExitCode> RunVideo(const VideoFlags& f) {
     fmt::print("  median yaw / pitch: eye 0 {} / {} deg, eye 1 {} / {} deg\n",
                Num(s.median_yaw_deg[0], 1), Num(s.median_pitch_deg[0], 1),
                Num(s.median_yaw_deg[1], 1), Num(s.median_pitch_deg[1], 1));
+    fmt::print(
+        "  nearest bank crops: eye 0 {} distinct, the most frequent in {}% of its frames; eye 1 "
+        "{} distinct, {}%\n",
+        s.distinct_neighbors[0], Num(100 * s.top_neighbor_share[0], 0), s.distinct_neighbors[1],
+        Num(100 * s.top_neighbor_share[1], 0));
     std::string line = fmt::format(
         "median_disagreement_deg={} median_pixel_error={} median_jitter_deg={} "
-        "both_eyes_share={:.3f}",
+        "both_eyes_share={:.3f} top_neighbor_share={},{}",
         Num(s.median_disagreement_deg, 2), Num(s.median_pixel_error, 4),
-        Num(s.median_jitter_deg, 2), s.both_eyes_share);
+        Num(s.median_jitter_deg, 2), s.both_eyes_share, Num(s.top_neighbor_share[0], 3),
+        Num(s.top_neighbor_share[1], 3));
     if (s.looks_at_camera)
       line += fmt::format(
           " median_camera_angle_deg={} median_yaw_offset_deg={} median_pitch_offset_deg={} "
@@ -374,6 +453,32 @@ Runner RegisterEval(CLI::App& app) {
   gaze->add_flag("--json", gf->json, "print one JSON object instead of text");
   gaze->add_option("--limit", gf->limit, "use only the bank's first N samples")
       ->capture_default_str();
+  gaze->add_option("--corner-noise", gf->corner_noise,
+                   "study gaze under landmark noise: each sample becomes a still clip whose "
+                   "corners get this much Gaussian noise (sd, in corner distances; dlib on a "
+                   "webcam eye: about 0.03)");
+  gaze->add_option("--frames", gf->noise.frames, "--corner-noise: frames per clip")
+      ->capture_default_str();
+  gaze->add_option("--fps", gf->noise.fps, "--corner-noise: frame rate")->capture_default_str();
+  gaze->add_option("--motion", gf->noise.motion,
+                   "--corner-noise: sideways drift of the eye, corner distances per second")
+      ->capture_default_str();
+  gaze->add_option("--sensor-eye-px", gf->noise.sensor_eye_px,
+                   "--corner-noise: round the corners to whole pixels of a sensor on which the eye "
+                   "is this wide, as dlib::shape_predictor does (0 = not rounded)")
+      ->capture_default_str();
+  gaze->add_option("--corner-cutoff", gf->noise.corner_filter.min_cutoff_hz,
+                   "--corner-noise: the landmark filter's cutoff for a still face, Hz")
+      ->capture_default_str();
+  gaze->add_option("--corner-beta", gf->noise.corner_filter.beta,
+                   "--corner-noise: the landmark filter's beta, per face size per second")
+      ->capture_default_str();
+  gaze->add_flag("--no-corner-filter", gf->no_corner_filter,
+                 "--corner-noise: cut crops with the noisy corners as they are");
+  gaze->add_flag("--no-gaze-filter", gf->no_gaze_filter,
+                 "--corner-noise: no One Euro filter on the gaze");
+  gaze->add_option("--seed", gf->noise.seed, "--corner-noise: seed of the noise")
+      ->capture_default_str();
   gf->index.Add(gaze);
   auto vf = std::make_shared<VideoFlags>();
   auto* video = eval->add_subcommand(
@@ -392,7 +497,14 @@ Runner RegisterEval(CLI::App& app) {
   video->add_option("--max-frames", vf->max_frames, "stop after this many frames (0 = all)");
   video->add_option("--landmarks", vf->landmarks, "dlib 68-point shape predictor")
       ->capture_default_str();
-  video->add_flag("--no-smooth", vf->no_smooth, "measure raw per-frame gaze (no One Euro filter)");
+  video->add_flag("--no-smooth", vf->no_smooth,
+                  "measure raw per-frame gaze (no One Euro filter on the gaze or the landmarks)");
+  video->add_flag(
+      "--no-landmark-filter", vf->no_landmark_filter,
+      "cut crops with dlib's corners as they are (no One Euro filter on the landmarks)");
+  video->add_flag(
+      "--whole-pixel-landmarks", vf->whole_pixel_landmarks,
+      "round dlib's landmarks to whole pixels, as dlib::shape_predictor does (for comparison)");
   video
       ->add_option("--medial-offset", vf->medial_offset,
                    "move dlib's medial corners this many crop pixels towards the lateral ones "

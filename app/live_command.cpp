@@ -38,7 +38,7 @@ namespace {
 struct LiveFlags {
   std::string input, bank, assets, screenshot, landmarks = tracker::kDefaultShapePredictor;
   int frames = 0;  // with --screenshot: frames before the shot
-  int k = 5;
+  int k = tracker::kDefaultNeighbours;
   std::string keys;  // pressed at start, one a frame (for scripts and tests)
   bool no_pacing = false, stills = false;
   IndexFlags index;

@@ -31,12 +31,13 @@ void OnSignal(int) { g_stop = true; }
 
 struct TrackFlags {
   std::string input, bank, assets, csv, jsonl, video, landmarks = tracker::kDefaultShapePredictor;
-  int k = 5;
+  int k = tracker::kDefaultNeighbours;
   int64_t max_frames = 0;
   std::string camera_size = "640x480";
   double camera_fps = 30;
   int reconnect = 0;
-  bool no_smooth = false, live = false, stills = false;
+  bool no_smooth = false, no_landmark_filter = false, whole_pixel_landmarks = false, live = false,
+       stills = false;
   IndexFlags index;
   CameraFlags camera;
 };
@@ -65,6 +66,8 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
   po.camera = *camera;
   po.k = f.k;
   po.smooth = !f.no_smooth;
+  po.smooth_landmarks = !f.no_smooth && !f.no_landmark_filter;
+  po.landmarks.subpixel = !f.whole_pixel_landmarks;
   po.stills = f.stills;
   po.landmarks.model_path = f.landmarks;
   po.keep_crops = !f.video.empty();
@@ -156,7 +159,13 @@ Runner RegisterTrack(CLI::App& app) {
   cmd->add_option("--landmarks", f->landmarks, "dlib 68-point shape predictor")
       ->capture_default_str();
   cmd->add_option("--max-frames", f->max_frames, "stop after this many frames (0 = all)");
-  cmd->add_flag("--no-smooth", f->no_smooth, "report raw per-frame gaze (no One Euro filter)");
+  cmd->add_flag("--no-smooth", f->no_smooth,
+                "report raw per-frame gaze (no One Euro filter on the gaze or the landmarks)");
+  cmd->add_flag("--no-landmark-filter", f->no_landmark_filter,
+                "cut crops with dlib's corners as they are (no One Euro filter on the landmarks)");
+  cmd->add_flag(
+      "--whole-pixel-landmarks", f->whole_pixel_landmarks,
+      "round dlib's landmarks to whole pixels, as dlib::shape_predictor does (for comparison)");
   AddStillsFlag(cmd, &f->stills);
   cmd->add_flag("--live", f->live,
                 "files and FIFOs: read in real time and drop stale frames, as from a camera");

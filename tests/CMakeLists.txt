@@ -1,5 +1,7 @@
 # SPDX-License-Identifier: MIT
 include(GoogleTest)
+# The landmark test compares against dlib::shape_predictor itself.
+find_package(dlib REQUIRED)
 
 # Where the data beside the project lives (../shared by default); tests that need it say so
 # and are reported as skipped, never as passed, when it is absent.
@@ -92,6 +94,8 @@ gazebank_cli_failure(eval_images_missing 1 "no such (file|folder)" $<TARGET_FILE
 gazebank_cli_failure(eval_bad_index 105 "index" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --index annoy)
 gazebank_cli_failure(index_bad_pq 105 "pq_m 7 must divide" $<TARGET_FILE:gazebank> track --input x --bank ${tmp}/missing.bank --index faiss-ivfpq --pq-m 7)
 gazebank_cli_failure(index_bad_nprobe 105 "nprobe must be" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --index faiss-ivf --nprobe 0)
+gazebank_cli_failure(corner_noise_bad 2 "corner noise must be" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --corner-noise 2)
+gazebank_cli_failure(sensor_eye_bad 2 "sensor eye size" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --corner-noise 0.01 --sensor-eye-px 2)
 gazebank_cli_failure(index_build_exact 2 "exact search needs none" $<TARGET_FILE:gazebank> index-build --bank ${tmp}/missing.bank --index exact)
 gazebank_cli_failure(index_build_missing_bank 1 "no such file" $<TARGET_FILE:gazebank> index-build --bank ${tmp}/missing.bank --index faiss-hnsw)
 # --version on every tool: the project version, and git describe when built from a checkout.
@@ -133,7 +137,8 @@ gazebank_test(tracker_replay_test NEEDS_BANK
 gazebank_test(tracker_pipeline_test
   SOURCES tracker/pipeline_test.cpp tracker/one_euro_test.cpp tracker/gaze_test.cpp
           tracker/camera_test.cpp tracker/video_eval_test.cpp tracker/head_pose_test.cpp
-  LIBS gazebank_tracker)
+          tracker/landmarks_test.cpp
+  LIBS gazebank_tracker dlib::dlib)
 
 # Shell tests of `gazebank` on a real clip with the test bank: SCRIPT GAZEBANK BANK_STEM SHARED
 # CLIP OUTDIR, exit 77 when something they need is missing.

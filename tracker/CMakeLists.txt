@@ -13,6 +13,7 @@ add_library(gazebank_tracker
   ann_flann.cpp
   bank_build.cpp
   camera.cpp
+  corner_noise_study.cpp
   dataset.cpp
   eval.cpp
   frame_source.cpp

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 
 #include <fmt/format.h>
 
@@ -39,6 +40,53 @@ cv::Rect2f Bounds(const std::array<cv::Point2f, 68>& p) {
     x0 = std::min(x0, q.x), y0 = std::min(y0, q.y), x1 = std::max(x1, q.x), y1 = std::max(y1, q.y);
   return {x0, y0, x1 - x0, y1 - y0};
 }
+
+// dlib's shape predictor (Kazemi and Sullivan 2014), read from the same file and evaluated the
+// way dlib::shape_predictor evaluates it, but keeping the points in floating point: dlib returns
+// whole pixels, and at a webcam eye of 18 px between the corners one pixel is 5% of the eye (1.7
+// pixels of the 60x38 crop), a fixed per-eye error while the face is still. The members and the
+// format are dlib's (shape_predictor.h, serialisation version 1); the cascade below is its
+// operator() with the final rounding left out.
+class SubpixelShapePredictor {
+ public:
+  void Deserialize(std::istream& in) {
+    int version = 0;
+    dlib::deserialize(version, in);
+    if (version != 1)
+      throw dlib::serialization_error(fmt::format("shape predictor version {}, not 1", version));
+    dlib::deserialize(initial_shape_, in);
+    dlib::deserialize(forests_, in);
+    dlib::deserialize(anchor_idx_, in);
+    dlib::deserialize(deltas_, in);
+    if (forests_.size() != anchor_idx_.size() || forests_.size() != deltas_.size() ||
+        initial_shape_.size() % 2 != 0)
+      throw dlib::serialization_error("inconsistent shape predictor");
+  }
+  unsigned long num_parts() const { return initial_shape_.size() / 2; }
+
+  template <typename Image>
+  std::vector<dlib::dpoint> Predict(const Image& img, const dlib::rectangle& rect) const {
+    dlib::matrix<float, 0, 1> shape = initial_shape_;
+    std::vector<float> features;
+    for (size_t level = 0; level < forests_.size(); ++level) {
+      dlib::impl::extract_feature_pixel_values(img, rect, shape, initial_shape_, anchor_idx_[level],
+                                               deltas_[level], features);
+      unsigned long leaf = 0;
+      for (const dlib::impl::regression_tree& tree : forests_[level]) shape += tree(features, leaf);
+    }
+    const dlib::point_transform_affine to_image = dlib::impl::unnormalizing_tform(rect);
+    std::vector<dlib::dpoint> parts(num_parts());
+    for (unsigned long i = 0; i < parts.size(); ++i)
+      parts[i] = to_image(dlib::impl::location(shape, i));
+    return parts;
+  }
+
+ private:
+  dlib::matrix<float, 0, 1> initial_shape_;
+  std::vector<std::vector<dlib::impl::regression_tree>> forests_;
+  std::vector<std::vector<unsigned long>> anchor_idx_;
+  std::vector<std::vector<dlib::vector<float, 2>>> deltas_;
+};
 float Iou(const cv::Rect2f& a, const cv::Rect2f& b) {
   const float i = (a & b).area();
   const float u = a.area() + b.area() - i;
@@ -49,7 +97,7 @@ float Iou(const cv::Rect2f& a, const cv::Rect2f& b) {
 struct LandmarkTracker::Impl {
   LandmarkOptions options;
   dlib::frontal_face_detector detector = dlib::get_frontal_face_detector();
-  dlib::shape_predictor predictor;
+  SubpixelShapePredictor predictor;
   struct Track {
     FaceLandmarks face;
     // The detector box relative to the landmarks' bounds (x, y, w, h in units of the bounds),
@@ -63,10 +111,14 @@ struct LandmarkTracker::Impl {
   std::array<cv::Point2f, 68> Fit(const dlib::cv_image<unsigned char>& img, const cv::Rect2f& b) {
     const dlib::rectangle r(std::lround(b.x), std::lround(b.y), std::lround(b.x + b.width),
                             std::lround(b.y + b.height));
-    const dlib::full_object_detection s = predictor(img, r);
+    const std::vector<dlib::dpoint> s = predictor.Predict(img, r);
     std::array<cv::Point2f, 68> p{};
-    for (unsigned i = 0; i < 68 && i < s.num_parts(); ++i)
-      p[i] = {static_cast<float>(s.part(i).x()), static_cast<float>(s.part(i).y())};
+    for (size_t i = 0; i < 68 && i < s.size(); ++i) {
+      // Whole pixels as dlib::shape_predictor gives them (dlib::point rounds half up), when asked.
+      const double x = options.subpixel ? s[i].x() : std::floor(s[i].x() + 0.5);
+      const double y = options.subpixel ? s[i].y() : std::floor(s[i].y() + 0.5);
+      p[i] = {static_cast<float>(x), static_cast<float>(y)};
+    }
     return p;
   }
 };
@@ -85,7 +137,9 @@ StatusOr<std::unique_ptr<LandmarkTracker>> LandmarkTracker::Create(const Landmar
   auto impl = std::make_unique<Impl>();
   impl->options = o;
   try {
-    dlib::deserialize(o.model_path) >> impl->predictor;
+    std::ifstream in(o.model_path, std::ios::binary);
+    if (!in) return Status::Error(fmt::format("cannot read landmark model {}", o.model_path));
+    impl->predictor.Deserialize(in);
   } catch (const std::exception& e) {
     return Status::Error(
         fmt::format("landmark model {} is not a dlib shape predictor: {}", o.model_path, e.what()));

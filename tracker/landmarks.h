@@ -31,7 +31,10 @@ struct LandmarkOptions {
   int redetect_every = 10;  // frames between detections while faces are tracked
   int max_faces = 4;
   double min_face_px = 40;  // smaller detections (full-frame pixels) are ignored
-  Status Check() const;     // OK, or what is wrong
+  // Landmarks in fractions of a pixel (dlib's cascade without its final rounding); false gives
+  // dlib::shape_predictor's whole pixels.
+  bool subpixel = true;
+  Status Check() const;  // OK, or what is wrong
 };
 
 struct FaceLandmarks {

@@ -55,6 +55,7 @@ Status PipelineOptions::Check() const {
     return Status::Error("closed_eye_ratio, max_pixel_error and hold_s must be non-negative");
   if (!std::isfinite(medial_offset_crop_px) || std::abs(medial_offset_crop_px) > 20)
     return Status::Error("the medial corner offset must be within +-20 crop pixels");
+  GB_RETURN_IF_ERROR(landmark_filter.Check());
   return camera.Check();
 }
 
@@ -83,6 +84,7 @@ std::unique_ptr<KnnIndex> Pipeline::SwapIndex(std::unique_ptr<KnnIndex> index) {
 void Pipeline::Reset() {
   landmarks_->Reset();
   eye_state_.clear();
+  landmark_state_.clear();
 }
 
 GazeResult Pipeline::Process(const Frame& frame) {
@@ -103,10 +105,15 @@ GazeResult Pipeline::ProcessFaces(const Frame& frame, const std::vector<FaceLand
   out.timestamp_s = frame.timestamp_s;
   out.timings.landmarks_detect_ms = lt.detect_ms;
   out.timings.landmarks_shape_ms = lt.shape_ms;
-  if (options_.stills) eye_state_.clear();  // no filter or held gaze from the last photo
-  // Align every eye, match them all in one batch, then filter, hold and combine per face.
+  if (options_.stills) {  // no filter state or held gaze from the last photo
+    eye_state_.clear();
+    landmark_state_.clear();
+  }
+  // Filter the landmarks, align every eye, match them all in one batch, then filter, hold and
+  // combine per face.
   const auto t1 = Clock::now();
-  std::vector<PendingEye> pending = AlignEyes(frame, faces, &out);
+  const auto geometry = FilterLandmarks(faces, frame.timestamp_s);
+  std::vector<PendingEye> pending = AlignEyes(frame, faces, geometry, &out);
   const auto t2 = Clock::now();
   MatchEyes(pending, &out);
   const auto t3 = Clock::now();
@@ -117,9 +124,30 @@ GazeResult Pipeline::ProcessFaces(const Frame& frame, const std::vector<FaceLand
   return out;
 }
 
-std::vector<Pipeline::PendingEye> Pipeline::AlignEyes(const Frame& frame,
-                                                      const std::vector<FaceLandmarks>& faces,
-                                                      GazeResult* out) const {
+std::vector<std::array<cv::Point2f, 68>> Pipeline::FilterLandmarks(
+    const std::vector<FaceLandmarks>& faces, double timestamp_s) {
+  std::vector<std::array<cv::Point2f, 68>> out;
+  std::set<int> seen;
+  const bool on = options_.smooth_landmarks && !options_.stills;
+  for (const FaceLandmarks& f : faces) {
+    seen.insert(f.id);
+    if (!on) {
+      out.push_back(f.points);
+      continue;
+    }
+    LandmarkFilter& filter =
+        landmark_state_.try_emplace(f.id, options_.landmark_filter).first->second;
+    out.push_back(filter.Filter(f.points, timestamp_s));
+  }
+  // Faces that were lost start afresh if they come back.
+  for (auto it = landmark_state_.begin(); it != landmark_state_.end();)
+    it = seen.count(it->first) ? std::next(it) : landmark_state_.erase(it);
+  return out;
+}
+
+std::vector<Pipeline::PendingEye> Pipeline::AlignEyes(
+    const Frame& frame, const std::vector<FaceLandmarks>& faces,
+    const std::vector<std::array<cv::Point2f, 68>>& geometry, GazeResult* out) const {
   std::vector<PendingEye> pending;
   out->faces.resize(faces.size());
   const CameraIntrinsics intrinsics = options_.camera.ForFrame(frame.bgr.size());
@@ -129,7 +157,8 @@ std::vector<Pipeline::PendingEye> Pipeline::AlignEyes(const Frame& frame,
     fr.box = faces[f].box;
     fr.landmarks = faces[f].points;
     fr.detected = faces[f].detected;
-    if (auto hp = EstimateHeadPose(fr.landmarks, intrinsics); hp.ok()) {
+    const std::array<cv::Point2f, 68>& points = geometry[f];
+    if (auto hp = EstimateHeadPose(points, intrinsics); hp.ok()) {
       fr.has_head_pose = true;
       fr.head_pose = *hp;
     } else {
@@ -138,8 +167,8 @@ std::vector<Pipeline::PendingEye> Pipeline::AlignEyes(const Frame& frame,
     for (int e = 0; e < 2; ++e) {
       EyeResult& er = fr.eyes[e];
       const EyeLandmarks& el = kEyes[e];
-      er.medial = fr.landmarks[el.medial];
-      er.lateral = fr.landmarks[el.lateral];
+      er.medial = points[el.medial];
+      er.lateral = points[el.lateral];
       er.eye_aspect_ratio = EyeAspectRatio(fr.landmarks, el.first);
       er.view_ray = intrinsics.Unproject(
           glm::dvec2(0.5 * (er.medial.x + er.lateral.x), 0.5 * (er.medial.y + er.lateral.y)));

@@ -4,8 +4,10 @@
 //
 // Eyes follow OpenFace's numbering: eye 0 is the one on the image's left (the subject's right
 // eye, landmarks 36-41), eye 1 the subject's left eye (42-47). All eyes of a frame are matched in
-// one batch. Per face and eye, the gaze goes through a One Euro filter (tracker/one_euro.h) that
-// is reset when the face is lost. A closed eye (eye aspect ratio under `closed_eye_ratio`) or an
+// one batch. Per face, the landmarks the geometry uses (eye corners, head pose) go through a One
+// Euro filter (LandmarkFilter, tracker/one_euro.h), and per face and eye the gaze goes through
+// another; both are reset when the face is lost. The blink test and the reported landmarks use
+// dlib's points as they are. A closed eye (eye aspect ratio under `closed_eye_ratio`) or an
 // eye with no usable crop gives no new measurement: the last filtered gaze is held, flagged, with
 // confidence 0, for at most `hold_s`; after that the eye reports no gaze.
 #pragma once
@@ -30,17 +32,26 @@
 
 namespace gazebank::tracker {
 
+// Neighbours blended per eye by default. Chosen on rendered eyes whose gaze is known (README,
+// "Landmarks and neighbours"): against k = 5, k = 10 lowers the mean held-out error with 20k and
+// 100k banks of both packs, on eyes of the bank's own pack and of the other (a domain gap with
+// known truth); k = 20 is no better there on average.
+inline constexpr int kDefaultNeighbours = 10;
+
 struct PipelineOptions {
   LandmarkOptions landmarks;
-  int k = 5;  // neighbours blended
+  int k = kDefaultNeighbours;  // neighbours blended
   OneEuroOptions filter;
-  bool smooth = true;
+  bool smooth = true;  // the gaze filter
+  LandmarkFilterOptions landmark_filter;
+  bool smooth_landmarks = true;    // the landmark filter
   double closed_eye_ratio = 0.15;  // eye aspect ratio below which an eye counts as closed
   double max_pixel_error = 0.75;   // a nearest neighbour further than this gives confidence 0
   double hold_s = 0.5;             // how long a held gaze is reported for a closed eye
   bool keep_crops = false;         // keep each eye's crop and neighbour (for the window)
   // Every frame is an unrelated photo (a folder of stills, not a frame sequence): faces are
-  // detected afresh in each and nothing is smoothed or held from one frame to the next.
+  // detected afresh in each and nothing is smoothed or held from one frame to the next (neither
+  // filter runs).
   bool stills = false;
   // Intrinsics for carrying each eye's gaze from its viewing frame into the camera frame
   // (tracker/camera.h).
@@ -66,9 +77,9 @@ struct EyeResult {
   bool has_gaze = false;  // a gaze is reported (measured this frame, or held)
   bool measured = false;  // from this frame's crop
   EyeStatus status = EyeStatus::kNoCrop;
-  std::string reason;  // for kNoCrop: why (the crop stage's message); else empty
-  cv::Point2f medial, lateral;
-  double eye_aspect_ratio = 0;
+  std::string reason;                 // for kNoCrop: why (the crop stage's message); else empty
+  cv::Point2f medial, lateral;        // the corners the crop was cut by (filtered landmarks)
+  double eye_aspect_ratio = 0;        // of dlib's points as they are
   glm::dvec3 gaze{0, 0, -1};          // filtered, camera frame
   glm::dvec3 raw_gaze{0, 0, -1};      // this frame's unfiltered estimate
   glm::dvec3 view_ray{0, 0, 1};       // camera ray through the eye's centre (unit)
@@ -86,7 +97,7 @@ std::string EyeStatusText(const EyeResult& eye);
 struct FaceResult {
   int id = 0;
   cv::Rect2f box;
-  std::array<cv::Point2f, 68> landmarks{};
+  std::array<cv::Point2f, 68> landmarks{};  // dlib's, unfiltered
   bool detected = false;
   std::array<EyeResult, 2> eyes;
   bool has_gaze = false;                              // at least one eye reports a gaze
@@ -138,8 +149,13 @@ class Pipeline {
     PreparedEye prepared;
     glm::dmat3 view_to_camera;  // the eye's viewing frame to the camera's (identity: orthographic)
   };
+  // Each face's landmarks through its landmark filter (as they are when it is off).
+  std::vector<std::array<cv::Point2f, 68>> FilterLandmarks(const std::vector<FaceLandmarks>& faces,
+                                                           double timestamp_s);
   // Fills each face's landmarks and eyes' corners and status; returns the eyes to match.
+  // `geometry`: the points corners and head pose are taken from, per face.
   std::vector<PendingEye> AlignEyes(const Frame& frame, const std::vector<FaceLandmarks>& faces,
+                                    const std::vector<std::array<cv::Point2f, 68>>& geometry,
                                     GazeResult* out) const;
   // Searches all pending eyes in one batch; sets their raw gaze, pixel error and confidence.
   void MatchEyes(const std::vector<PendingEye>& pending, GazeResult* out) const;
@@ -156,6 +172,7 @@ class Pipeline {
   PipelineOptions options_;
   std::unique_ptr<LandmarkTracker> landmarks_;
   std::map<std::pair<int, int>, EyeState> eye_state_;  // (face id, eye)
+  std::map<int, LandmarkFilter> landmark_state_;       // face id
 };
 
 }  // namespace gazebank::tracker

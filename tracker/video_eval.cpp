@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "core/angles.h"
 
@@ -38,6 +39,7 @@ const VideoFrameMetrics& VideoEvaluator::Add(const GazeResult& r,
       m.pitch_deg[e] = RadToDeg(eye.pitch_rad);
       m.yaw_deg[e] = RadToDeg(eye.yaw_rad);
       m.pixel_error[e] = pixel_error[e];
+      m.neighbor_row[e] = static_cast<int64_t>(eye.neighbor_row);
     }
     if (m.measured[0] && m.measured[1]) {
       m.disagreement_deg = RadToDeg(AngularDistanceRad(f.eyes[0].gaze, f.eyes[1].gaze));
@@ -86,6 +88,14 @@ VideoEvalSummary VideoEvaluator::Summary() const {
       ++with_angle;
       within += m.camera_angle_deg <= options_.within_deg;
     }
+  }
+  for (int e = 0; e < 2; ++e) {
+    std::map<int64_t, int64_t> count;
+    int64_t measured = 0, top = 0;
+    for (const VideoFrameMetrics& m : frames_)
+      if (m.neighbor_row[e] >= 0) ++measured, top = std::max(top, ++count[m.neighbor_row[e]]);
+    s.distinct_neighbors[e] = static_cast<int64_t>(count.size());
+    if (measured > 0) s.top_neighbor_share[e] = double(top) / measured;
   }
   s.both_eyes_share = s.frames ? double(s.frames_both_eyes) / s.frames : 0.0;
   s.median_disagreement_deg = FiniteMedian(disagree);

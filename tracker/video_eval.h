@@ -32,6 +32,7 @@ struct VideoFrameMetrics {
   std::array<bool, 2> measured{false, false};
   std::array<double, 2> pitch_deg{kNone, kNone}, yaw_deg{kNone, kNone};  // filtered gaze
   std::array<double, 2> pixel_error{kNone, kNone};  // to the nearest bank crop, raw pixels
+  std::array<int64_t, 2> neighbor_row{-1, -1};      // the nearest bank row (-1: not measured)
   double disagreement_deg = kNone;                  // both eyes measured
   double jitter_deg = kNone;  // face gaze against the previous frame's (both measured)
   // Against the eyes-to-camera direction (looks_at_camera only).
@@ -51,6 +52,10 @@ struct VideoEvalSummary {
   double median_jitter_deg = VideoFrameMetrics::kNone;  // per frame
   std::array<double, 2> median_yaw_deg{VideoFrameMetrics::kNone, VideoFrameMetrics::kNone};
   std::array<double, 2> median_pitch_deg{VideoFrameMetrics::kNone, VideoFrameMetrics::kNone};
+  // Per eye: the share of its measured frames whose nearest bank row is its most frequent one,
+  // and how many distinct rows were nearest.
+  std::array<double, 2> top_neighbor_share{VideoFrameMetrics::kNone, VideoFrameMetrics::kNone};
+  std::array<int64_t, 2> distinct_neighbors{0, 0};
   bool looks_at_camera = false;
   double median_camera_angle_deg = VideoFrameMetrics::kNone;
   double median_yaw_offset_deg = VideoFrameMetrics::kNone;

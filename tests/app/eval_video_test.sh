@@ -29,9 +29,14 @@ for k in keys[2:9]:
     assert isinstance(j[k], float) and math.isfinite(j[k]), (k, j[k])
 assert 0 < j["median_pixel_error"] < 1, j
 assert 0 <= j["share_within"] <= 1, j
+# Hubs: per eye, the share of its frames matched to its most frequent bank crop, and how many.
+for e in (0, 1):
+    assert 0 < j["top_neighbor_share"][e] <= 1, j
+    assert 1 <= j["distinct_neighbors"][e] <= 150, j
 rows = list(csv.DictReader(open(f"{out}/frames.csv")))
 assert len(rows) == 150, len(rows)
 assert rows[0]["frame"] == "0" and "camera_angle_deg" in rows[0], rows[0]
+assert all(int(r["eye0_neighbor_row"]) >= 0 for r in rows if r["eye0_measured"] == "1"), rows[0]
 with open(f"{out}/sheet.png", "rb") as f:
     assert f.read(8) == b"\x89PNG\r\n\x1a\n", "the sheet is not a PNG"
 print("eval video:", {k: j[k] for k in keys})

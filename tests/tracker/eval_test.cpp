@@ -18,6 +18,7 @@
 #include "tests/synth/shared_pack.h"
 #include "tests/test_paths.h"
 #include "tracker/bank_build.h"
+#include "tracker/corner_noise_study.h"
 #include "tracker/dataset.h"
 
 namespace gazebank::tracker {
@@ -125,6 +126,52 @@ TEST_F(RenderedEval, AOneSidedLampGivesNoCommonYawOffset) {
   std::printf("side-lit set, median signed yaw error: %s %+.2f deg, raw %+.2f deg\n",
               full_bank_->descriptor_spec().ToString().c_str(), with_descriptor, with_raw);
   EXPECT_LT(std::abs(with_descriptor), 2.0);
+}
+
+// The landmark-noise study on rendered eyes: without noise it is EvaluateGaze frame by frame;
+// rounding the corners to an 18 px eye's pixels costs the corner error of a uniform rounding
+// (mean distance of a point in a pixel from its centre: 0.383 px, 0.021 of the corner distance);
+// and the landmark filter takes out much of the noise's corner error and gaze jitter.
+TEST_F(RenderedEval, CornerNoiseStudyMeasuresRoundingAndTheLandmarkFilter) {
+  ExactIndex index(*bank_);
+  CornerNoiseOptions o;
+  o.progress = false;
+  o.sigma = 0;
+  o.frames = 1;
+  o.filter_corners = o.filter_gaze = false;
+  auto exact = EvaluateGazeUnderCornerNoise(*bank_, index, dir_ / "heldout", o);
+  ASSERT_TRUE(exact.ok()) << exact.message();
+  GazeEvalOptions g;
+  g.progress = false;
+  g.k = o.k;
+  auto plain = EvaluateGaze(*bank_, index, dir_ / "heldout", g);
+  ASSERT_TRUE(plain.ok());
+  EXPECT_EQ(exact->error.n, plain->summary.n);
+  EXPECT_NEAR(exact->error.mean, plain->summary.mean, 1e-9);
+  EXPECT_EQ(exact->mean_corner_error, 0.0);
+
+  o.sensor_eye_px = 18;
+  auto rounded = EvaluateGazeUnderCornerNoise(*bank_, index, dir_ / "heldout", o);
+  ASSERT_TRUE(rounded.ok());
+  EXPECT_NEAR(rounded->mean_corner_error, 0.383 / 18, 0.003);
+
+  o.sensor_eye_px = 0;
+  o.sigma = 0.02;
+  o.frames = 12;
+  o.filter_gaze = true;
+  auto noisy = EvaluateGazeUnderCornerNoise(*bank_, index, dir_ / "heldout", o);
+  o.filter_corners = true;
+  auto filtered = EvaluateGazeUnderCornerNoise(*bank_, index, dir_ / "heldout", o);
+  ASSERT_TRUE(noisy.ok() && filtered.ok());
+  EXPECT_LT(filtered->mean_corner_error, 0.75 * noisy->mean_corner_error);
+  EXPECT_LT(filtered->jitter.median, 0.75 * noisy->jitter.median);
+  std::printf(
+      "corner noise 0.02: corner error %.4f -> %.4f, jitter %.3f -> %.3f deg, "
+      "error %.2f -> %.2f deg\n",
+      noisy->mean_corner_error, filtered->mean_corner_error, noisy->jitter.median,
+      filtered->jitter.median, noisy->error.median, filtered->error.median);
+  o.sigma = -1;
+  EXPECT_FALSE(EvaluateGazeUnderCornerNoise(*bank_, index, dir_ / "heldout", o).ok());
 }
 
 TEST_F(RenderedEval, ABankBuiltFromTheImagesMatchesEachSampleToItselfWithZeroGazeError) {

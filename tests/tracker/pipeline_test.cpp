@@ -392,5 +392,35 @@ TEST_F(ProcessFacesTest, ALostFaceStartsItsFiltersAfresh) {
   for (int e = 0; e < 2; ++e) EXPECT_FALSE(r.faces[0].eyes[e].has_gaze);
 }
 
+// The crop is cut by the filtered corners: a corner that jumps by a pixel for one frame moves the
+// crop's corners by a fraction of it, while the reported landmarks are dlib's as given; with the
+// filter off, and for stills, the corners are the given ones.
+TEST_F(ProcessFacesTest, CornersAreFilteredBeforeTheCropAndLandmarksReportedAsGiven) {
+  for (int mode = 0; mode < 3; ++mode) {
+    PipelineOptions o;
+    o.smooth_landmarks = mode != 1;
+    o.stills = mode == 2;
+    auto p = Make(o);
+    ASSERT_TRUE(p);
+    const FaceLandmarks still = face_;
+    At(*p, 0.0);
+    face_.points[39].x += 1.0f;  // eye 0's medial corner jumps by one pixel
+    const GazeResult r = At(*p, 1.0 / 30);
+    face_ = still;
+    const EyeResult& e0 = r.faces[0].eyes[0];
+    EXPECT_EQ(r.faces[0].landmarks[39].x, still.points[39].x + 1.0f);
+    if (mode == 0) {
+      EXPECT_GT(e0.medial.x, still.points[39].x + 0.05f);
+      EXPECT_LT(e0.medial.x, still.points[39].x + 0.7f);
+    } else {
+      EXPECT_EQ(e0.medial.x, still.points[39].x + 1.0f) << "mode " << mode;
+    }
+    EXPECT_EQ(r.faces[0].eyes[1].medial, still.points[42]);  // still points stay where they are
+  }
+  PipelineOptions bad;
+  bad.landmark_filter.min_cutoff_hz = -1;
+  EXPECT_FALSE(bad.Check().ok());
+}
+
 }  // namespace
 }  // namespace gazebank::tracker

@@ -49,10 +49,11 @@ nlohmann::json Tolerances() {
 std::string ToCsv(const std::vector<FrameRow>& rows, const std::string& clip) {
   std::string s = fmt::format(
       "# expected replay of {}: test bank ({} pack, 3000 samples, paper crop, fast, webcam scene, "
-      "seed 1, its own descriptor), exact index, k=5, One Euro on, perspective with a 60 deg "
-      "field of view\nframe,faces,e0_mx,e0_my,e0_lx,e0_ly,e1_mx,e1_my,e1_lx,e1_ly,has_gaze,"
+      "seed 1, its own descriptor), exact index, k={}, One Euro on (landmarks and gaze), sub-pixel "
+      "landmarks, perspective with a 60 deg field of "
+      "view\nframe,faces,e0_mx,e0_my,e0_lx,e0_ly,e1_mx,e1_my,e1_lx,e1_ly,has_gaze,"
       "gaze_x_deg,gaze_y_deg\n",
-      clip, gazebank::testing::DefaultPackName());
+      clip, gazebank::testing::DefaultPackName(), kDefaultNeighbours);
   for (size_t i = 0; i < rows.size(); ++i) {
     const FrameRow& r = rows[i];
     s += fmt::format("{},{}", i, r.faces);
@@ -100,8 +101,7 @@ TEST_P(Replay, MatchesExpectedOutputsAndInvariants) {
   ASSERT_TRUE(bank.ok()) << bank.message();
   auto source = OpenVideoFile(gazebank::testing::RecordingsDir() / (clip + ".mp4"));
   ASSERT_TRUE(source.ok()) << source.message();
-  PipelineOptions po;
-  po.k = 5;
+  PipelineOptions po;  // the tracker's defaults
   auto pipeline = Pipeline::Create(**bank, std::make_unique<ExactIndex>(**bank), po);
   ASSERT_TRUE(pipeline.ok()) << pipeline.message();
 

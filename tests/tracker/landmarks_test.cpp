@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: MIT
+// The landmark tracker's points against dlib's own shape predictor on a recorded clip: in
+// whole-pixel mode they are exactly dlib::shape_predictor's, and in the default sub-pixel mode they
+// are the same cascade's output before its rounding.
+#include "tracker/landmarks.h"
+
+#include <dlib/image_processing.h>
+#include <dlib/opencv/cv_image.h>
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <filesystem>
+
+#include "tests/test_paths.h"
+#include "tracker/frame_source.h"
+
+namespace gazebank::tracker {
+namespace {
+
+TEST(Landmarks, SubpixelPointsAreDlibsBeforeRounding) {
+  if (!std::filesystem::exists(kDefaultShapePredictor)) GTEST_SKIP() << "needs libdlib-data";
+  auto source = OpenVideoFile(gazebank::testing::RecordingsDir() / "cap12.mp4");
+  ASSERT_TRUE(source.ok()) << source.message() << " (scripts/fetch-recordings fetches it)";
+  LandmarkOptions o;
+  o.redetect_every = 1;  // both trackers fit in the detector's box, so they see the same boxes
+  auto sub = LandmarkTracker::Create(o);
+  o.subpixel = false;
+  auto whole = LandmarkTracker::Create(o);
+  ASSERT_TRUE(sub.ok() && whole.ok());
+  dlib::shape_predictor dlib_predictor;
+  dlib::deserialize(kDefaultShapePredictor) >> dlib_predictor;
+  int frames = 0, fractional = 0, points = 0;
+  Frame frame;
+  while (frames < 15) {
+    auto more = (*source)->Next(&frame);
+    ASSERT_TRUE(more.ok()) << more.message();
+    if (!*more) break;
+    const auto a = (*sub)->Process(frame.bgr), b = (*whole)->Process(frame.bgr);
+    ASSERT_EQ(a.size(), b.size());
+    if (a.empty()) continue;
+    ++frames;
+    ASSERT_EQ(a[0].box, b[0].box);
+    cv::Mat grey;
+    cv::cvtColor(frame.bgr, grey, cv::COLOR_BGR2GRAY);
+    const cv::Rect2f& box = b[0].box;
+    const dlib::rectangle r(std::lround(box.x), std::lround(box.y), std::lround(box.x + box.width),
+                            std::lround(box.y + box.height));
+    const dlib::full_object_detection d = dlib_predictor(dlib::cv_image<unsigned char>(grey), r);
+    for (int i = 0; i < 68; ++i) {
+      EXPECT_EQ(b[0].points[i].x, d.part(i).x()) << "point " << i;
+      EXPECT_EQ(b[0].points[i].y, d.part(i).y()) << "point " << i;
+      EXPECT_LE(std::abs(a[0].points[i].x - b[0].points[i].x), 0.5f + 1e-4f);
+      EXPECT_LE(std::abs(a[0].points[i].y - b[0].points[i].y), 0.5f + 1e-4f);
+      fractional += a[0].points[i].x != std::round(a[0].points[i].x);
+      ++points;
+    }
+  }
+  ASSERT_GE(frames, 10);
+  EXPECT_GT(fractional, 0.9 * points);  // the fractions are kept
+}
+
+}  // namespace
+}  // namespace gazebank::tracker
