@@ -21,6 +21,7 @@ add_library(gazebank_tracker
   one_euro.cpp
   overlay.cpp
   pipeline.cpp
+  screen.cpp
   track_outputs.cpp
   v4l2_source.cpp
   video_eval.cpp

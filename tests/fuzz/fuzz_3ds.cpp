@@ -2,8 +2,6 @@
 // libFuzzer target: the .3ds mesh reader (synth/mesh.h) on arbitrary file contents. Whatever it
 // accepts must be a mesh the renderer can use: finite positions and UVs, every face index inside
 // its object's vertices, as many UVs as vertices (or none); anything else aborts as a finding.
-#include <unistd.h>
-
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -12,13 +10,11 @@
 #include <string>
 
 #include "synth/mesh.h"
+#include "tests/fuzz/scratch.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  static const std::string path = "/tmp/gazebank_fuzz_3ds_" + std::to_string(::getpid()) + ".3ds";
-  FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) return 0;
-  std::fwrite(data, 1, size, f);
-  std::fclose(f);
+  static const auto path = gazebank::fuzz::ScratchPath("3ds", ".3ds");
+  if (!gazebank::fuzz::WriteInput(path, data, size)) return 0;
   auto meshes = gazebank::synth::Read3ds(path);
   if (!meshes.ok()) return 0;
   if (meshes->empty()) std::abort();

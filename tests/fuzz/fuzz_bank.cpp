@@ -2,21 +2,17 @@
 // libFuzzer target: the bank reader (core/bank.h) on arbitrary file contents. Bank::Open maps a
 // file, so the input is written to one first; whatever it accepts is then read the way the tools
 // read it (every record, the metadata dumped).
-#include <unistd.h>
-
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <string>
 
 #include "core/bank.h"
+#include "tests/fuzz/scratch.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  static const std::string path = "/tmp/gazebank_fuzz_bank_" + std::to_string(::getpid()) + ".bank";
-  FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) return 0;
-  std::fwrite(data, 1, size, f);
-  std::fclose(f);
+  static const auto path = gazebank::fuzz::ScratchPath("bank", ".bank");
+  if (!gazebank::fuzz::WriteInput(path, data, size)) return 0;
   for (const bool verify : {true, false}) {
     auto bank = gazebank::Bank::Open(path, verify);
     if (!bank.ok()) continue;

@@ -6,8 +6,6 @@
 // files: the first byte picks which, the rest is the file's new contents. Whatever the loader
 // accepts must be usable: finite positions, weights and PCA values, every index inside what it
 // indexes; anything else aborts as a finding.
-#include <unistd.h>
-
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -20,6 +18,7 @@
 #include <vector>
 
 #include "synth/model_pack.h"
+#include "tests/fuzz/scratch.h"
 
 namespace fs = std::filesystem;
 namespace {
@@ -68,7 +67,7 @@ const Scratch& MakeScratch() {
       std::exit(2);
     }
     Scratch s;
-    s.dir = fs::temp_directory_path() / ("gazebank_fuzz_pack_" + std::to_string(::getpid()));
+    s.dir = gazebank::fuzz::ScratchPath("pack");
     fs::remove_all(s.dir);
     for (const auto& e : fs::recursive_directory_iterator(src_env)) {
       const fs::path rel = fs::relative(e.path(), src_env), to = s.dir / rel;

@@ -11,8 +11,6 @@
 // (tracker/index_key.h). regression-crafted-hnsw-format1 is that input (its hash as mutated).
 // GAZEBANK_FUZZ_WRITE_SEEDS=DIR writes one saved index per kind into DIR (the seeds in
 // tests/fuzz/corpus/saved_index/) and exits.
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -29,6 +27,7 @@
 
 #include "core/bank.h"
 #include "core/eye_crop.h"
+#include "tests/fuzz/scratch.h"
 #include "tracker/ann.h"
 
 namespace fs = std::filesystem;
@@ -59,8 +58,7 @@ AnnOptions SmallOptions(const std::string& kind) {
 
 const Bank& TheBank() {
   static const std::unique_ptr<Bank> bank = [] {
-    const fs::path path =
-        fs::temp_directory_path() / ("gazebank_fuzz_index_" + std::to_string(::getpid()) + ".bank");
+    const fs::path path = gazebank::fuzz::ScratchPath("index", ".bank");
     const auto crop = gazebank::CropGeometry::Parse("16x10:3,5,12,5");
     if (!crop.ok()) std::abort();
     auto w = gazebank::BankWriter::Create(path, *crop);
@@ -87,8 +85,7 @@ const Bank& TheBank() {
 // A fixed signing key, so that the seeds in the repository load (never a user's key).
 void UseFixedKey() {
   static const bool done = [] {
-    const fs::path key =
-        fs::temp_directory_path() / ("gazebank_fuzz_index_" + std::to_string(::getpid()) + ".key");
+    const fs::path key = gazebank::fuzz::ScratchPath("index", ".key");
     {
       std::ofstream out(key, std::ios::binary | std::ios::trunc);
       for (int i = 0; i < 32; ++i) out.put(static_cast<char>(i * 7 + 1));
@@ -122,13 +119,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   UseFixedKey();
   if (const char* seeds = std::getenv("GAZEBANK_FUZZ_WRITE_SEEDS")) WriteSeeds(seeds);
   const Bank& bank = TheBank();
-  const std::string file(reinterpret_cast<const char*>(data), size);
-  static const fs::path path =
-      fs::temp_directory_path() / ("gazebank_fuzz_index_" + std::to_string(::getpid()) + ".index");
-  {
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out.write(file.data(), static_cast<std::streamsize>(file.size()));
-  }
+  static const fs::path path = gazebank::fuzz::ScratchPath("index", ".index");
+  if (!gazebank::fuzz::WriteInput(path, data, size)) return 0;
   for (const char* kind : kKinds) {
     AnnOptions search = SmallOptions(kind);
     auto index = AnnIndex::Load(bank, path, search);

@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: MIT
+#include "tracker/screen.h"
+
+#include <glm/geometric.hpp>
+
+#include <cmath>
+#include <numbers>
+
+namespace gazebank::tracker {
+
+namespace {
+bool Finite(const glm::dvec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+// Below this |cos| between the ray and the screen's plane the ray counts as parallel to it.
+constexpr double kParallelCos = 1e-9;
+}  // namespace
+
+Status ScreenGeometry::Check() const {
+  if (!(width_mm > 0 && height_mm > 0) || !std::isfinite(width_mm) || !std::isfinite(height_mm))
+    return Status::Error("the screen's size in mm must be positive");
+  if (width_px < 1 || height_px < 1)
+    return Status::Error("the screen's size in pixels must be >= 1");
+  if (!Finite(top_centre_mm)) return Status::Error("the screen's position must be finite");
+  if (!std::isfinite(tilt_deg) || std::abs(tilt_deg) >= 90)
+    return Status::Error("the screen's tilt must be within +-90 deg");
+  return Status::Ok();
+}
+
+glm::dvec3 ScreenGeometry::u() const { return {1, 0, 0}; }
+
+glm::dvec3 ScreenGeometry::v() const {
+  const double t = tilt_deg * std::numbers::pi / 180.0;
+  return {0, std::cos(t), std::sin(t)};
+}
+
+std::optional<ScreenPoint> IntersectScreen(const ScreenGeometry& s, const glm::dvec3& origin,
+                                           const glm::dvec3& direction) {
+  if (!s.Check().ok() || !Finite(origin) || !Finite(direction)) return std::nullopt;
+  const double len = glm::length(direction);
+  if (!(len > 0)) return std::nullopt;
+  const glm::dvec3 d = direction / len;
+  const glm::dvec3 n = glm::cross(s.u(), s.v());
+  const double cos = glm::dot(n, d);
+  if (std::abs(cos) < kParallelCos) return std::nullopt;
+  const double t = glm::dot(n, s.top_centre_mm - origin) / cos;
+  if (!(t > 0) || !std::isfinite(t)) return std::nullopt;  // behind the eye, or at infinity
+  const glm::dvec3 rel = origin + t * d - s.top_centre_mm;
+  ScreenPoint p;
+  p.mm = {glm::dot(rel, s.u()) + 0.5 * s.width_mm, glm::dot(rel, s.v())};
+  p.px = {p.mm.x * s.width_px / s.width_mm, p.mm.y * s.height_px / s.height_mm};
+  p.on_screen = p.mm.x >= 0 && p.mm.x <= s.width_mm && p.mm.y >= 0 && p.mm.y <= s.height_mm;
+  p.distance_mm = t;
+  return p;
+}
+
+std::optional<ScreenPoint> CombineEyes(const ScreenGeometry& s, const std::optional<ScreenPoint>& a,
+                                       const std::optional<ScreenPoint>& b) {
+  if (!a || !b) return a ? a : b;
+  ScreenPoint p;
+  p.mm = 0.5 * (a->mm + b->mm);
+  p.px = 0.5 * (a->px + b->px);
+  p.distance_mm = 0.5 * (a->distance_mm + b->distance_mm);
+  p.on_screen = p.mm.x >= 0 && p.mm.x <= s.width_mm && p.mm.y >= 0 && p.mm.y <= s.height_mm;
+  return p;
+}
+
+}  // namespace gazebank::tracker
