@@ -19,6 +19,7 @@ Status LandmarkOptions::Check() const {
   if (detect_short_side < 80) return Status::Error("detect_short_side must be >= 80");
   if (redetect_every < 1) return Status::Error("redetect_every must be >= 1");
   if (max_faces < 1) return Status::Error("max_faces must be >= 1");
+  if (!(max_track_jump > 0)) return Status::Error("max_track_jump must be positive");
   return Status::Ok();
 }
 
@@ -87,6 +88,17 @@ class SubpixelShapePredictor {
   std::vector<std::vector<unsigned long>> anchor_idx_;
   std::vector<std::vector<dlib::vector<float, 2>>> deltas_;
 };
+// Whether a face's landmarks moved (mean displacement of the 68 points) or changed size by more
+// than `limit` of its size (the outer eye corners' distance) from one frame to the next.
+bool Jumped(const std::array<cv::Point2f, 68>& before, const std::array<cv::Point2f, 68>& after,
+            double limit) {
+  const double s0 = cv::norm(before[45] - before[36]), s1 = cv::norm(after[45] - after[36]);
+  if (!(s0 > 1) || !(s1 > 1)) return true;
+  double moved = 0;
+  for (size_t i = 0; i < before.size(); ++i) moved += cv::norm(after[i] - before[i]);
+  moved /= static_cast<double>(before.size());
+  return std::abs(s1 / s0 - 1) > limit || moved > limit * s0;
+}
 float Iou(const cv::Rect2f& a, const cv::Rect2f& b) {
   const float i = (a & b).area();
   const float u = a.area() + b.area() - i;
@@ -166,9 +178,34 @@ std::vector<FaceLandmarks> LandmarkTracker::Process(const cv::Mat& frame, Landma
   else
     grey = frame;
   const dlib::cv_image<unsigned char> img(grey);
-  const bool detect = m.tracks.empty() || m.frames % m.options.redetect_every == 0;
+  bool detect = m.tracks.empty() || m.frames % m.options.redetect_every == 0;
   ++m.frames;
 
+  if (!detect) {
+    // Track each face by fitting its shape in a box derived from its last landmarks. A fit that
+    // jumps (moves or changes size by more than max_track_jump of the face in one frame) is
+    // usually the shape sliding off the face, which then feeds its own next box; the frame is
+    // then detected afresh instead.
+    const auto t1 = Clock::now();
+    std::vector<Impl::Track> kept;
+    for (const auto& old : m.tracks) {
+      Impl::Track tr = old;
+      const cv::Rect2f b = Bounds(tr.face.points);
+      const cv::Vec4f& r = tr.box_in_bounds;
+      const cv::Rect2f box(b.x + r[0] * b.width, b.y + r[1] * b.height, r[2] * b.width,
+                           r[3] * b.height);
+      // A face that left the frame or collapsed is dropped until the next detection.
+      const cv::Rect2f inside = box & cv::Rect2f(0, 0, grey.cols, grey.rows);
+      if (box.width < m.options.min_face_px || inside.area() < 0.5f * box.area()) continue;
+      tr.face.box = box;
+      tr.face.points = m.Fit(img, box);
+      tr.face.detected = false;
+      if (Jumped(old.face.points, tr.face.points, m.options.max_track_jump)) detect = true;
+      kept.push_back(tr);
+    }
+    tm.shape_ms = Ms(t1, Clock::now());
+    if (!detect) m.tracks = std::move(kept);
+  }
   if (detect) {
     const auto t0 = Clock::now();
     const double scale = std::min(
@@ -210,25 +247,7 @@ std::vector<FaceLandmarks> LandmarkTracker::Process(const cv::Mat& frame, Landma
       next.push_back(tr);
     }
     m.tracks = std::move(next);
-    tm.shape_ms = Ms(t1, Clock::now());
-  } else {
-    const auto t1 = Clock::now();
-    std::vector<Impl::Track> kept;
-    for (auto& tr : m.tracks) {
-      const cv::Rect2f b = Bounds(tr.face.points);
-      const cv::Vec4f& r = tr.box_in_bounds;
-      const cv::Rect2f box(b.x + r[0] * b.width, b.y + r[1] * b.height, r[2] * b.width,
-                           r[3] * b.height);
-      // A face that left the frame or collapsed is dropped until the next detection.
-      const cv::Rect2f inside = box & cv::Rect2f(0, 0, grey.cols, grey.rows);
-      if (box.width < m.options.min_face_px || inside.area() < 0.5f * box.area()) continue;
-      tr.face.box = box;
-      tr.face.points = m.Fit(img, box);
-      tr.face.detected = false;
-      kept.push_back(tr);
-    }
-    m.tracks = std::move(kept);
-    tm.shape_ms = Ms(t1, Clock::now());
+    tm.shape_ms += Ms(t1, Clock::now());
   }
   std::vector<FaceLandmarks> out;
   for (const auto& tr : m.tracks) out.push_back(tr.face);

@@ -2,7 +2,8 @@
 // Faces and their 68 landmarks (iBUG 300-W order) with dlib: the HOG face detector on a
 // downscaled frame every few frames, and between detections each face tracked by re-fitting the
 // shape predictor in a box derived from its previous landmarks (about 1 ms a face instead of a
-// detection's 5-20 ms). Faces keep an id while they are tracked.
+// detection's 5-20 ms); a tracked fit that jumps (max_track_jump) is checked by a detection in
+// the same frame. Faces keep an id while they are tracked.
 //
 // Eye corners: points 36 (lateral) and 39 (medial) are the subject's right eye (on the image's
 // left), 42 (medial) and 45 (lateral) the subject's left eye.
@@ -29,6 +30,9 @@ struct LandmarkOptions {
   // several people stay as large as in a single-person one).
   int detect_short_side = 240;
   int redetect_every = 10;  // frames between detections while faces are tracked
+  // A tracked face whose landmarks move (on average) or change size by more than this share of
+  // the face (outer eye corners' distance) in one frame is detected afresh in that frame.
+  double max_track_jump = 0.2;
   int max_faces = 4;
   double min_face_px = 40;  // smaller detections (full-frame pixels) are ignored
   // Landmarks in fractions of a pixel (dlib's cascade without its final rounding); false gives
