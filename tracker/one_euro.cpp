@@ -44,6 +44,19 @@ namespace {
 OneEuroOptions PointOptions(const LandmarkFilterOptions& o) {
   return {.min_cutoff_hz = o.min_cutoff_hz, .beta = o.beta, .d_cutoff_hz = o.d_cutoff_hz};
 }
+// Points through their filters (two per point), speeds in units of `scale`; a non-finite point
+// passes through without touching its filters.
+template <typename Point, size_t N>
+std::array<Point, N> FilterPoints(std::array<OneEuroFilter, 2 * N>& filters,
+                                  const std::array<Point, N>& points, double scale, double t) {
+  std::array<Point, N> out = points;
+  for (size_t i = 0; i < N; ++i) {
+    if (!std::isfinite(points[i].x) || !std::isfinite(points[i].y)) continue;
+    out[i].x = static_cast<decltype(out[i].x)>(filters[2 * i].Filter(points[i].x, t, scale));
+    out[i].y = static_cast<decltype(out[i].y)>(filters[2 * i + 1].Filter(points[i].y, t, scale));
+  }
+  return out;
+}
 }  // namespace
 
 Status LandmarkFilterOptions::Check() const {
@@ -65,13 +78,7 @@ std::array<cv::Point2f, 68> LandmarkFilter::Filter(const std::array<cv::Point2f,
                                                    double t) {
   const double scale = cv::norm(points[45] - points[36]);
   if (!std::isfinite(scale) || scale < 1.0) return points;  // no size to measure speed in
-  std::array<cv::Point2f, 68> out = points;
-  for (size_t i = 0; i < points.size(); ++i) {
-    if (!std::isfinite(points[i].x) || !std::isfinite(points[i].y)) continue;
-    out[i].x = static_cast<float>(filters_[2 * i].Filter(points[i].x, t, scale));
-    out[i].y = static_cast<float>(filters_[2 * i + 1].Filter(points[i].y, t, scale));
-  }
-  return out;
+  return FilterPoints(filters_, points, scale, t);
 }
 
 CornerFilter::CornerFilter(const LandmarkFilterOptions& options) {
@@ -80,12 +87,7 @@ CornerFilter::CornerFilter(const LandmarkFilterOptions& options) {
 
 std::array<cv::Point2d, 2> CornerFilter::Filter(const std::array<cv::Point2d, 2>& corners,
                                                 double scale, double t) {
-  std::array<cv::Point2d, 2> out;
-  for (size_t i = 0; i < 2; ++i) {
-    out[i].x = filters_[2 * i].Filter(corners[i].x, t, scale);
-    out[i].y = filters_[2 * i + 1].Filter(corners[i].y, t, scale);
-  }
-  return out;
+  return FilterPoints(filters_, corners, scale, t);
 }
 
 }  // namespace gazebank::tracker
