@@ -70,7 +70,9 @@ StatusOr<ExitCode> RunRealism(const RealismFlags& f) {
   GB_ASSIGN_OR_RETURN(auto images, tracker::ListImages(f.images));
   if (images.empty())
     return Status::Error(fmt::format("{}: no .jpg or .png images in it", f.images));
-  GB_ASSIGN_OR_RETURN(auto index, f.index.Build(*bank));
+  // Realism is the pixel error of the nearest crop (the paper's figure): hub correction, which
+  // re-orders candidates, does not apply to it.
+  GB_ASSIGN_OR_RETURN(auto index, f.index.BuildInner(*bank));
   tracker::RealismOptions o;
   o.match_mirrored = !f.no_mirror;
   o.progress = !f.json;

@@ -8,6 +8,7 @@
 
 #include "core/geometry.h"
 #include "core/log.h"
+#include "tracker/hubness.h"
 
 namespace gazebank::app {
 
@@ -52,6 +53,14 @@ void IndexFlags::Add(CLI::App* cmd) {
                   "a saved index to load (`gazebank index-build`); default: BANK.<index> when it "
                   "matches");
   cmd->add_flag("--no-saved-index", no_saved_index, "build the index even when one is saved");
+  cmd->add_option("--hub-k", hub_k,
+                  "hub correction: re-rank candidates by distance / sqrt(the row's mean distance "
+                  "to its K nearest bank rows); 0 = off (scales cached as BANK.hubs-K)")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  cmd->add_option("--hub-pool", hub_pool, "hub correction: nearest candidates re-ranked")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
   // Option values that only make sense together (pq_m dividing pca_dims, ...) are checked once
   // parsing is done, as CLI11 checks single values: a usage error before anything is opened.
   cmd->parse_complete_callback([this] {
@@ -69,6 +78,14 @@ tracker::AnnOptions IndexFlags::Ann() const {
 }
 
 StatusOr<std::unique_ptr<tracker::KnnIndex>> IndexFlags::Build(const Bank& bank) const {
+  GB_ASSIGN_OR_RETURN(std::unique_ptr<tracker::KnnIndex> inner, BuildInner(bank));
+  if (hub_k == 0) return inner;
+  GB_ASSIGN_OR_RETURN(auto scales, tracker::LocalScalesFor(bank, hub_k, threads));
+  return std::unique_ptr<tracker::KnnIndex>(
+      new tracker::HubCorrectedIndex(bank, std::move(inner), std::move(scales), hub_pool));
+}
+
+StatusOr<std::unique_ptr<tracker::KnnIndex>> IndexFlags::BuildInner(const Bank& bank) const {
   if (kind == "exact") {
     if (!index_file.empty()) return Status::Error("--index-file needs an approximate --index");
     return std::unique_ptr<tracker::KnnIndex>(new tracker::ExactIndex(bank, threads));

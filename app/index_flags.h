@@ -30,6 +30,10 @@ struct IndexFlags {
   // After a fresh build, save it as BANK.<kind> for the next run (set for the default bank, which
   // lives in the user's cache; other banks are saved only when asked, with `index-build`).
   bool save_built = false;
+  // Hub correction (tracker/hubness.h): 0 = off, else the bank neighbours each row's local scale
+  // averages; `hub_pool` nearest candidates are re-ranked by it.
+  int hub_k = 0;
+  int hub_pool = 50;
 
   // The tracking commands' default (`track`, `live`, `bench track`), chosen by `bench knn`
   // (README, "gazebank bench knn"): FAISS IVF, nprobe 32 - at the cost of FLANN's k-means tree
@@ -47,7 +51,9 @@ struct IndexFlags {
   // derived for that descriptor (Bank::WithDescriptor). Logs which descriptor is used.
   StatusOr<std::unique_ptr<Bank>> OpenForMatching(const std::string& path) const;
   StatusOr<std::unique_ptr<Bank>> ForMatching(const Bank& bank) const;  // the same, opened
+  // The search: the index of --index, hub-corrected when --hub-k > 0.
   StatusOr<std::unique_ptr<tracker::KnnIndex>> Build(const Bank& bank) const;
+  StatusOr<std::unique_ptr<tracker::KnnIndex>> BuildInner(const Bank& bank) const;
 };
 
 // "WxH" of a --size flag; empty text gives no size.

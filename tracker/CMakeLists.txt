@@ -27,6 +27,7 @@ add_library(gazebank_tracker
   video_eval.cpp
   gaze.cpp
   head_pose.cpp
+  hubness.cpp
   index_key.cpp
   knn.cpp
   knn_study.cpp

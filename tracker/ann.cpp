@@ -36,14 +36,14 @@ bool IsFaiss(const std::string& kind) { return kind.rfind("faiss-", 0) == 0; }
 constexpr char kIndexMagic[8] = {'G', 'Z', 'B', 'A', 'N', 'N', '1', '\n'};
 constexpr int kIndexFormat = 2;  // 2: signed (tracker/index_key.h)
 
+}  // namespace
+
 nlohmann::json BankIdentity(const Bank& bank) {
   return {{"payload_hash", fmt::format("{:016x}", bank.info().payload_hash)},
           {"rows", bank.size()},
           {"descriptor", bank.descriptor_spec().ToString()},
           {"crop", fmt::format("{}x{}", bank.crop().size.width, bank.crop().size.height)}};
 }
-
-}  // namespace
 
 Status AnnOptions::Check() const {
   if (std::find(AnnKinds().begin(), AnnKinds().end(), kind) == AnnKinds().end())

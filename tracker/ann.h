@@ -19,6 +19,8 @@
 // for any other bank.
 #pragma once
 
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -103,6 +105,10 @@ class AnnIndex final : public KnnIndex {
 };
 
 // Where an index of `kind` for the bank at `bank_path` is saved by default: BANK.<kind>.
+// What a file derived from a bank records to name it (payload hash, rows, descriptor, crop size):
+// saved indexes and cached local scales (tracker/hubness.h) are refused for any other bank.
+nlohmann::json BankIdentity(const Bank& bank);
+
 std::filesystem::path DefaultIndexPath(const std::filesystem::path& bank_path,
                                        const std::string& kind);
 

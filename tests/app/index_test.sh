@@ -3,7 +3,9 @@
 # index_test.sh GAZEBANK BANK_STEM SHARED CLIP OUTDIR: the approximate indexes on a real clip with
 # the test bank. The same input, bank and flags give byte-identical outputs on every run and
 # thread count (the default FAISS IVF index and FLANN); `index-build` saves an index that `track`
-# then loads, with the output of a fresh build; a saved index for another descriptor is refused.
+# then loads, with the output of a fresh build; a saved index for another descriptor is refused;
+# hub correction (--hub-k) caches its local scales beside the bank, gives the same output from
+# the cache and on one thread, and changes the matches.
 # Exit 77 (skipped) when the bank or the clip is missing.
 set -uo pipefail
 gazebank=$1 stem=$2 shared=$3 clip=$4 out=$5
@@ -49,4 +51,17 @@ if "$gazebank" track --input "$clip" --bank "$out/b.bank" --max-frames 5 --csv "
   echo "an explicit mismatching --index-file was accepted"; exit 1
 fi
 grep -q "built for another bank" "$out/explicit.log" || { cat "$out/explicit.log"; exit 1; }
+# Hub correction: the first run computes BANK.hubs-5, the second loads it.
+track hub1 --hub-k 5
+[ -s "$out/b.bank.hubs-5" ] || { echo "no cached local scales"; cat "$out/hub1.log"; exit 1; }
+grep -q "computing each of" "$out/hub1.log" || { echo "scales not computed:"; cat "$out/hub1.log"; exit 1; }
+track hub2 --hub-k 5 --threads 1
+grep -q "loaded from" "$out/hub2.log" || { echo "cached scales not loaded:"; cat "$out/hub2.log"; exit 1; }
+same hub1 hub2 "hub correction computed and cached, on all threads and on 1"
+cmp -s "$out/ivf1.csv" "$out/hub1.csv" && { echo "hub correction changed no match"; exit 1; }
+# A damaged cache is refused and recomputed, not trusted.
+printf 'x' | dd of="$out/b.bank.hubs-5" bs=1 seek=100 conv=notrunc status=none
+track hub3 --hub-k 5
+grep -q "recomputing the local scales" "$out/hub3.log" || { echo "a damaged cache was used:"; cat "$out/hub3.log"; exit 1; }
+same hub1 hub3 "hub correction after recomputing a damaged cache"
 echo "ok"
