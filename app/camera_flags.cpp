@@ -1,6 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "app/camera_flags.h"
 
+#include <fmt/format.h>
+
+#include <cmath>
+#include <sstream>
+
 namespace gazebank::app {
 
 void CameraFlags::Add(CLI::App* cmd) {
@@ -24,6 +29,80 @@ StatusOr<tracker::CameraOptions> CameraFlags::Options() const {
   }
   GB_RETURN_IF_ERROR(o.Check().WithContext("--fov"));
   return o;
+}
+
+namespace {
+
+// "AxB" (sep 'x') or "A,B,C" (sep ','): exactly `count` finite numbers.
+StatusOr<std::vector<double>> ParseNumbers(const std::string& text, char sep, size_t count,
+                                           const char* flag) {
+  std::vector<double> v;
+  std::stringstream in(text);
+  std::string part;
+  while (std::getline(in, part, sep)) {
+    size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != part.size() || !std::isfinite(x))
+      return Status::Error(fmt::format("{}: '{}' is not a number", flag, part));
+    v.push_back(x);
+  }
+  if (v.size() != count)
+    return Status::Error(
+        fmt::format("{}: expected {} numbers separated by '{}', got '{}'", flag, count, sep, text));
+  return v;
+}
+
+}  // namespace
+
+void ScreenFlags::Add(CLI::App* cmd) {
+  cmd->add_flag("--screen", enabled,
+                "report the point of gaze on the screen (CSV screen_* columns, JSONL "
+                "point_of_gaze), from each eye's centre (head pose) along its gaze");
+  cmd->add_option("--screen-mm", size_mm,
+                  "screen's visible area WxH in mm (default 344x194, a 15.6\" 16:9 panel)");
+  cmd->add_option("--screen-px", size_px, "screen's resolution WxH (default 1920x1080)");
+  cmd->add_option("--screen-offset-mm", offset_mm,
+                  "the screen's top-edge centre X,Y,Z in the camera frame, mm (x right, y down, z "
+                  "towards the user; default 0,0,0: a webcam on the top edge)");
+  cmd->add_option("--screen-tilt", tilt_deg,
+                  "screen's tilt about the camera's x axis, deg (positive: bottom towards you)")
+      ->capture_default_str();
+}
+
+StatusOr<std::optional<tracker::ScreenGeometry>> ScreenFlags::Geometry() const {
+  const bool any = !size_mm.empty() || !size_px.empty() || !offset_mm.empty() || tilt_deg != 0;
+  if (!enabled) {
+    if (any)
+      return Status::Error(
+          "--screen-mm, --screen-px, --screen-offset-mm and "
+          "--screen-tilt need --screen");
+    return std::optional<tracker::ScreenGeometry>();
+  }
+  tracker::ScreenGeometry g;
+  if (!size_mm.empty()) {
+    GB_ASSIGN_OR_RETURN(auto v, ParseNumbers(size_mm, 'x', 2, "--screen-mm"));
+    g.width_mm = v[0];
+    g.height_mm = v[1];
+  }
+  if (!size_px.empty()) {
+    GB_ASSIGN_OR_RETURN(auto v, ParseNumbers(size_px, 'x', 2, "--screen-px"));
+    if (v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]) || v[0] > 1e5 || v[1] > 1e5)
+      return Status::Error("--screen-px: expected whole pixels, e.g. 1920x1080");
+    g.width_px = static_cast<int>(v[0]);
+    g.height_px = static_cast<int>(v[1]);
+  }
+  if (!offset_mm.empty()) {
+    GB_ASSIGN_OR_RETURN(auto v, ParseNumbers(offset_mm, ',', 3, "--screen-offset-mm"));
+    g.top_centre_mm = {v[0], v[1], v[2]};
+  }
+  g.tilt_deg = tilt_deg;
+  GB_RETURN_IF_ERROR(g.Check().WithContext("--screen"));
+  return std::optional<tracker::ScreenGeometry>(g);
 }
 
 }  // namespace gazebank::app

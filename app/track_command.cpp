@@ -40,6 +40,7 @@ struct TrackFlags {
        stills = false;
   IndexFlags index;
   CameraFlags camera;
+  ScreenFlags screen;
 };
 
 StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
@@ -51,6 +52,8 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
   if (!cs.ok() || !*cs) return UsageError(Status::Error("--camera-size: expected WIDTHxHEIGHT"));
   auto camera = f.camera.Options();
   if (!camera.ok()) return UsageError(camera.status());
+  auto screen = f.screen.Geometry();
+  if (!screen.ok()) return UsageError(screen.status());
   GB_ASSIGN_OR_RETURN(const std::string input, InputOrFirstCamera(f.input));
   GB_ASSIGN_OR_RETURN(const std::string bank_path, BankOrDefault(f.bank, f.assets));
   IndexFlags index_flags = f.index;
@@ -64,6 +67,7 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
   GB_ASSIGN_OR_RETURN(auto index, index_flags.Build(*bank));
   tracker::PipelineOptions po;
   po.camera = *camera;
+  po.screen = *screen;
   po.k = f.k;
   po.smooth = !f.no_smooth;
   po.smooth_landmarks = !f.no_smooth && !f.no_landmark_filter;
@@ -80,10 +84,18 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
   tracker::Frame frame;
   GB_ASSIGN_OR_RETURN(auto first, source->Next(&frame));
   if (!first) return Status::Error(fmt::format("{}: no frames", input));
+  nlohmann::json header = tracker::TrackHeader(input, *bank, pipeline->index().Describe());
+  if (po.screen) {
+    const tracker::ScreenGeometry& g = *po.screen;
+    header["screen"] = {
+        {"size_mm", {g.width_mm, g.height_mm}},
+        {"size_px", {g.width_px, g.height_px}},
+        {"top_centre_mm", {g.top_centre_mm.x, g.top_centre_mm.y, g.top_centre_mm.z}},
+        {"tilt_deg", g.tilt_deg}};
+  }
   GB_ASSIGN_OR_RETURN(auto outputs,
-                      tracker::TrackOutputs::Open(
-                          {f.csv, f.jsonl, f.video}, source->nominal_fps(), frame.bgr.size(),
-                          tracker::TrackHeader(input, *bank, pipeline->index().Describe())));
+                      tracker::TrackOutputs::Open({f.csv, f.jsonl, f.video}, source->nominal_fps(),
+                                                  frame.bgr.size(), header, po.screen.has_value()));
   const auto count = source->frame_count();
   ProgressReporter progress(count ? static_cast<uint64_t>(*count) : 0, {.label = "track"});
   int64_t frames = 0, with_face = 0, with_gaze = 0;
@@ -172,6 +184,7 @@ Runner RegisterTrack(CLI::App& app) {
   f->index = IndexFlags::ForTracking();
   f->index.Add(cmd);
   f->camera.Add(cmd);
+  f->screen.Add(cmd);
   return [f] { return ExitCodeOf(RunTrack(*f)); };
 }
 

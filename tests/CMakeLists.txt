@@ -101,6 +101,8 @@ gazebank_cli_failure(index_bad_nprobe 105 "nprobe must be" $<TARGET_FILE:gazeban
 gazebank_cli_failure(corner_noise_bad 2 "corner noise must be" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --corner-noise 2)
 gazebank_cli_failure(sensor_eye_bad 2 "sensor eye size" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --corner-noise 0.01 --sensor-eye-px 2)
 gazebank_cli_failure(index_bad_hub_k 105 "hub-k" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --hub-k -1)
+gazebank_cli_failure(track_screen_flag_alone 2 "need --screen" $<TARGET_FILE:gazebank> track --input x --bank y --screen-tilt 10)
+gazebank_cli_failure(track_bad_screen_size 2 "screen-mm" $<TARGET_FILE:gazebank> track --input x --bank y --screen --screen-mm 300)
 gazebank_cli_failure(index_build_exact 2 "exact search needs none" $<TARGET_FILE:gazebank> index-build --bank ${tmp}/missing.bank --index exact)
 gazebank_cli_failure(index_build_missing_bank 1 "no such file" $<TARGET_FILE:gazebank> index-build --bank ${tmp}/missing.bank --index faiss-hnsw)
 # --version on every tool: the project version, and git describe when built from a checkout.

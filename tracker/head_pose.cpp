@@ -29,6 +29,13 @@ const std::array<GenericFacePoint, 14> kGenericFace = {{
     {8, {0.0, 112.0, -6.0}},     // chin (menton)
 }};
 
+const std::array<glm::dvec3, 2> kEyeballCentresInFace = {{{-31.5, -1.0, 7.0}, {31.5, -1.0, 7.0}}};
+
+std::array<glm::dvec3, 2> EyeballCentresInCamera(const HeadPose& pose) {
+  return {pose.rotation * kEyeballCentresInFace[0] + pose.translation_mm,
+          pose.rotation * kEyeballCentresInFace[1] + pose.translation_mm};
+}
+
 glm::dvec3 EulerXYZFromRotation(const glm::dmat3& r) {
   // glm is column-major: r[col][row]. For R = Rx Ry Rz: R(0,2) = sin(ry),
   // R(1,2) = -sin(rx) cos(ry), R(2,2) = cos(rx) cos(ry), R(0,1) = -cos(ry) sin(rz),

@@ -42,6 +42,16 @@ struct HeadPose {
 glm::dvec3 EulerXYZFromRotation(const glm::dmat3& r);
 glm::dmat3 RotationFromEulerXYZ(double rx_rad, double ry_rad, double rz_rad);
 
+// The centres of the two eyeballs in the face frame above: eye 0 (the subject's right, landmarks
+// 36-41), eye 1 (the left). Derived, not measured on anyone (docs/head-pose.md): x = +-31.5 mm,
+// half the mean adult interpupillary distance (63 mm); y = the corners' mean height (-1 mm);
+// z = 7 mm: the corneal apex lies about 6 mm in front of the medial canthus (z = -6) and the
+// eyeball's centre about 13 mm behind the apex (12 mm radius plus the cornea's bulge). An error of
+// 5 mm in this origin moves a point of gaze 600 mm away by 5 mm, under 0.5 deg.
+extern const std::array<glm::dvec3, 2> kEyeballCentresInFace;
+// The same in the camera frame, mm, for a head pose.
+std::array<glm::dvec3, 2> EyeballCentresInCamera(const HeadPose& pose);
+
 // The pose of a face from its 68 landmarks (image pixels) and the camera's intrinsics.
 StatusOr<HeadPose> EstimateHeadPose(const std::array<cv::Point2f, 68>& landmarks,
                                     const CameraIntrinsics& camera);

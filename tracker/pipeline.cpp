@@ -56,6 +56,7 @@ Status PipelineOptions::Check() const {
   if (!std::isfinite(medial_offset_crop_px) || std::abs(medial_offset_crop_px) > 20)
     return Status::Error("the medial corner offset must be within +-20 crop pixels");
   GB_RETURN_IF_ERROR(landmark_filter.Check());
+  if (screen) GB_RETURN_IF_ERROR(screen->Check().WithContext("screen"));
   return camera.Check();
 }
 
@@ -272,6 +273,13 @@ void Pipeline::SmoothAndCombine(double timestamp_s, GazeResult* out) {
       // OpenFace: gaze_angle_x = atan2(x, -z), gaze_angle_y = atan2(y, -z).
       fr.gaze_angle_x_rad = std::atan2(fr.gaze.x, -fr.gaze.z);
       fr.gaze_angle_y_rad = std::atan2(fr.gaze.y, -fr.gaze.z);
+    }
+    if (options_.screen && fr.has_head_pose) {
+      fr.eye_centres_mm = EyeballCentresInCamera(fr.head_pose);
+      std::array<std::optional<glm::dvec3>, 2> gaze;
+      for (int e = 0; e < 2; ++e)
+        if (fr.eyes[e].has_gaze) gaze[e] = fr.eyes[e].gaze;
+      fr.point_of_gaze = ComputePointOfGaze(*options_.screen, fr.eye_centres_mm, gaze);
     }
   }
   // Faces that were lost: their filters start afresh if they come back.

@@ -18,6 +18,7 @@
 #include <array>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,7 @@
 #include "tracker/knn.h"
 #include "tracker/landmarks.h"
 #include "tracker/one_euro.h"
+#include "tracker/screen.h"
 
 namespace gazebank::tracker {
 
@@ -60,6 +62,9 @@ struct PipelineOptions {
   // this many crop pixels before the crop is cut (iBUG's medial point vs the bank's rendered
   // lid-margin corner; README "Corner convention"). The reported corners are dlib's.
   double medial_offset_crop_px = 0.0;
+  // Where the screen is (tracker/screen.h): when set, each face with a head pose gets its point
+  // of gaze on it, from each eye's eyeball centre along its filtered gaze.
+  std::optional<ScreenGeometry> screen;
   Status Check() const;  // OK, or what is wrong
 };
 
@@ -108,6 +113,10 @@ struct FaceResult {
   bool has_head_pose = false;
   HeadPose head_pose;
   std::string head_pose_reason;  // why not, when refused
+  // With PipelineOptions::screen and a head pose: the eyeball centres (camera frame, mm) and
+  // where each eye's gaze and the two combined meet the screen (none where a ray misses it).
+  std::array<glm::dvec3, 2> eye_centres_mm{};
+  PointOfGaze point_of_gaze;
 };
 
 struct StageTimings {

@@ -65,4 +65,14 @@ std::optional<ScreenPoint> CombineEyes(const ScreenGeometry& s, const std::optio
   return p;
 }
 
+PointOfGaze ComputePointOfGaze(const ScreenGeometry& screen,
+                               const std::array<glm::dvec3, 2>& eye_centres_mm,
+                               const std::array<std::optional<glm::dvec3>, 2>& gaze) {
+  PointOfGaze p;
+  for (int e = 0; e < 2; ++e)
+    if (gaze[e]) p.eyes[e] = IntersectScreen(screen, eye_centres_mm[e], *gaze[e]);
+  p.combined = CombineEyes(screen, p.eyes[0], p.eyes[1]);
+  return p;
+}
+
 }  // namespace gazebank::tracker

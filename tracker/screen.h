@@ -13,6 +13,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
+#include <array>
 #include <optional>
 
 #include "core/status.h"
@@ -46,5 +47,15 @@ std::optional<ScreenPoint> IntersectScreen(const ScreenGeometry& screen,
 std::optional<ScreenPoint> CombineEyes(const ScreenGeometry& screen,
                                        const std::optional<ScreenPoint>& a,
                                        const std::optional<ScreenPoint>& b);
+
+// Each eye's point of gaze (its ray from its eyeball centre, EyeballCentresInCamera, along its
+// gaze in the camera frame) and the two combined.
+struct PointOfGaze {
+  std::array<std::optional<ScreenPoint>, 2> eyes;
+  std::optional<ScreenPoint> combined;
+};
+PointOfGaze ComputePointOfGaze(const ScreenGeometry& screen,
+                               const std::array<glm::dvec3, 2>& eye_centres_mm,
+                               const std::array<std::optional<glm::dvec3>, 2>& gaze);
 
 }  // namespace gazebank::tracker

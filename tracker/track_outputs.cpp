@@ -26,7 +26,27 @@ nlohmann::json TrackHeader(const std::string& input, const Bank& bank, const std
   return {{"input", input}, {"bank", b}, {"search", search}};
 }
 
-std::string CsvHeader() {
+namespace {
+
+constexpr char kNoPointOfGaze[] = ",nan,nan,nan,nan,0";
+
+std::string PointOfGazeCells(const std::optional<ScreenPoint>& p) {
+  if (!p) return kNoPointOfGaze;
+  return fmt::format(",{:.1f},{:.1f},{:.1f},{:.1f},{}", p->px.x, p->px.y, p->mm.x, p->mm.y,
+                     p->on_screen ? 1 : 0);
+}
+
+nlohmann::json PointOfGazeJson(const std::optional<ScreenPoint>& p) {
+  if (!p) return nullptr;
+  return {{"px", {p->px.x, p->px.y}},
+          {"mm", {p->mm.x, p->mm.y}},
+          {"on_screen", p->on_screen},
+          {"distance_mm", p->distance_mm}};
+}
+
+}  // namespace
+
+std::string CsvHeader(bool point_of_gaze) {
   std::string h =
       "frame,face_id,timestamp,confidence,success,gaze_0_x,gaze_0_y,gaze_0_z,gaze_1_x,gaze_1_y,"
       "gaze_1_z,gaze_angle_x,gaze_angle_y";
@@ -36,14 +56,17 @@ std::string CsvHeader() {
         "confidence,eye_{0}_pixel_error,eye_{0}_measured",
         e);
   // OpenFace's head pose columns (mm, radians; zeros when there is none).
-  return h + ",pose_Tx,pose_Ty,pose_Tz,pose_Rx,pose_Ry,pose_Rz\n";
+  h += ",pose_Tx,pose_Ty,pose_Tz,pose_Rx,pose_Ry,pose_Rz";
+  if (point_of_gaze) h += ",screen_x_px,screen_y_px,screen_x_mm,screen_y_mm,on_screen";
+  return h + "\n";
 }
 
-std::string CsvRows(const GazeResult& r) {
+std::string CsvRows(const GazeResult& r, bool point_of_gaze) {
   // OpenFace numbers frames from 1.
   if (r.faces.empty())
-    return fmt::format("{},0,{:.3f},0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n",
-                       r.frame + 1, r.timestamp_s);
+    return fmt::format(
+        "{},0,{:.3f},0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0{}\n", r.frame + 1,
+        r.timestamp_s, point_of_gaze ? kNoPointOfGaze : "");
   std::string out;
   for (const FaceResult& f : r.faces) {
     out += fmt::format("{},{},{:.3f},{:.3f},{}", r.frame + 1, f.id, r.timestamp_s, f.confidence,
@@ -61,8 +84,10 @@ std::string CsvRows(const GazeResult& r) {
                          er.measured ? 1 : 0);
     }
     const HeadPose hp = f.has_head_pose ? f.head_pose : HeadPose{glm::dmat3(0.0)};
-    out += fmt::format(",{:.1f},{:.1f},{:.1f},{:.4f},{:.4f},{:.4f}\n", hp.translation_mm.x,
+    out += fmt::format(",{:.1f},{:.1f},{:.1f},{:.4f},{:.4f},{:.4f}", hp.translation_mm.x,
                        hp.translation_mm.y, hp.translation_mm.z, hp.rx_rad, hp.ry_rad, hp.rz_rad);
+    if (point_of_gaze) out += PointOfGazeCells(f.point_of_gaze.combined);
+    out += "\n";
   }
   return out;
 }
@@ -95,6 +120,13 @@ std::string JsonLine(const GazeResult& r) {
           {"reprojection_px", f.head_pose.reprojection_px}};
     else
       jf["head_pose"] = {{"refused", f.head_pose_reason}};
+    if (f.has_head_pose &&
+        (f.point_of_gaze.eyes[0] || f.point_of_gaze.eyes[1] || f.point_of_gaze.combined)) {
+      nlohmann::json centres = nlohmann::json::array();
+      for (const glm::dvec3& c : f.eye_centres_mm) centres.push_back({c.x, c.y, c.z});
+      jf["eye_centres_mm"] = centres;
+    }
+    jf["point_of_gaze"] = PointOfGazeJson(f.point_of_gaze.combined);
     nlohmann::json lm = nlohmann::json::array();
     for (const auto& p : f.landmarks) lm.push_back({p.x, p.y});
     jf["landmarks"] = lm;
@@ -112,7 +144,8 @@ std::string JsonLine(const GazeResult& r) {
                             {"yaw_rad", er.yaw_rad},
                             {"pixel_error", er.pixel_error},
                             {"confidence", er.confidence},
-                            {"neighbor_row", er.neighbor_row}});
+                            {"neighbor_row", er.neighbor_row},
+                            {"point_of_gaze", PointOfGazeJson(f.point_of_gaze.eyes[e])}});
     }
     j["faces"].push_back(jf);
   }
@@ -125,6 +158,7 @@ struct TrackOutputs::Impl {
   std::ofstream csv, jsonl;
   cv::VideoWriter video;
   bool finished = false;
+  bool point_of_gaze = false;
   ~Impl() {
     if (finished) return;
     std::error_code ec;
@@ -140,9 +174,11 @@ bool TrackOutputs::wants_video() const { return !impl_->paths.video.empty(); }
 
 StatusOr<std::unique_ptr<TrackOutputs>> TrackOutputs::Open(const TrackOutputPaths& paths,
                                                            double fps, cv::Size size,
-                                                           const nlohmann::json& header) {
+                                                           const nlohmann::json& header,
+                                                           bool point_of_gaze) {
   auto impl = std::make_unique<Impl>();
   impl->paths = paths;
+  impl->point_of_gaze = point_of_gaze;
   for (const fs::path& p : {paths.csv, paths.jsonl, paths.video}) {
     if (p.empty()) continue;
     std::error_code ec;
@@ -154,7 +190,7 @@ StatusOr<std::unique_ptr<TrackOutputs>> TrackOutputs::Open(const TrackOutputPath
     impl->csv_tmp = TempPathFor(paths.csv);
     impl->csv.open(impl->csv_tmp);
     if (!impl->csv) return Status::Error("cannot write " + impl->csv_tmp.string());
-    impl->csv << CsvHeader();
+    impl->csv << CsvHeader(point_of_gaze);
   }
   if (!paths.jsonl.empty()) {
     impl->jsonl_tmp = TempPathFor(paths.jsonl);
@@ -181,7 +217,7 @@ StatusOr<std::unique_ptr<TrackOutputs>> TrackOutputs::Open(const TrackOutputPath
 
 Status TrackOutputs::Write(const GazeResult& r, const cv::Mat* overlay) {
   Impl& m = *impl_;
-  if (m.csv.is_open()) m.csv << CsvRows(r);
+  if (m.csv.is_open()) m.csv << CsvRows(r, m.point_of_gaze);
   if (m.jsonl.is_open()) m.jsonl << JsonLine(r);
   if (m.video.isOpened() && overlay) m.video.write(*overlay);
   if ((m.csv.is_open() && !m.csv) || (m.jsonl.is_open() && !m.jsonl))

@@ -33,7 +33,8 @@ class TrackOutputs {
   // `header`: what the JSONL header line holds besides the version (TrackHeader).
   static StatusOr<std::unique_ptr<TrackOutputs>> Open(const TrackOutputPaths& paths, double fps,
                                                       cv::Size frame_size,
-                                                      const nlohmann::json& header = {});
+                                                      const nlohmann::json& header = {},
+                                                      bool point_of_gaze = false);
   bool wants_video() const;
   Status Write(const GazeResult& result, const cv::Mat* overlay_frame);
   Status Finish();
@@ -49,8 +50,10 @@ class TrackOutputs {
 nlohmann::json TrackHeader(const std::string& input, const Bank& bank, const std::string& search);
 
 // The CSV header and one frame's rows (one per face; a single success=0 row when none).
-std::string CsvHeader();
-std::string CsvRows(const GazeResult& result);
+// With `point_of_gaze`, columns of the combined point of gaze follow (screen_x_px, screen_y_px,
+// screen_x_mm, screen_y_mm, on_screen; NaN and 0 where there is none).
+std::string CsvHeader(bool point_of_gaze = false);
+std::string CsvRows(const GazeResult& result, bool point_of_gaze = false);
 std::string JsonLine(const GazeResult& result);
 
 }  // namespace gazebank::tracker

@@ -11,6 +11,7 @@
 
 #include "core/angles.h"
 #include "tracker/camera.h"
+#include "tracker/screen.h"
 
 namespace gazebank::tracker {
 namespace {
@@ -95,6 +96,65 @@ TEST(HeadPoseTest, DegenerateAndNonFiniteLandmarksAreRefused) {
   auto b = EstimateHeadPose(good, k);
   ASSERT_FALSE(b.ok());
   EXPECT_NE(b.message().find("not finite"), std::string::npos) << b.message();
+}
+
+TEST(HeadPoseTest, EyeballCentresAreRigidWithTheFace) {
+  const std::array<glm::dvec3, 2> c0 = EyeballCentresInCamera(HeadPose{});
+  EXPECT_NEAR(glm::distance(c0[0], c0[1]), 63.0, 1e-12);
+  EXPECT_LT(c0[0].x, c0[1].x);  // eye 0 is the subject's right: the image's left
+  HeadPose p;
+  p.rotation = RotationFromEulerXYZ(0.3, -0.8, 0.1);
+  p.translation_mm = {30, -20, 650};
+  const std::array<glm::dvec3, 2> c = EyeballCentresInCamera(p);
+  EXPECT_NEAR(glm::distance(c[0], c[1]), 63.0, 1e-9);
+  EXPECT_NEAR(glm::length(0.5 * (c[0] + c[1]) - p.translation_mm),
+              glm::length(0.5 * (kEyeballCentresInFace[0] + kEyeballCentresInFace[1])), 1e-9);
+}
+
+// A simulated subject: the generic face at known poses, its landmarks projected with 0.5 px of
+// noise; each eye looks from its true centre at a known point of the screen. The head pose is
+// estimated from the landmarks and the point of gaze computed from the estimated centres. The
+// only error is the estimated origin; it must cost less than 1 deg of gaze at the subject's
+// distance (10.5 mm at 600 mm), or calibration would have to absorb it.
+TEST(HeadPoseTest, ASimulatedSubjectsPointOfGazeIsFoundFromItsLandmarks) {
+  const CameraIntrinsics k = IntrinsicsFromFov(60, {640, 480});
+  ScreenGeometry screen;  // 344 x 194 mm under a camera at its top edge's centre
+  uint32_t seed = 1;
+  double worst_mm = 0;
+  for (double ry_deg : {-30.0, 0.0, 25.0})
+    for (double rx_deg : {-15.0, 10.0})
+      for (const glm::dvec2 target_mm :
+           {glm::dvec2(172, 97), glm::dvec2(20, 180), glm::dvec2(330, 10)}) {
+        HeadPose truth;
+        truth.rotation = RotationFromEulerXYZ(rx_deg * kPi / 180, ry_deg * kPi / 180, 0.05);
+        truth.translation_mm = {25, 90, 600};
+        const auto hp =
+            EstimateHeadPose(Project(truth.rotation, truth.translation_mm, k, 0.5, seed++), k);
+        ASSERT_TRUE(hp.ok()) << hp.message();
+        const glm::dvec3 target = screen.top_centre_mm +
+                                  (target_mm.x - screen.width_mm / 2) * screen.u() +
+                                  target_mm.y * screen.v();
+        const std::array<glm::dvec3, 2> true_centres = EyeballCentresInCamera(truth);
+        std::array<std::optional<glm::dvec3>, 2> gaze;
+        for (int e = 0; e < 2; ++e) gaze[e] = glm::normalize(target - true_centres[e]);
+        const PointOfGaze p = ComputePointOfGaze(screen, EyeballCentresInCamera(*hp), gaze);
+        ASSERT_TRUE(p.combined && p.eyes[0] && p.eyes[1]);
+        EXPECT_TRUE(p.combined->on_screen);
+        const double err = glm::length(p.combined->mm - target_mm);
+        worst_mm = std::max(worst_mm, err);
+        EXPECT_LT(err, 10.5) << "yaw " << ry_deg << " pitch " << rx_deg << " target " << target_mm.x
+                             << "," << target_mm.y;
+      }
+  RecordProperty("worst_point_of_gaze_error_mm", std::to_string(worst_mm));
+  std::printf("worst point-of-gaze error from the estimated eye centres: %.2f mm\n", worst_mm);
+  // An eye without a gaze gives no point; the other still does, and is the combined point.
+  const auto hp = EstimateHeadPose(Project(glm::dmat3(1.0), {0, 90, 600}, k, 0.0, 1), k);
+  ASSERT_TRUE(hp.ok());
+  const PointOfGaze one = ComputePointOfGaze(screen, EyeballCentresInCamera(*hp),
+                                             {std::nullopt, glm::dvec3(0, -0.15, -1)});
+  EXPECT_FALSE(one.eyes[0]);
+  ASSERT_TRUE(one.eyes[1] && one.combined);
+  EXPECT_EQ(one.combined->mm, one.eyes[1]->mm);
 }
 
 }  // namespace

@@ -80,6 +80,12 @@ TEST_F(PipelineTest, AFrameWithoutFacesGivesNoFaces) {
   const std::string row = CsvRows(none), header = CsvHeader();
   EXPECT_EQ(std::count(row.begin(), row.end(), ','), std::count(header.begin(), header.end(), ','));
   EXPECT_NE(row.find(",0,0,"), std::string::npos);
+  // With the point-of-gaze columns too.
+  const std::string prow = CsvRows(none, true), pheader = CsvHeader(true);
+  EXPECT_EQ(std::count(prow.begin(), prow.end(), ','),
+            std::count(pheader.begin(), pheader.end(), ','));
+  EXPECT_NE(pheader.find(",screen_x_px,screen_y_px,screen_x_mm,screen_y_mm,on_screen\n"),
+            std::string::npos);
 }
 
 TEST_F(PipelineTest, AMissingOrForeignLandmarkModelIsAClearError) {
