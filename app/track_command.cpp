@@ -17,6 +17,8 @@
 #include "core/exit_code.h"
 #include "core/log.h"
 #include "core/progress.h"
+#include "tracker/ann.h"
+#include "tracker/calibration.h"
 #include "tracker/frame_source.h"
 #include "tracker/overlay.h"
 #include "tracker/pipeline.h"
@@ -41,6 +43,7 @@ struct TrackFlags {
   IndexFlags index;
   CameraFlags camera;
   ScreenFlags screen;
+  std::string profile;
 };
 
 StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
@@ -54,6 +57,15 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
   if (!camera.ok()) return UsageError(camera.status());
   auto screen = f.screen.Geometry();
   if (!screen.ok()) return UsageError(screen.status());
+  std::optional<tracker::CalibrationProfile> profile;
+  if (!f.profile.empty()) {
+    if (*screen)
+      return UsageError(
+          Status::Error("--profile carries its screen; leave out --screen and its "
+                        "geometry flags"));
+    GB_ASSIGN_OR_RETURN(profile, tracker::LoadProfile(f.profile));
+    *screen = profile->screen;
+  }
   GB_ASSIGN_OR_RETURN(const std::string input, InputOrFirstCamera(f.input));
   GB_ASSIGN_OR_RETURN(const std::string bank_path, BankOrDefault(f.bank, f.assets));
   IndexFlags index_flags = f.index;
@@ -68,6 +80,7 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
   tracker::PipelineOptions po;
   po.camera = *camera;
   po.screen = *screen;
+  if (profile) po.calibration = profile->eyes;
   po.k = f.k;
   po.smooth = !f.no_smooth;
   po.smooth_landmarks = !f.no_smooth && !f.no_landmark_filter;
@@ -85,13 +98,17 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
   GB_ASSIGN_OR_RETURN(auto first, source->Next(&frame));
   if (!first) return Status::Error(fmt::format("{}: no frames", input));
   nlohmann::json header = tracker::TrackHeader(input, *bank, pipeline->index().Describe());
-  if (po.screen) {
-    const tracker::ScreenGeometry& g = *po.screen;
-    header["screen"] = {
-        {"size_mm", {g.width_mm, g.height_mm}},
-        {"size_px", {g.width_px, g.height_px}},
-        {"top_centre_mm", {g.top_centre_mm.x, g.top_centre_mm.y, g.top_centre_mm.z}},
-        {"tilt_deg", g.tilt_deg}};
+  if (po.screen) header["screen"] = tracker::ScreenToJson(*po.screen);
+  if (profile) {
+    header["profile"] = {{"path", f.profile},
+                         {"model", tracker::CalibrationModelName(profile->model)},
+                         {"created", profile->created}};
+    if (profile->bank.is_object() && profile->bank.contains("payload_hash") &&
+        profile->bank != tracker::BankIdentity(*bank))
+      GB_LOG_WARN(
+          "the profile {} was made with another bank ({}); its correction may not fit "
+          "this bank's gaze: calibrate again with this one",
+          f.profile, profile->bank.dump());
   }
   GB_ASSIGN_OR_RETURN(auto outputs,
                       tracker::TrackOutputs::Open({f.csv, f.jsonl, f.video}, source->nominal_fps(),
@@ -185,6 +202,9 @@ Runner RegisterTrack(CLI::App& app) {
   f->index.Add(cmd);
   f->camera.Add(cmd);
   f->screen.Add(cmd);
+  cmd->add_option("--profile", f->profile,
+                  "a calibration profile (`gazebank calibrate`): corrects each eye's gaze and "
+                  "reports the point of gaze on its screen (as --screen)");
   return [f] { return ExitCodeOf(RunTrack(*f)); };
 }
 

@@ -12,6 +12,8 @@ add_library(gazebank_tracker
   ann_faiss.cpp
   ann_flann.cpp
   bank_build.cpp
+  calibration.cpp
+  calibration_session.cpp
   camera.cpp
   corner_noise_study.cpp
   dataset.cpp

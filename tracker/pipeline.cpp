@@ -257,6 +257,7 @@ void Pipeline::SmoothAndCombine(double timestamp_s, GazeResult* out) {
         er.has_gaze = true;
         er.confidence = 0;
       }
+      if (er.has_gaze && options_.calibration) er.gaze = (*options_.calibration)[e].Apply(er.gaze);
       if (er.has_gaze) {
         const PitchYaw py = PitchYawFromVector(er.gaze);
         er.pitch_rad = py.pitch_rad;

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "core/bank.h"
+#include "tracker/calibration.h"
 #include "tracker/camera.h"
 #include "tracker/frame_source.h"
 #include "tracker/gaze.h"
@@ -65,6 +66,9 @@ struct PipelineOptions {
   // Where the screen is (tracker/screen.h): when set, each face with a head pose gets its point
   // of gaze on it, from each eye's eyeball centre along its filtered gaze.
   std::optional<ScreenGeometry> screen;
+  // A per-user correction of each eye's gaze (tracker/calibration.h), applied to the filtered
+  // (and held) gaze before the eyes are combined; raw_gaze stays uncorrected.
+  std::optional<std::array<EyeCorrection, 2>> calibration;
   Status Check() const;  // OK, or what is wrong
 };
 

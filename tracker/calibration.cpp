@@ -1,0 +1,468 @@
+// SPDX-License-Identifier: MIT
+#include "tracker/calibration.h"
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <numeric>
+#include <random>
+
+#include <fmt/format.h>
+
+#include "core/angles.h"
+#include "core/file_io.h"
+#include "core/json_limits.h"
+
+namespace gazebank::tracker {
+
+namespace {
+
+glm::dvec2 YawPitchDeg(const glm::dvec3& g) {
+  const PitchYaw py = PitchYawFromVector(g);
+  return {RadToDeg(py.yaw_rad), RadToDeg(py.pitch_rad)};
+}
+
+glm::dvec3 FromYawPitchDeg(const glm::dvec2& yp) {
+  return VectorFromPitchYaw(PitchYaw{DegToRad(yp.y), DegToRad(yp.x)});
+}
+
+glm::dvec3 TargetInCamera(const ScreenGeometry& s, const glm::dvec2& mm) {
+  return s.top_centre_mm + (mm.x - s.width_mm / 2) * s.u() + mm.y * s.v();
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// A usable (eye, sample) pair after rejection.
+struct Usable {
+  int sample;
+  int eye;
+};
+
+struct Candidate {
+  CalibrationModel model;
+  std::array<EyeCorrection, 2> eyes;
+};
+
+// Ridge fit of one output row of the affine map: minimises sum (a.x - y)^2 + lambda (a_lin -
+// prior_lin)^2 over the per-target means.
+std::array<double, 3> FitRow(const std::vector<glm::dvec2>& x, const std::vector<double>& y,
+                             const std::array<double, 3>& prior, double lambda) {
+  glm::dmat3 m(0.0);  // column-major: m[col][row]
+  glm::dvec3 b(0.0);
+  for (size_t i = 0; i < x.size(); ++i) {
+    const glm::dvec3 xi(x[i].x, x[i].y, 1.0);
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) m[c][r] += xi[r] * xi[c];
+      b[r] += xi[r] * y[i];
+    }
+  }
+  for (int d = 0; d < 2; ++d) {
+    m[d][d] += lambda;
+    b[d] += lambda * prior[d];
+  }
+  const glm::dvec3 a = glm::inverse(m) * b;
+  return {a.x, a.y, a.z};
+}
+
+}  // namespace
+
+const char* CalibrationModelName(CalibrationModel model) {
+  switch (model) {
+    case CalibrationModel::kNone:
+      return "none";
+    case CalibrationModel::kOffset:
+      return "offset";
+    case CalibrationModel::kAffine:
+      return "affine";
+  }
+  return "?";
+}
+
+glm::dvec3 EyeCorrection::Apply(const glm::dvec3& gaze) const {
+  const glm::dvec2 yp = YawPitchDeg(gaze);
+  const glm::dvec2 out(a[0][0] * yp.x + a[0][1] * yp.y + a[0][2],
+                       a[1][0] * yp.x + a[1][1] * yp.y + a[1][2]);
+  return FromYawPitchDeg(out);
+}
+
+std::vector<CalibrationTarget> DefaultCalibrationTargets(const ScreenGeometry& screen,
+                                                         uint64_t seed) {
+  std::vector<CalibrationTarget> fit, val;
+  for (double fy : {0.1, 0.5, 0.9})
+    for (double fx : {0.1, 0.5, 0.9})
+      fit.push_back({{fx * screen.width_mm, fy * screen.height_mm}});
+  for (double fy : {0.3, 0.7})
+    for (double fx : {0.3, 0.7})
+      val.push_back({{fx * screen.width_mm, fy * screen.height_mm}, true});
+  std::mt19937_64 rng(seed);
+  // Fisher-Yates with our own draws: std::shuffle's use of the engine is not specified.
+  auto shuffle = [&](std::vector<CalibrationTarget>* v) {
+    for (size_t i = v->size(); i > 1; --i) std::swap((*v)[i - 1], (*v)[rng() % i]);
+  };
+  shuffle(&fit);
+  shuffle(&val);
+  fit.insert(fit.end(), val.begin(), val.end());
+  return fit;
+}
+
+Status CalibrationOptions::Check() const {
+  if (!(min_confidence >= 0 && min_confidence <= 1))
+    return Status::Error("min_confidence must be within 0..1");
+  if (!(outlier_deg > 0)) return Status::Error("outlier_deg must be positive");
+  if (min_samples_per_target < 1 || min_fit_targets < 3 || min_validation_targets < 1)
+    return Status::Error(
+        "min_samples_per_target >= 1, min_fit_targets >= 3, "
+        "min_validation_targets >= 1");
+  if (!(min_spread_deg >= 0) || !(ridge >= 0))
+    return Status::Error("spread and ridge must be >= 0");
+  return Status::Ok();
+}
+
+StatusOr<CalibrationResult> FitCalibration(const ScreenGeometry& screen,
+                                           const std::vector<CalibrationTarget>& targets,
+                                           const std::vector<CalibrationSample>& samples,
+                                           const CalibrationOptions& o) {
+  GB_RETURN_IF_ERROR(o.Check());
+  GB_RETURN_IF_ERROR(screen.Check().WithContext("screen"));
+  const int nt = static_cast<int>(targets.size());
+  CalibrationResult result;
+  // Direction from an eye's centre to a sample's target, as (yaw, pitch) deg.
+  auto target_dir = [&](const CalibrationSample& s, int eye) {
+    return glm::normalize(TargetInCamera(screen, targets[s.target].mm) - s.eye_centre_mm[eye]);
+  };
+
+  // 1. Unmeasured, low-confidence and pose-less eyes.
+  std::vector<std::array<std::vector<int>, 2>> per_target(nt);
+  for (int i = 0; i < static_cast<int>(samples.size()); ++i) {
+    const CalibrationSample& s = samples[i];
+    if (s.target < 0 || s.target >= nt)
+      return Status::Error(fmt::format("sample {} names target {} of {}", i, s.target, nt));
+    for (int e = 0; e < 2; ++e) {
+      const glm::dvec3& g = s.gaze[e];
+      if (!s.measured[e] || !s.has_pose || !std::isfinite(g.x) || !std::isfinite(g.y) ||
+          !std::isfinite(g.z) || glm::length(g) < 0.5) {
+        ++result.rejected_unmeasured;
+        continue;
+      }
+      if (!(s.confidence[e] >= o.min_confidence)) {
+        ++result.rejected_confidence;
+        continue;
+      }
+      per_target[s.target][e].push_back(i);
+    }
+  }
+  // 2. Outliers: far from the target's median gaze for that eye.
+  for (int t = 0; t < nt; ++t)
+    for (int e = 0; e < 2; ++e) {
+      std::vector<int>& v = per_target[t][e];
+      std::vector<double> yaw, pitch;
+      for (int i : v) {
+        const glm::dvec2 yp = YawPitchDeg(samples[i].gaze[e]);
+        yaw.push_back(yp.x);
+        pitch.push_back(yp.y);
+      }
+      const glm::dvec2 med(Median(yaw), Median(pitch));
+      std::vector<int> kept;
+      for (int i : v) {
+        if (glm::length(YawPitchDeg(samples[i].gaze[e]) - med) <= o.outlier_deg)
+          kept.push_back(i);
+        else
+          ++result.rejected_outlier;
+      }
+      v = kept;
+    }
+
+  // 3. Per eye, the fit targets' mean measured and mean true angles.
+  std::array<Candidate, 3> candidates = {Candidate{CalibrationModel::kNone, {}},
+                                         Candidate{CalibrationModel::kOffset, {}},
+                                         Candidate{CalibrationModel::kAffine, {}}};
+  for (int e = 0; e < 2; ++e) {
+    std::vector<glm::dvec2> measured, truth;
+    for (int t = 0; t < nt; ++t) {
+      if (targets[t].validation) continue;
+      const std::vector<int>& v = per_target[t][e];
+      if (static_cast<int>(v.size()) < o.min_samples_per_target) continue;
+      glm::dvec2 m(0.0), y(0.0);
+      for (int i : v) {
+        m += YawPitchDeg(samples[i].gaze[e]);
+        y += YawPitchDeg(target_dir(samples[i], e));
+      }
+      measured.push_back(m / static_cast<double>(v.size()));
+      truth.push_back(y / static_cast<double>(v.size()));
+      result.samples += static_cast<int>(v.size());
+    }
+    if (static_cast<int>(measured.size()) < o.min_fit_targets)
+      return Status::Error(fmt::format(
+          "eye {}: only {} of the fit targets gave {} or more usable samples (need {}); the "
+          "rest were blinks, held or low-confidence frames, or glances away: calibrate again "
+          "with the face well lit and the eyes on each dot",
+          e, measured.size(), o.min_samples_per_target, o.min_fit_targets));
+    glm::dvec2 lo = measured[0], hi = measured[0];
+    for (const glm::dvec2& m : measured) {
+      lo = glm::min(lo, m);
+      hi = glm::max(hi, m);
+    }
+    if (std::max(hi.x - lo.x, hi.y - lo.y) < o.min_spread_deg)
+      return Status::Error(fmt::format(
+          "eye {}: every target gave about the same gaze (spread {:.2f} deg yaw, {:.2f} deg "
+          "pitch, under {} deg): the tracker did not follow the dots, so there is nothing to fit",
+          e, hi.x - lo.x, hi.y - lo.y, o.min_spread_deg));
+    EyeCorrection offset;
+    glm::dvec2 d(0.0);
+    for (size_t i = 0; i < measured.size(); ++i) d += truth[i] - measured[i];
+    d /= static_cast<double>(measured.size());
+    offset.a[0][2] = d.x;
+    offset.a[1][2] = d.y;
+    candidates[1].eyes[e] = offset;
+    EyeCorrection affine;
+    const double lambda = o.ridge * static_cast<double>(measured.size());
+    std::vector<double> ty, tp;
+    for (const glm::dvec2& t : truth) {
+      ty.push_back(t.x);
+      tp.push_back(t.y);
+    }
+    affine.a[0] = FitRow(measured, ty, {1, 0, 0}, lambda);
+    affine.a[1] = FitRow(measured, tp, {0, 1, 0}, lambda);
+    for (const auto& row : affine.a)
+      for (double v : row)
+        if (!std::isfinite(v)) return Status::Error("the affine fit is not finite");
+    candidates[2].eyes[e] = affine;
+  }
+
+  // 4. Each model on the validation targets.
+  int validation_targets = 0;
+  for (int t = 0; t < nt; ++t)
+    if (targets[t].validation &&
+        static_cast<int>(std::min(per_target[t][0].size(), per_target[t][1].size())) >=
+            o.min_samples_per_target)
+      ++validation_targets;
+  if (validation_targets < o.min_validation_targets)
+    return Status::Error(fmt::format(
+        "only {} validation targets gave {} or more usable samples for both eyes (need {})",
+        validation_targets, o.min_samples_per_target, o.min_validation_targets));
+
+  auto report = [&](const Candidate& c) {
+    ValidationReport r;
+    std::array<double, 3> sum_deg{}, sum_px{}, sum_sq_step{};
+    std::array<int, 3> n{}, n_px{}, n_step{};
+    for (int t = 0; t < nt; ++t) {
+      if (!targets[t].validation) continue;
+      const glm::dvec2 target_px(targets[t].mm.x * screen.width_px / screen.width_mm,
+                                 targets[t].mm.y * screen.height_px / screen.height_mm);
+      std::array<std::optional<glm::dvec3>, 3> previous;
+      // Samples where each eye is usable, in time order (the samples' order).
+      std::vector<int> order;
+      for (int e = 0; e < 2; ++e)
+        order.insert(order.end(), per_target[t][e].begin(), per_target[t][e].end());
+      std::sort(order.begin(), order.end());
+      order.erase(std::unique(order.begin(), order.end()), order.end());
+      for (int i : order) {
+        const CalibrationSample& s = samples[i];
+        std::array<std::optional<glm::dvec3>, 2> g;
+        for (int e = 0; e < 2; ++e)
+          if (std::binary_search(per_target[t][e].begin(), per_target[t][e].end(), i))
+            g[e] = c.eyes[e].Apply(s.gaze[e]);
+        for (int slot = 0; slot < 3; ++slot) {
+          glm::dvec3 origin, dir;
+          if (slot < 2) {
+            if (!g[slot]) continue;
+            origin = s.eye_centre_mm[slot];
+            dir = *g[slot];
+          } else {
+            if (!g[0] || !g[1]) continue;
+            origin = 0.5 * (s.eye_centre_mm[0] + s.eye_centre_mm[1]);
+            dir = glm::normalize(*g[0] + *g[1]);
+          }
+          const glm::dvec3 want = glm::normalize(TargetInCamera(screen, targets[t].mm) - origin);
+          sum_deg[slot] += RadToDeg(AngularDistanceRad(dir, want));
+          ++n[slot];
+          if (auto p = IntersectScreen(screen, origin, dir)) {
+            sum_px[slot] += glm::length(p->px - target_px);
+            ++n_px[slot];
+          }
+          if (previous[slot]) {
+            const double step = RadToDeg(AngularDistanceRad(dir, *previous[slot]));
+            sum_sq_step[slot] += step * step;
+            ++n_step[slot];
+          }
+          previous[slot] = dir;
+        }
+      }
+    }
+    for (int slot = 0; slot < 3; ++slot) {
+      AccuracyFigures& f = r.eyes[slot];
+      f.samples = n[slot];
+      f.accuracy_deg = n[slot] ? sum_deg[slot] / n[slot] : NAN;
+      f.accuracy_px = n_px[slot] ? sum_px[slot] / n_px[slot] : NAN;
+      f.precision_deg = n_step[slot] ? std::sqrt(sum_sq_step[slot] / n_step[slot]) : NAN;
+    }
+    return r;
+  };
+  std::array<ValidationReport, 3> reports;
+  for (int m = 0; m < 3; ++m) {
+    reports[m] = report(candidates[m]);
+    result.model_accuracy_deg[m] = reports[m].eyes[2].accuracy_deg;
+  }
+  int best = 0;
+  for (int m = 1; m < 3; ++m)
+    if (result.model_accuracy_deg[m] < result.model_accuracy_deg[best]) best = m;
+  result.before = reports[0];
+  if (best == 0)
+    return Status::Error(fmt::format(
+        "the correction does not help on the validation targets (combined accuracy {:.2f} deg "
+        "without, {:.2f} with an offset, {:.2f} affine): no profile is written; calibrate again "
+        "keeping the head still and the eyes on each dot",
+        result.model_accuracy_deg[0], result.model_accuracy_deg[1], result.model_accuracy_deg[2]));
+  result.model = candidates[best].model;
+  result.eyes = candidates[best].eyes;
+  result.after = reports[best];
+  return result;
+}
+
+// Profiles.
+
+namespace {
+
+nlohmann::json FiguresJson(const ValidationReport& r) {
+  nlohmann::json j;
+  const char* names[3] = {"eye0", "eye1", "combined"};
+  for (int s = 0; s < 3; ++s) {
+    const AccuracyFigures& f = r.eyes[s];
+    auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+    j[names[s]] = {{"accuracy_deg", num(f.accuracy_deg)},
+                   {"accuracy_px", num(f.accuracy_px)},
+                   {"precision_deg", num(f.precision_deg)},
+                   {"samples", f.samples}};
+  }
+  return j;
+}
+
+ValidationReport FiguresFromJson(const nlohmann::json& j) {
+  ValidationReport r;
+  const char* names[3] = {"eye0", "eye1", "combined"};
+  for (int s = 0; s < 3; ++s) {
+    const nlohmann::json& f = j.at(names[s]);
+    auto num = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; };
+    r.eyes[s] = {num(f.at("accuracy_deg")), num(f.at("accuracy_px")), num(f.at("precision_deg")),
+                 f.at("samples").get<int>()};
+  }
+  return r;
+}
+
+std::string UtcNow() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+}  // namespace
+
+nlohmann::json ScreenToJson(const ScreenGeometry& g) {
+  return {{"size_mm", {g.width_mm, g.height_mm}},
+          {"size_px", {g.width_px, g.height_px}},
+          {"top_centre_mm", {g.top_centre_mm.x, g.top_centre_mm.y, g.top_centre_mm.z}},
+          {"tilt_deg", g.tilt_deg}};
+}
+
+StatusOr<ScreenGeometry> ScreenFromJson(const nlohmann::json& j) {
+  ScreenGeometry g;
+  try {
+    g.width_mm = j.at("size_mm").at(0).get<double>();
+    g.height_mm = j.at("size_mm").at(1).get<double>();
+    g.width_px = j.at("size_px").at(0).get<int>();
+    g.height_px = j.at("size_px").at(1).get<int>();
+    const auto& c = j.at("top_centre_mm");
+    g.top_centre_mm = {c.at(0).get<double>(), c.at(1).get<double>(), c.at(2).get<double>()};
+    g.tilt_deg = j.at("tilt_deg").get<double>();
+  } catch (const nlohmann::json::exception& e) {
+    return Status::Error(fmt::format("screen: {}", e.what()));
+  }
+  GB_RETURN_IF_ERROR(g.Check().WithContext("screen"));
+  return g;
+}
+
+nlohmann::json ProfileToJson(const CalibrationProfile& p) {
+  nlohmann::json eyes = nlohmann::json::array();
+  for (const EyeCorrection& c : p.eyes) eyes.push_back({c.a[0], c.a[1]});
+  return {{"format", "gazebank-calibration"},
+          {"version", kProfileVersion},
+          {"created", p.created.empty() ? UtcNow() : p.created},
+          {"screen", ScreenToJson(p.screen)},
+          {"model", CalibrationModelName(p.model)},
+          {"eyes", eyes},
+          {"bank", p.bank},
+          {"camera", p.camera},
+          {"validation", {{"before", FiguresJson(p.before)}, {"after", FiguresJson(p.after)}}}};
+}
+
+StatusOr<CalibrationProfile> ProfileFromJson(const nlohmann::json& j) {
+  if (!j.is_object() || j.value("format", "") != "gazebank-calibration")
+    return Status::Error("not a gazebank calibration profile (format)");
+  if (j.value("version", 0) != kProfileVersion)
+    return Status::Error(fmt::format("profile version {} is not supported (this build reads {})",
+                                     j.value("version", nlohmann::json()).dump(), kProfileVersion));
+  CalibrationProfile p;
+  try {
+    GB_ASSIGN_OR_RETURN(p.screen, ScreenFromJson(j.at("screen")));
+    const std::string model = j.at("model").get<std::string>();
+    if (model == "offset")
+      p.model = CalibrationModel::kOffset;
+    else if (model == "affine")
+      p.model = CalibrationModel::kAffine;
+    else if (model == "none")
+      p.model = CalibrationModel::kNone;
+    else
+      return Status::Error(fmt::format("unknown model '{}'", model));
+    const auto& eyes = j.at("eyes");
+    if (!eyes.is_array() || eyes.size() != 2) return Status::Error("eyes: expected two eyes");
+    for (int e = 0; e < 2; ++e)
+      for (int r = 0; r < 2; ++r)
+        for (int c = 0; c < 3; ++c) {
+          const double v = eyes.at(e).at(r).at(c).get<double>();
+          // The linear part is near the identity and the offsets are tens of degrees at most:
+          // anything else is a damaged file, not a person.
+          const double limit = c < 2 ? 3.0 : 60.0;
+          if (!std::isfinite(v) || std::abs(v) > limit)
+            return Status::Error(fmt::format("eyes[{}][{}][{}] = {} is out of range", e, r, c, v));
+          p.eyes[e].a[r][c] = v;
+        }
+    p.bank = j.value("bank", nlohmann::json::object());
+    p.camera = j.value("camera", nlohmann::json::object());
+    p.created = j.value("created", "");
+    if (j.contains("validation")) {
+      p.before = FiguresFromJson(j.at("validation").at("before"));
+      p.after = FiguresFromJson(j.at("validation").at("after"));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    return Status::Error(fmt::format("bad profile: {}", e.what()));
+  }
+  return p;
+}
+
+Status SaveProfile(const std::filesystem::path& path, const CalibrationProfile& profile) {
+  return WriteFileAtomic(path, ProfileToJson(profile).dump(2) + "\n");
+}
+
+StatusOr<CalibrationProfile> LoadProfile(const std::filesystem::path& path) {
+  GB_ASSIGN_OR_RETURN(const std::string text, ReadFile(path));
+  auto j = ParseJsonLimited(text, path.string());
+  if (!j.ok()) return Status::Error(fmt::format("profile {}: {}", path.string(), j.message()));
+  auto p = ProfileFromJson(*j);
+  if (!p.ok()) return Status::Error(fmt::format("profile {}: {}", path.string(), p.message()));
+  return p;
+}
+
+}  // namespace gazebank::tracker
