@@ -29,7 +29,7 @@ if(glfw3_FOUND AND OpenGL_OpenGL_FOUND AND IMGUI_LIBRARY AND EXISTS ${IMGUI_BACK
                              /usr/include/imgui/backends)
   target_link_libraries(gazebank_imgui_backends PUBLIC ${IMGUI_LIBRARY} ${STB_LIBRARY} glfw
                         OpenGL::OpenGL ${CMAKE_DL_LIBS})
-  target_sources(gazebank PRIVATE live_command.cpp)
+  target_sources(gazebank PRIVATE live_command.cpp gl_window.cpp calibrate_command.cpp)
   target_compile_definitions(gazebank PRIVATE GAZEBANK_HAVE_WINDOW)
   target_link_libraries(gazebank PRIVATE gazebank_imgui_backends)
   set(GAZEBANK_HAVE_WINDOW ON PARENT_SCOPE)

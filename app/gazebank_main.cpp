@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   add(gazebank::app::RegisterDevices(app));
 #ifdef GAZEBANK_HAVE_WINDOW
   add(gazebank::app::RegisterLive(app));
+  add(gazebank::app::RegisterCalibrate(app));
 #endif
   CLI11_PARSE(app, argc, argv);
   gazebank::InitLogging(quiet     ? gazebank::LogLevel::kQuiet

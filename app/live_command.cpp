@@ -23,6 +23,7 @@
 #include "app/camera_flags.h"
 #include "app/commands.h"
 #include "app/default_bank.h"
+#include "app/gl_window.h"
 #include "app/index_flags.h"
 #include "app/input_mode.h"
 #include "core/angles.h"
@@ -49,49 +50,17 @@ using Clock = std::chrono::steady_clock;
 
 constexpr int kPanelWidthPx = 300;
 
-Status SaveWindow(GLFWwindow* window, const std::string& path) {
-  int w = 0, h = 0;
-  glfwGetFramebufferSize(window, &w, &h);
-  cv::Mat rgba(h, w, CV_8UC4);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadBuffer(GL_BACK);
-  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data);
-  cv::Mat bgr;
-  cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
-  cv::flip(bgr, bgr, 0);
-  if (!cv::imwrite(path, bgr)) return Status::Error("cannot write " + path);
-  return Status::Ok();
-}
-
-// The GLFW window with its Dear ImGui context and the texture the frame is drawn into: made by
-// Open, torn down (in reverse order) by the destructor.
+// The window (app/gl_window.h) with the texture the frame is drawn into.
 class LiveWindow {
  public:
   static StatusOr<std::unique_ptr<LiveWindow>> Open(cv::Size frame_size, bool vsync) {
-    glfwSetErrorCallback(
-        [](int code, const char* what) { GB_LOG_ERROR("GLFW {}: {}", code, what); });
-    if (!glfwInit())
-      return Status::Error(
-          "cannot open a window: no display (set DISPLAY, or run under xvfb-run; for files "
-          "without a window use `gazebank track`)");
-    std::unique_ptr<LiveWindow> w(new LiveWindow);
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
-    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-    glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
+    GlWindow::Options o;
     // The video at twice its size, the panel beside it.
-    w->window_ = glfwCreateWindow(frame_size.width * 2 + kPanelWidthPx, frame_size.height * 2,
-                                  "gazebank live", nullptr, nullptr);
-    if (!w->window_) return Status::Error("cannot create an OpenGL 3.3 window");
-    glfwMakeContextCurrent(w->window_);
-    glfwSwapInterval(vsync ? 1 : 0);
-    IMGUI_CHECKVERSION();
-    ImGui::CreateContext();
-    ImGui::GetIO().IniFilename = nullptr;
-    ImGui::StyleColorsDark();
-    ImGui_ImplGlfw_InitForOpenGL(w->window_, true);
-    ImGui_ImplOpenGL3_Init("#version 330 core");
-    w->imgui_ = true;
+    o.size = {frame_size.width * 2 + kPanelWidthPx, frame_size.height * 2};
+    o.title = "gazebank live";
+    o.vsync = vsync;
+    std::unique_ptr<LiveWindow> w(new LiveWindow);
+    GB_ASSIGN_OR_RETURN(w->gl_, GlWindow::Open(o));
     glGenTextures(1, &w->texture_);
     glBindTexture(GL_TEXTURE_2D, w->texture_);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
@@ -101,25 +70,13 @@ class LiveWindow {
 
   ~LiveWindow() {
     if (texture_) glDeleteTextures(1, &texture_);
-    if (imgui_) {
-      ImGui_ImplOpenGL3_Shutdown();
-      ImGui_ImplGlfw_Shutdown();
-      ImGui::DestroyContext();
-    }
-    if (window_) glfwDestroyWindow(window_);
-    glfwTerminate();
   }
 
-  GLFWwindow* get() const { return window_; }
-  bool ShouldClose() const { return glfwWindowShouldClose(window_); }
-
-  // True once per press of `key` (GLFW's key state: this ImGui, 1.86, names few letter keys).
-  bool Pressed(int key) {
-    const bool down = glfwGetKey(window_, key) == GLFW_PRESS;
-    const bool edge = down && !key_down_[key];
-    key_down_[key] = down;
-    return edge;
-  }
+  GlWindow& gl() { return *gl_; }
+  GLFWwindow* get() const { return gl_->get(); }
+  bool ShouldClose() const { return gl_->ShouldClose(); }
+  bool Pressed(int key) { return gl_->Pressed(key); }
+  cv::Size FramebufferSize() const { return gl_->FramebufferSize(); }
 
   // Uploads the frame (BGR) and draws it into the window left of the panel, keeping its aspect.
   void DrawFrame(const cv::Mat& bgr) {
@@ -137,18 +94,10 @@ class LiveWindow {
         ImVec2(rgb.cols * scale, rgb.rows * scale));
   }
 
-  cv::Size FramebufferSize() const {
-    int w = 0, h = 0;
-    glfwGetFramebufferSize(window_, &w, &h);
-    return {w, h};
-  }
-
  private:
   LiveWindow() = default;
-  GLFWwindow* window_ = nullptr;
-  bool imgui_ = false;
+  std::unique_ptr<GlWindow> gl_;
   GLuint texture_ = 0;
-  std::map<int, bool> key_down_;
 };
 
 // Both searches, built once at start: I swaps them in the pipeline at once. A search that could
@@ -278,7 +227,7 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
   const double first_ts = frame.timestamp_s;
   // Dear ImGui's frame loop: poll, new frame, widgets, render, swap.
   while (!window->ShouldClose()) {
-    glfwPollEvents();
+    window->gl().PollEvents();
     char scripted = 0;
     if (!pending_keys.empty()) scripted = pending_keys[0], pending_keys.erase(0, 1);
     HandleKeys(*window, scripted, st, *pipeline, searches);
@@ -302,22 +251,16 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
     cv::Mat drawn = st.shown_frame.clone();
     tracker::DrawOverlay(&drawn, st.result, st.overlay, "");
 
-    ImGui_ImplOpenGL3_NewFrame();
-    ImGui_ImplGlfw_NewFrame();
-    ImGui::NewFrame();
+    window->gl().BeginFrame();
     window->DrawFrame(drawn);
     const cv::Size fb = window->FramebufferSize();
     DrawPanel(&st, *pipeline, searches, f.k, fb);
-    ImGui::Render();
-    glViewport(0, 0, fb.width, fb.height);
-    glClearColor(0.1f, 0.1f, 0.1f, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT);
-    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    window->gl().Render(0.1f);
 
     const bool auto_shot = !f.screenshot.empty() && (st.shown >= f.frames || st.ended);
     if (st.want_shot || auto_shot) {
       const std::string path = f.screenshot.empty() ? "gazebank-live.png" : f.screenshot;
-      if (Status saved = SaveWindow(window->get(), path); !saved.ok()) {
+      if (Status saved = window->gl().Save(path); !saved.ok()) {
         GB_LOG_ERROR("{}", saved.message());
         rc = kExitFailure;
       } else {
@@ -326,7 +269,7 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
       st.want_shot = false;
       if (auto_shot) break;
     }
-    glfwSwapBuffers(window->get());
+    window->gl().Swap();
   }
   return rc;
 }

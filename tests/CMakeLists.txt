@@ -203,6 +203,14 @@ if(TARGET gazebank AND GAZEBANK_HAVE_WINDOW)
                    ${CMAKE_CURRENT_BINARY_DIR}/window_test)
   set_tests_properties(window.live_screenshot PROPERTIES SKIP_RETURN_CODE 77
                        FIXTURES_REQUIRED test_bank)
+  # calibrate under Xvfb driven by a clip, its window's targets checked, track --profile (#12).
+  add_test(NAME window.calibrate
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/calibrate_test.sh $<TARGET_FILE:gazebank>
+                   ${GAZEBANK_TEST_BANK} ${GAZEBANK_SHARED_DIR}
+                   ${GAZEBANK_ROOT}/.cache/recordings/cap12.mp4
+                   ${CMAKE_CURRENT_BINARY_DIR}/calibrate_test)
+  set_tests_properties(window.calibrate PROPERTIES SKIP_RETURN_CODE 77
+                       FIXTURES_REQUIRED test_bank)
 endif()
 
 gazebank_test(tracker_v4l2_test

@@ -76,6 +76,17 @@ std::array<double, 3> FitRow(const std::vector<glm::dvec2>& x, const std::vector
 
 }  // namespace
 
+Status CheckCorrection(const EyeCorrection& c) {
+  for (int r = 0; r < 2; ++r)
+    for (int k = 0; k < 3; ++k) {
+      const double v = c.a[r][k];
+      const double limit = k < 2 ? 3.0 : 60.0;
+      if (!std::isfinite(v) || std::abs(v) > limit)
+        return Status::Error(fmt::format("a[{}][{}] = {} is out of range (+-{})", r, k, v, limit));
+    }
+  return Status::Ok();
+}
+
 const char* CalibrationModelName(CalibrationModel model) {
   switch (model) {
     case CalibrationModel::kNone:
@@ -183,6 +194,7 @@ StatusOr<CalibrationResult> FitCalibration(const ScreenGeometry& screen,
     }
 
   // 3. Per eye, the fit targets' mean measured and mean true angles.
+  std::array<bool, 3> implausible{};  // a fit no person has (noise fitted): not offered
   std::array<Candidate, 3> candidates = {Candidate{CalibrationModel::kNone, {}},
                                          Candidate{CalibrationModel::kOffset, {}},
                                          Candidate{CalibrationModel::kAffine, {}}};
@@ -203,10 +215,13 @@ StatusOr<CalibrationResult> FitCalibration(const ScreenGeometry& screen,
     }
     if (static_cast<int>(measured.size()) < o.min_fit_targets)
       return Status::Error(fmt::format(
-          "eye {}: only {} of the fit targets gave {} or more usable samples (need {}); the "
-          "rest were blinks, held or low-confidence frames, or glances away: calibrate again "
-          "with the face well lit and the eyes on each dot",
-          e, measured.size(), o.min_samples_per_target, o.min_fit_targets));
+          "eye {}: only {} of the fit targets gave {} or more usable samples (need {}); "
+          "rejected so far (both eyes): {} unmeasured (blinks, held gaze, no head pose), {} "
+          "under confidence {}, {} glances away: calibrate again with the face well lit and the "
+          "eyes on each dot",
+          e, measured.size(), o.min_samples_per_target, o.min_fit_targets,
+          result.rejected_unmeasured, result.rejected_confidence, o.min_confidence,
+          result.rejected_outlier));
     glm::dvec2 lo = measured[0], hi = measured[0];
     for (const glm::dvec2& m : measured) {
       lo = glm::min(lo, m);
@@ -233,10 +248,9 @@ StatusOr<CalibrationResult> FitCalibration(const ScreenGeometry& screen,
     }
     affine.a[0] = FitRow(measured, ty, {1, 0, 0}, lambda);
     affine.a[1] = FitRow(measured, tp, {0, 1, 0}, lambda);
-    for (const auto& row : affine.a)
-      for (double v : row)
-        if (!std::isfinite(v)) return Status::Error("the affine fit is not finite");
     candidates[2].eyes[e] = affine;
+    for (int m = 1; m < 3; ++m)
+      if (!CheckCorrection(candidates[m].eyes[e]).ok()) implausible[m] = true;
   }
 
   // 4. Each model on the validation targets.
@@ -311,11 +325,11 @@ StatusOr<CalibrationResult> FitCalibration(const ScreenGeometry& screen,
   std::array<ValidationReport, 3> reports;
   for (int m = 0; m < 3; ++m) {
     reports[m] = report(candidates[m]);
-    result.model_accuracy_deg[m] = reports[m].eyes[2].accuracy_deg;
+    result.model_accuracy_deg[m] = implausible[m] ? NAN : reports[m].eyes[2].accuracy_deg;
   }
   int best = 0;
   for (int m = 1; m < 3; ++m)
-    if (result.model_accuracy_deg[m] < result.model_accuracy_deg[best]) best = m;
+    if (!implausible[m] && result.model_accuracy_deg[m] < result.model_accuracy_deg[best]) best = m;
   result.before = reports[0];
   if (best == 0)
     return Status::Error(fmt::format(
@@ -428,17 +442,12 @@ StatusOr<CalibrationProfile> ProfileFromJson(const nlohmann::json& j) {
       return Status::Error(fmt::format("unknown model '{}'", model));
     const auto& eyes = j.at("eyes");
     if (!eyes.is_array() || eyes.size() != 2) return Status::Error("eyes: expected two eyes");
-    for (int e = 0; e < 2; ++e)
+    for (int e = 0; e < 2; ++e) {
       for (int r = 0; r < 2; ++r)
-        for (int c = 0; c < 3; ++c) {
-          const double v = eyes.at(e).at(r).at(c).get<double>();
-          // The linear part is near the identity and the offsets are tens of degrees at most:
-          // anything else is a damaged file, not a person.
-          const double limit = c < 2 ? 3.0 : 60.0;
-          if (!std::isfinite(v) || std::abs(v) > limit)
-            return Status::Error(fmt::format("eyes[{}][{}][{}] = {} is out of range", e, r, c, v));
-          p.eyes[e].a[r][c] = v;
-        }
+        for (int c = 0; c < 3; ++c) p.eyes[e].a[r][c] = eyes.at(e).at(r).at(c).get<double>();
+      // Anything a person cannot have is a damaged file.
+      GB_RETURN_IF_ERROR(CheckCorrection(p.eyes[e]).WithContext(fmt::format("eye {}", e)));
+    }
     p.bank = j.value("bank", nlohmann::json::object());
     p.camera = j.value("camera", nlohmann::json::object());
     p.created = j.value("created", "");

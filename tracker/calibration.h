@@ -68,8 +68,15 @@ struct EyeCorrection {
   glm::dvec3 Apply(const glm::dvec3& gaze) const;  // on a unit gaze vector, camera frame
 };
 
+// A correction a person can have: linear terms within +-3, offsets within +-60 deg, finite.
+// Fits outside it are not offered, and profiles holding one are refused as damaged.
+Status CheckCorrection(const EyeCorrection& correction);
+
 struct CalibrationOptions {
-  float min_confidence = 0.3f;
+  // The tracker's own confidence (pipeline.h: 1 for a close bank match, 0 at max_pixel_error);
+  // only frames it disowns are dropped by default, since a webcam eye's nearest crop is rarely
+  // close (pixel error 0.5 against the bank's 0.45 on its own renders).
+  float min_confidence = 0.01f;
   double outlier_deg = 5.0;
   int min_samples_per_target = 5;  // usable samples, per eye
   int min_fit_targets = 5;         // fit targets with enough samples, per eye

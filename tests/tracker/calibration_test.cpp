@@ -170,9 +170,9 @@ TEST(Calibration, DegenerateSessionsAreRefusedWithTheReason) {
   auto b = FitCalibration(s.screen, targets, blinky.Look(targets));
   ASSERT_FALSE(b.ok());
   EXPECT_NE(b.message().find("usable samples"), std::string::npos) << b.message();
-  // Low confidence everywhere.
+  // Frames the tracker disowns (confidence 0: no bank crop within its pixel-error limit).
   auto low = s.Look(targets);
-  for (auto& x : low) x.confidence = {0.1f, 0.1f};
+  for (auto& x : low) x.confidence = {0.0f, 0.0f};
   EXPECT_FALSE(FitCalibration(s.screen, targets, low).ok());
   // A fit that does not help: the validation targets' gaze follows another distortion than the
   // fit targets' (as when the user moved their head between the two), so no correction validates
