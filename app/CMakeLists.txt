@@ -12,6 +12,7 @@ add_executable(gazebank
   input_mode.cpp
   inspect_command.cpp
   track_command.cpp
+  subscribe_command.cpp
 )
 target_link_libraries(gazebank PRIVATE gazebank_tracker gazebank_core CLI11::CLI11 gazebank_warnings)
 

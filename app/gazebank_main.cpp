@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   add(gazebank::app::RegisterBench(app));
   add(gazebank::app::RegisterTrack(app));
   add(gazebank::app::RegisterDevices(app));
+  add(gazebank::app::RegisterSubscribe(app));
 #ifdef GAZEBANK_HAVE_WINDOW
   add(gazebank::app::RegisterLive(app));
   add(gazebank::app::RegisterCalibrate(app));

@@ -32,6 +32,7 @@
 #include "tracker/frame_source.h"
 #include "tracker/overlay.h"
 #include "tracker/pipeline.h"
+#include "tracker/publisher.h"
 
 namespace gazebank::app {
 namespace {
@@ -42,6 +43,7 @@ struct LiveFlags {
   int k = tracker::kDefaultNeighbours;
   std::string keys;  // pressed at start, one a frame (for scripts and tests)
   bool no_pacing = false, stills = false;
+  std::string publish;
   IndexFlags index;
   CameraFlags camera;
 };
@@ -214,6 +216,11 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
   po.stills = f.stills;
   GB_ASSIGN_OR_RETURN(auto pipeline, tracker::Pipeline::Create(*bank, std::move(index), po));
   LogInputMode(input, f.stills);
+  std::unique_ptr<tracker::GazePublisher> publisher;
+  if (!f.publish.empty()) {
+    GB_ASSIGN_OR_RETURN(publisher, tracker::GazePublisher::Bind(f.publish));
+    GB_LOG_INFO("publishing gaze on {} (topic \"{}\")", f.publish, tracker::kGazeTopic);
+  }
 
   tracker::Frame frame;
   GB_ASSIGN_OR_RETURN(const bool first, source->Next(&frame));
@@ -240,6 +247,7 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
         if (due > now) std::this_thread::sleep_for(std::chrono::duration<double>(due - now));
       }
       st.result = pipeline->Process(frame);
+      if (publisher) publisher->Publish(st.result);
       st.shown_frame = frame.bgr.clone();
       st.frame_times.push_back(std::chrono::duration<double>(Clock::now() - start).count());
       while (st.frame_times.size() > 30) st.frame_times.pop_front();
@@ -289,6 +297,8 @@ Runner RegisterLive(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--no-pacing", f->no_pacing, "process files as fast as possible");
   AddStillsFlag(cmd, &f->stills);
+  cmd->add_option("--publish", f->publish,
+                  "publish each frame's gaze on a ZeroMQ PUB socket, e.g. tcp://127.0.0.1:5556");
   cmd->add_option("--screenshot", f->screenshot, "save the window as PNG after --frames and exit");
   cmd->add_option("--frames", f->frames, "frames before --screenshot")->capture_default_str();
   cmd->add_option("--keys", f->keys, "keys pressed at start, one a frame, e.g. I (for scripts)")

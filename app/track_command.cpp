@@ -22,6 +22,7 @@
 #include "tracker/frame_source.h"
 #include "tracker/overlay.h"
 #include "tracker/pipeline.h"
+#include "tracker/publisher.h"
 #include "tracker/track_outputs.h"
 
 namespace gazebank::app {
@@ -43,7 +44,7 @@ struct TrackFlags {
   IndexFlags index;
   CameraFlags camera;
   ScreenFlags screen;
-  std::string profile;
+  std::string profile, publish;
 };
 
 StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
@@ -89,6 +90,11 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
   po.landmarks.model_path = f.landmarks;
   po.keep_crops = !f.video.empty();
   GB_ASSIGN_OR_RETURN(auto pipeline, tracker::Pipeline::Create(*bank, std::move(index), po));
+  std::unique_ptr<tracker::GazePublisher> publisher;
+  if (!f.publish.empty()) {
+    GB_ASSIGN_OR_RETURN(publisher, tracker::GazePublisher::Bind(f.publish));
+    GB_LOG_INFO("publishing gaze on {} (topic \"{}\")", f.publish, tracker::kGazeTopic);
+  }
   GB_LOG_INFO("input: {}", source->Describe());
   LogInputMode(input, f.stills);
   GB_LOG_INFO("bank: {} samples, crop {}; {}; k={}", bank->size(), bank->crop().ToString(),
@@ -135,6 +141,7 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
           fmt::format("frame {}  pipeline {:.1f} ms", r.frame, r.timings.total_ms));
     }
     GB_RETURN_IF_ERROR(outputs->Write(r, overlay.empty() ? nullptr : &overlay));
+    if (publisher) publisher->Publish(r);
     progress.Add();
     if (f.max_frames > 0 && frames >= f.max_frames) break;
     auto next = source->Next(&frame);
@@ -153,6 +160,9 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
       frames, secs, frames / secs, total_ms / frames, with_face, with_gaze);
   for (const std::string& p : {f.csv, f.jsonl, f.video})
     if (!p.empty()) GB_LOG_INFO("wrote {}", p);
+  if (publisher)
+    GB_LOG_INFO("published {} frames on {} ({} dropped)", publisher->sent(), f.publish,
+                publisher->dropped());
   if (!stream_error.ok()) {
     GB_LOG_ERROR("the input failed after {} frames: {} (results up to there are written)", frames,
                  stream_error.message());
@@ -202,6 +212,9 @@ Runner RegisterTrack(CLI::App& app) {
   f->index.Add(cmd);
   f->camera.Add(cmd);
   f->screen.Add(cmd);
+  cmd->add_option("--publish", f->publish,
+                  "publish each frame's gaze on a ZeroMQ PUB socket, e.g. tcp://127.0.0.1:5556 "
+                  "(topic \"gaze\", JSON; README \"Streaming\")");
   cmd->add_option("--profile", f->profile,
                   "a calibration profile (`gazebank calibrate`): corrects each eye's gaze and "
                   "reports the point of gaze on its screen (as --screen)");

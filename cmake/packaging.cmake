@@ -30,7 +30,7 @@ set(CPACK_DEBIAN_DEV_PACKAGE_NAME gazebank-dev)
 set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
 set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS
     "gazebank (= ${CPACK_PACKAGE_VERSION}), libopencv-dev, libglm-dev, nlohmann-json3-dev, \
-libspdlog-dev, libfmt-dev, libegl-dev, libgl-dev, libdlib-dev, libfaiss-dev, libssl-dev, libxxhash-dev, \
+libspdlog-dev, libfmt-dev, libegl-dev, libgl-dev, libdlib-dev, libfaiss-dev, libssl-dev, libxxhash-dev, cppzmq-dev, libzmq3-dev, \
 liblz4-dev, libglfw3-dev")
 set(CPACK_COMPONENT_RUNTIME_DESCRIPTION "${CPACK_PACKAGE_DESCRIPTION}")
 set(CPACK_COMPONENT_DEV_DESCRIPTION

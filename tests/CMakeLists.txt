@@ -145,6 +145,7 @@ gazebank_test(tracker_pipeline_test
   SOURCES tracker/pipeline_test.cpp tracker/one_euro_test.cpp tracker/gaze_test.cpp
           tracker/camera_test.cpp tracker/video_eval_test.cpp tracker/head_pose_test.cpp
           tracker/landmarks_test.cpp tracker/screen_test.cpp tracker/calibration_test.cpp
+          tracker/publisher_test.cpp
   LIBS gazebank_tracker dlib::dlib)
 
 # Shell tests of `gazebank` on a real clip with the test bank: SCRIPT GAZEBANK BANK_STEM SHARED
@@ -178,6 +179,8 @@ if(TARGET gazebank)
   gazebank_clip_test(eval_video eval_video_test.sh)
   # Reproducible searches, saved indexes (#15, items 0 and 2).
   gazebank_clip_test(index index_test.sh)
+  # Gaze streamed over ZeroMQ to a real subscriber (#12, item 4).
+  gazebank_clip_test(publish publish_test.sh)
 endif()
 # track and live with no --bank and no --input (#16, item 1).
 if(TARGET gazebank AND TARGET gazebank-synth)

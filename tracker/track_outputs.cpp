@@ -92,7 +92,9 @@ std::string CsvRows(const GazeResult& r, bool point_of_gaze) {
   return out;
 }
 
-std::string JsonLine(const GazeResult& r) {
+std::string JsonLine(const GazeResult& r) { return JsonFrame(r).dump() + "\n"; }
+
+nlohmann::json JsonFrame(const GazeResult& r) {
   nlohmann::json j;
   j["frame"] = r.frame;
   j["timestamp_s"] = r.timestamp_s;
@@ -149,7 +151,7 @@ std::string JsonLine(const GazeResult& r) {
     }
     j["faces"].push_back(jf);
   }
-  return j.dump() + "\n";
+  return j;
 }
 
 struct TrackOutputs::Impl {

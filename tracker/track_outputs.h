@@ -54,6 +54,7 @@ nlohmann::json TrackHeader(const std::string& input, const Bank& bank, const std
 // screen_x_mm, screen_y_mm, on_screen; NaN and 0 where there is none).
 std::string CsvHeader(bool point_of_gaze = false);
 std::string CsvRows(const GazeResult& result, bool point_of_gaze = false);
-std::string JsonLine(const GazeResult& result);
+std::string JsonLine(const GazeResult& result);      // JsonFrame, one line
+nlohmann::json JsonFrame(const GazeResult& result);  // one frame (the JSONL's and --publish's body)
 
 }  // namespace gazebank::tracker
