@@ -74,8 +74,8 @@ StatusOr<tracker::ScreenGeometry> WindowScreen(const CalibrateFlags& f, const Gl
 void DrawTarget(const tracker::ScreenGeometry& s, const tracker::CalibrationTarget& t, double phase,
                 int index, int count) {
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
-  const ImVec2 c(static_cast<float>(t.mm.x * s.width_px / s.width_mm),
-                 static_cast<float>(t.mm.y * s.height_px / s.height_mm));
+  const glm::dvec2 px = s.MmToPx(t.mm);
+  const ImVec2 c(static_cast<float>(px.x), static_cast<float>(px.y));
   // A dot that shrinks from 24 to 6 px while the target is shown, with a fixed dark centre.
   const float r = static_cast<float>(24.0 - 18.0 * std::clamp(phase, 0.0, 1.0));
   dl->AddCircleFilled(c, r, IM_COL32(255, 255, 255, 255), 48);

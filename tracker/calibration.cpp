@@ -31,10 +31,6 @@ glm::dvec3 FromYawPitchDeg(const glm::dvec2& yp) {
   return VectorFromPitchYaw(PitchYaw{DegToRad(yp.y), DegToRad(yp.x)});
 }
 
-glm::dvec3 TargetInCamera(const ScreenGeometry& s, const glm::dvec2& mm) {
-  return s.top_centre_mm + (mm.x - s.width_mm / 2) * s.u() + mm.y * s.v();
-}
-
 double Median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -149,7 +145,7 @@ StatusOr<CalibrationResult> FitCalibration(const ScreenGeometry& screen,
   CalibrationResult result;
   // Direction from an eye's centre to a sample's target, as (yaw, pitch) deg.
   auto target_dir = [&](const CalibrationSample& s, int eye) {
-    return glm::normalize(TargetInCamera(screen, targets[s.target].mm) - s.eye_centre_mm[eye]);
+    return glm::normalize(screen.PointInCamera(targets[s.target].mm) - s.eye_centre_mm[eye]);
   };
 
   // 1. Unmeasured, low-confidence and pose-less eyes.
@@ -271,8 +267,7 @@ StatusOr<CalibrationResult> FitCalibration(const ScreenGeometry& screen,
     std::array<int, 3> n{}, n_px{}, n_step{};
     for (int t = 0; t < nt; ++t) {
       if (!targets[t].validation) continue;
-      const glm::dvec2 target_px(targets[t].mm.x * screen.width_px / screen.width_mm,
-                                 targets[t].mm.y * screen.height_px / screen.height_mm);
+      const glm::dvec2 target_px = screen.MmToPx(targets[t].mm);
       std::array<std::optional<glm::dvec3>, 3> previous;
       // Samples where each eye is usable, in time order (the samples' order).
       std::vector<int> order;
@@ -297,7 +292,7 @@ StatusOr<CalibrationResult> FitCalibration(const ScreenGeometry& screen,
             origin = 0.5 * (s.eye_centre_mm[0] + s.eye_centre_mm[1]);
             dir = glm::normalize(*g[0] + *g[1]);
           }
-          const glm::dvec3 want = glm::normalize(TargetInCamera(screen, targets[t].mm) - origin);
+          const glm::dvec3 want = glm::normalize(screen.PointInCamera(targets[t].mm) - origin);
           sum_deg[slot] += RadToDeg(AngularDistanceRad(dir, want));
           ++n[slot];
           if (auto p = IntersectScreen(screen, origin, dir)) {

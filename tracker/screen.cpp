@@ -34,6 +34,14 @@ glm::dvec3 ScreenGeometry::v() const {
   return {0, std::cos(t), std::sin(t)};
 }
 
+glm::dvec2 ScreenGeometry::MmToPx(const glm::dvec2& mm) const {
+  return {mm.x * width_px / width_mm, mm.y * height_px / height_mm};
+}
+
+glm::dvec3 ScreenGeometry::PointInCamera(const glm::dvec2& mm) const {
+  return top_centre_mm + (mm.x - width_mm / 2) * u() + mm.y * v();
+}
+
 std::optional<ScreenPoint> IntersectScreen(const ScreenGeometry& s, const glm::dvec3& origin,
                                            const glm::dvec3& direction) {
   if (!s.Check().ok() || !Finite(origin) || !Finite(direction)) return std::nullopt;
@@ -48,7 +56,7 @@ std::optional<ScreenPoint> IntersectScreen(const ScreenGeometry& s, const glm::d
   const glm::dvec3 rel = origin + t * d - s.top_centre_mm;
   ScreenPoint p;
   p.mm = {glm::dot(rel, s.u()) + 0.5 * s.width_mm, glm::dot(rel, s.v())};
-  p.px = {p.mm.x * s.width_px / s.width_mm, p.mm.y * s.height_px / s.height_mm};
+  p.px = s.MmToPx(p.mm);
   p.on_screen = p.mm.x >= 0 && p.mm.x <= s.width_mm && p.mm.y >= 0 && p.mm.y <= s.height_mm;
   p.distance_mm = t;
   return p;

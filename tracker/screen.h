@@ -28,6 +28,9 @@ struct ScreenGeometry {
   Status Check() const;  // OK, or what is wrong (sizes, non-finite values, |tilt| >= 90)
   glm::dvec3 u() const;  // unit, along the top edge to the right
   glm::dvec3 v() const;  // unit, down the screen
+  // A point on the screen, mm from its top-left corner: in pixels, and in the camera frame.
+  glm::dvec2 MmToPx(const glm::dvec2& mm) const;
+  glm::dvec3 PointInCamera(const glm::dvec2& mm) const;
 };
 
 struct ScreenPoint {
