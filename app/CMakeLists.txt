@@ -13,6 +13,7 @@ add_executable(gazebank
   inspect_command.cpp
   track_command.cpp
   subscribe_command.cpp
+  heatmap_command.cpp
 )
 target_link_libraries(gazebank PRIVATE gazebank_tracker gazebank_core CLI11::CLI11 gazebank_warnings)
 

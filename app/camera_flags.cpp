@@ -3,6 +3,9 @@
 
 #include <fmt/format.h>
 
+#include "core/log.h"
+#include "tracker/ann.h"
+
 #include <cmath>
 #include <sstream>
 
@@ -103,6 +106,34 @@ StatusOr<std::optional<tracker::ScreenGeometry>> ScreenFlags::Geometry() const {
   g.tilt_deg = tilt_deg;
   GB_RETURN_IF_ERROR(g.Check().WithContext("--screen"));
   return std::optional<tracker::ScreenGeometry>(g);
+}
+
+StatusOr<ScreenChoice> ChooseScreen(const ScreenFlags& flags, const std::string& profile_path,
+                                    bool* usage) {
+  *usage = true;
+  GB_ASSIGN_OR_RETURN(auto screen, flags.Geometry());
+  ScreenChoice c;
+  if (profile_path.empty()) {
+    c.screen = screen;
+    *usage = false;
+    return c;
+  }
+  if (screen)
+    return Status::Error("--profile carries its screen; leave out --screen and its geometry flags");
+  *usage = false;
+  GB_ASSIGN_OR_RETURN(c.profile, tracker::LoadProfile(profile_path));
+  c.screen = c.profile->screen;
+  return c;
+}
+
+void WarnIfProfileOfAnotherBank(const tracker::CalibrationProfile& profile, const std::string& path,
+                                const Bank& bank) {
+  if (profile.bank.is_object() && profile.bank.contains("payload_hash") &&
+      profile.bank != tracker::BankIdentity(bank))
+    GB_LOG_WARN(
+        "the profile {} was made with another bank ({}); its correction may not fit this bank's "
+        "gaze: calibrate again with this one",
+        path, profile.bank.dump());
 }
 
 }  // namespace gazebank::app

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The camera flags of the commands that turn real eyes into gaze (`track`, `live`, `eval video`,
 // `bench track`): --fov, --camera-matrix, --no-perspective (tracker/camera.h); and where the screen
-// is, for the point of gaze (`track`: --screen and its geometry, tracker/screen.h).
+// is, for the point of gaze (`track`, `live`, `heatmap`: --screen and its geometry,
+// tracker/screen.h, or a calibration profile's screen).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -9,7 +10,9 @@
 #include <optional>
 #include <string>
 
+#include "core/bank.h"
 #include "core/status.h"
+#include "tracker/calibration.h"
 #include "tracker/camera.h"
 #include "tracker/screen.h"
 
@@ -33,5 +36,20 @@ struct ScreenFlags {
   // None without --screen; an error names the flag.
   StatusOr<std::optional<tracker::ScreenGeometry>> Geometry() const;
 };
+
+// The screen of a command taking both --screen (with its geometry) and --profile: the profile's
+// when one is given (the flags must then be left out), else the flags'. Flag errors set
+// `*usage` (a usage error, exit 2); a profile that cannot be read does not.
+struct ScreenChoice {
+  std::optional<tracker::ScreenGeometry> screen;
+  std::optional<tracker::CalibrationProfile> profile;
+};
+StatusOr<ScreenChoice> ChooseScreen(const ScreenFlags& flags, const std::string& profile_path,
+                                    bool* usage);
+
+// A warning when `profile` (read from `path`) was made with another bank than `bank`: its
+// correction was fitted to that bank's gaze.
+void WarnIfProfileOfAnotherBank(const tracker::CalibrationProfile& profile, const std::string& path,
+                                const Bank& bank);
 
 }  // namespace gazebank::app

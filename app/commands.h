@@ -21,6 +21,7 @@ Runner RegisterBench(CLI::App& app);
 Runner RegisterTrack(CLI::App& app);
 Runner RegisterDevices(CLI::App& app);
 Runner RegisterSubscribe(CLI::App& app);
+Runner RegisterHeatmap(CLI::App& app);
 Runner RegisterLive(CLI::App& app);       // only with GAZEBANK_HAVE_WINDOW
 Runner RegisterCalibrate(CLI::App& app);  // only with GAZEBANK_HAVE_WINDOW
 

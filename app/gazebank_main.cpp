@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   add(gazebank::app::RegisterTrack(app));
   add(gazebank::app::RegisterDevices(app));
   add(gazebank::app::RegisterSubscribe(app));
+  add(gazebank::app::RegisterHeatmap(app));
 #ifdef GAZEBANK_HAVE_WINDOW
   add(gazebank::app::RegisterLive(app));
   add(gazebank::app::RegisterCalibrate(app));

@@ -5,6 +5,11 @@
 // milliseconds and the settings. Keys: Space pause, L landmarks, A arrows, C crops, T text,
 // I exact/approximate search, S save a screenshot, Q or Esc quit.
 // `--screenshot FILE --frames N` saves the window after N frames and exits (for tests, under Xvfb).
+//
+// With `--profile P` (or `--screen`) the window stands for the screen: the screen's rectangle
+// (the whole window with --fullscreen, else as large as fits left of the panel) shows the point
+// of gaze as a cursor, each eye's point as a ring and the last half second as a trail, with the
+// video as an inset at the top centre, where the camera is.
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 #include <imgui_impl_glfw.h>
@@ -43,20 +48,51 @@ struct LiveFlags {
   int k = tracker::kDefaultNeighbours;
   std::string keys;  // pressed at start, one a frame (for scripts and tests)
   bool no_pacing = false, stills = false;
-  std::string publish;
+  std::string publish, profile;
+  bool fullscreen = false;
   IndexFlags index;
   CameraFlags camera;
+  ScreenFlags screen;
 };
 
 using Clock = std::chrono::steady_clock;
 
 constexpr int kPanelWidthPx = 300;
+constexpr ImU32 kCursorColour = IM_COL32(255, 0, 255, 255);  // the combined point of gaze
+constexpr double kTrailS = 0.5;
+
+// Where the screen is drawn in the window (framebuffer pixels), and how its pixels map there.
+struct ScreenView {
+  cv::Rect2f rect;
+  tracker::ScreenGeometry screen;
+  ImVec2 ToWindow(const glm::dvec2& px) const {
+    return ImVec2(rect.x + static_cast<float>(px.x) * rect.width / screen.width_px,
+                  rect.y + static_cast<float>(px.y) * rect.height / screen.height_px);
+  }
+};
+
+ScreenView LayOutScreen(const tracker::ScreenGeometry& screen, cv::Size fb, bool fullscreen) {
+  ScreenView v{{}, screen};
+  if (fullscreen) {
+    v.rect = cv::Rect2f(0, 0, static_cast<float>(fb.width), static_cast<float>(fb.height));
+    return v;
+  }
+  const float aw = static_cast<float>(std::max(1, fb.width - kPanelWidthPx)),
+              ah = static_cast<float>(std::max(1, fb.height));
+  const float aspect = static_cast<float>(screen.width_mm / screen.height_mm);
+  const float w = std::min(aw, ah * aspect), h = w / aspect;
+  v.rect =
+      cv::Rect2f(std::round((aw - w) / 2), std::round((ah - h) / 2), std::round(w), std::round(h));
+  return v;
+}
 
 // The window (app/gl_window.h) with the texture the frame is drawn into.
 class LiveWindow {
  public:
-  static StatusOr<std::unique_ptr<LiveWindow>> Open(cv::Size frame_size, bool vsync) {
+  static StatusOr<std::unique_ptr<LiveWindow>> Open(cv::Size frame_size, bool vsync,
+                                                    bool fullscreen) {
     GlWindow::Options o;
+    o.fullscreen = fullscreen;
     // The video at twice its size, the panel beside it.
     o.size = {frame_size.width * 2 + kPanelWidthPx, frame_size.height * 2};
     o.title = "gazebank live";
@@ -80,20 +116,20 @@ class LiveWindow {
   bool Pressed(int key) { return gl_->Pressed(key); }
   cv::Size FramebufferSize() const { return gl_->FramebufferSize(); }
 
-  // Uploads the frame (BGR) and draws it into the window left of the panel, keeping its aspect.
-  void DrawFrame(const cv::Mat& bgr) {
+  // Uploads the frame (BGR) and draws it into `area` (window pixels), keeping its aspect: at the
+  // area's top-left, or centred along its top edge with `centred`.
+  void DrawFrame(const cv::Mat& bgr, cv::Rect2f area, bool centred) {
     cv::Mat rgb;
     cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
     glBindTexture(GL_TEXTURE_2D, texture_);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB, rgb.cols, rgb.rows, 0, GL_RGB, GL_UNSIGNED_BYTE,
                  rgb.data);
-    const cv::Size fb = FramebufferSize();
-    const float vw = static_cast<float>(fb.width - kPanelWidthPx),
-                scale = std::min(vw / rgb.cols, static_cast<float>(fb.height) / rgb.rows);
+    const float scale = std::min(area.width / rgb.cols, area.height / rgb.rows);
+    const float x = centred ? area.x + (area.width - rgb.cols * scale) / 2 : area.x;
     ImGui::GetBackgroundDrawList()->AddImage(
-        reinterpret_cast<ImTextureID>(static_cast<intptr_t>(texture_)), ImVec2(0, 0),
-        ImVec2(rgb.cols * scale, rgb.rows * scale));
+        reinterpret_cast<ImTextureID>(static_cast<intptr_t>(texture_)), ImVec2(x, area.y),
+        ImVec2(x + rgb.cols * scale, area.y + rgb.rows * scale));
   }
 
  private:
@@ -117,12 +153,73 @@ struct LiveState {
   std::deque<double> frame_times;  // of the last 30 processed frames, for the FPS
   tracker::GazeResult result;
   cv::Mat shown_frame;
+  std::deque<std::pair<double, glm::dvec2>> trail;  // (timestamp, screen px) of recent points
   double fps() const {
     return frame_times.size() > 1
                ? (frame_times.size() - 1) / (frame_times.back() - frame_times.front())
                : 0;
   }
 };
+
+// The screen's rectangle, dark, with a frame.
+void DrawScreenBackground(const ScreenView& v) {
+  const ImVec2 a(v.rect.x, v.rect.y), b(v.rect.x + v.rect.width, v.rect.y + v.rect.height);
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  dl->AddRectFilled(a, b, IM_COL32(28, 28, 32, 255));
+  dl->AddRect(a, b, IM_COL32(96, 96, 96, 255));
+}
+
+// The point of gaze of the first face: a filled disc (a ring on the screen's border pointing the
+// way when it lies off the screen), each eye's point as a small ring (eye 0 green, eye 1 orange, as
+// in the overlay), and the trail of the last kTrailS seconds fading out.
+void DrawCursor(const ScreenView& v, const LiveState& st) {
+  const ImVec2 a(v.rect.x, v.rect.y), b(v.rect.x + v.rect.width, v.rect.y + v.rect.height);
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  dl->PushClipRect(a, b);
+  for (size_t i = 0; i + 1 < st.trail.size(); ++i) {
+    const float age = static_cast<float>(i + 1) / static_cast<float>(st.trail.size());
+    dl->AddCircleFilled(v.ToWindow(st.trail[i].second), 4.f,
+                        IM_COL32(255, 0, 255, static_cast<int>(110 * age)));
+  }
+  if (!st.result.faces.empty()) {
+    const tracker::PointOfGaze& pog = st.result.faces[0].point_of_gaze;
+    const ImU32 eye_colour[2] = {IM_COL32(60, 220, 60, 255), IM_COL32(255, 160, 60, 255)};
+    for (int e = 0; e < 2; ++e)
+      if (pog.eyes[e] && pog.eyes[e]->on_screen)
+        dl->AddCircle(v.ToWindow(pog.eyes[e]->px), 7.f, eye_colour[e], 0, 2.f);
+    if (pog.combined) {
+      const ImVec2 c = v.ToWindow(pog.combined->px);
+      constexpr float r = 11.f;
+      if (pog.combined->on_screen) {
+        dl->AddCircleFilled(c, r, kCursorColour);
+      } else {
+        const ImVec2 edge(std::clamp(c.x, a.x + r + 2, b.x - r - 2),
+                          std::clamp(c.y, a.y + r + 2, b.y - r - 2));
+        dl->AddCircle(edge, r, kCursorColour, 0, 3.f);
+      }
+    }
+  }
+  dl->PopClipRect();
+}
+
+// The panel's lines on the point of gaze.
+std::string PointOfGazeText(const LiveState& st,
+                            const std::optional<tracker::CalibrationProfile>& p) {
+  std::string text;
+  if (p && p->after.eyes[2].samples > 0)
+    text = fmt::format("profile: {} correction, validated {:.1f} deg\n",
+                       tracker::CalibrationModelName(p->model), p->after.eyes[2].accuracy_deg);
+  else if (p)
+    text = fmt::format("profile: {} correction, no validation figures\n",
+                       tracker::CalibrationModelName(p->model));
+  else
+    text = "no profile: uncalibrated\n";
+  const auto& pog = st.result.faces.empty() ? std::optional<tracker::ScreenPoint>()
+                                            : st.result.faces[0].point_of_gaze.combined;
+  if (!pog) return text + "point of gaze: none";
+  return text + fmt::format("point of gaze: {:.0f}, {:.0f} px{}", pog->px.x, pog->px.y,
+                            pog->on_screen ? "" : " (off the screen)");
+}
 
 // Keys pressed this frame, on the keyboard or scripted (`scripted`, an upper-case letter or 0).
 void HandleKeys(LiveWindow& window, char scripted, LiveState& st, tracker::Pipeline& pipeline,
@@ -150,7 +247,7 @@ void HandleKeys(LiveWindow& window, char scripted, LiveState& st, tracker::Pipel
 // The panel right of the video: state, per-stage timings, the search, per-eye results, and the
 // overlay's toggles (which edit st->overlay).
 void DrawPanel(LiveState* st_out, const tracker::Pipeline& pipeline, const Searches& s, int k,
-               cv::Size framebuffer) {
+               cv::Size framebuffer, const std::string& screen_text) {
   const LiveState& st = *st_out;
   ImGui::SetNextWindowPos(ImVec2(static_cast<float>(framebuffer.width - kPanelWidthPx), 0));
   ImGui::SetNextWindowSize(
@@ -180,6 +277,10 @@ void DrawPanel(LiveState* st_out, const tracker::Pipeline& pipeline, const Searc
                   face.eyes[e].pixel_error);
   }
   if (st.result.faces.empty()) ImGui::Text("no face");
+  if (!screen_text.empty()) {
+    ImGui::Separator();
+    ImGui::TextWrapped("%s", screen_text.c_str());
+  }
   ImGui::Separator();
   ImGui::Checkbox("landmarks (L)", &st_out->overlay.landmarks);
   ImGui::Checkbox("gaze arrows (A)", &st_out->overlay.arrows);
@@ -192,6 +293,12 @@ void DrawPanel(LiveState* st_out, const tracker::Pipeline& pipeline, const Searc
 StatusOr<ExitCode> RunLive(const LiveFlags& f) {
   auto camera = f.camera.Options();
   if (!camera.ok()) return UsageError(camera.status());
+  bool usage = false;
+  auto choice = ChooseScreen(f.screen, f.profile, &usage);
+  if (!choice.ok()) {
+    if (usage) return UsageError(choice.status());
+    return choice.status();
+  }
   GB_ASSIGN_OR_RETURN(const std::string input, InputOrFirstCamera(f.input));
   GB_ASSIGN_OR_RETURN(const std::string bank_path, BankOrDefault(f.bank, f.assets));
   IndexFlags index_flags = f.index;
@@ -214,6 +321,11 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
   po.keep_crops = true;
   po.landmarks.model_path = f.landmarks;
   po.stills = f.stills;
+  po.screen = choice->screen;
+  if (choice->profile) {
+    po.calibration = choice->profile->eyes;
+    WarnIfProfileOfAnotherBank(*choice->profile, f.profile, *bank);
+  }
   GB_ASSIGN_OR_RETURN(auto pipeline, tracker::Pipeline::Create(*bank, std::move(index), po));
   LogInputMode(input, f.stills);
   std::unique_ptr<tracker::GazePublisher> publisher;
@@ -225,7 +337,30 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
   tracker::Frame frame;
   GB_ASSIGN_OR_RETURN(const bool first, source->Next(&frame));
   if (!first) return Status::Error(input + ": no frames");
-  GB_ASSIGN_OR_RETURN(auto window, LiveWindow::Open(frame.bgr.size(), f.screenshot.empty()));
+  GB_ASSIGN_OR_RETURN(auto window,
+                      LiveWindow::Open(frame.bgr.size(), f.screenshot.empty(), f.fullscreen));
+  std::optional<ScreenView> view;
+  auto lay_out = [&] {
+    if (!po.screen) return;
+    const ScreenView v = LayOutScreen(*po.screen, window->FramebufferSize(), f.fullscreen);
+    if (!view || v.rect != view->rect)
+      GB_LOG_INFO(
+          "screen view: {:.0f} x {:.0f} px at ({:.0f}, {:.0f}) in the window, for the "
+          "screen's {} x {} px",
+          v.rect.width, v.rect.height, v.rect.x, v.rect.y, po.screen->width_px,
+          po.screen->height_px);
+    view = v;
+  };
+  lay_out();
+  if (view && f.fullscreen) {
+    const double monitor = static_cast<double>(view->rect.width) / view->rect.height,
+                 profile = po.screen->width_mm / po.screen->height_mm;
+    if (std::abs(monitor / profile - 1) > 0.02)
+      GB_LOG_WARN(
+          "the monitor's shape ({:.3f}) is not the screen's ({:.3f}): the cursor is "
+          "stretched; calibrate on this monitor",
+          monitor, profile);
+  }
 
   LiveState st;
   std::string pending_keys = f.keys;
@@ -248,6 +383,10 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
       }
       st.result = pipeline->Process(frame);
       if (publisher) publisher->Publish(st.result);
+      if (!st.result.faces.empty() && st.result.faces[0].point_of_gaze.combined)
+        st.trail.emplace_back(st.result.timestamp_s, st.result.faces[0].point_of_gaze.combined->px);
+      while (!st.trail.empty() && st.trail.front().first < st.result.timestamp_s - kTrailS)
+        st.trail.pop_front();
       st.shown_frame = frame.bgr.clone();
       st.frame_times.push_back(std::chrono::duration<double>(Clock::now() - start).count());
       while (st.frame_times.size() > 30) st.frame_times.pop_front();
@@ -260,9 +399,21 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
     tracker::DrawOverlay(&drawn, st.result, st.overlay, "");
 
     window->gl().BeginFrame();
-    window->DrawFrame(drawn);
     const cv::Size fb = window->FramebufferSize();
-    DrawPanel(&st, *pipeline, searches, f.k, fb);
+    lay_out();
+    if (view) {
+      DrawScreenBackground(*view);
+      const cv::Rect2f r = view->rect;
+      window->DrawFrame(drawn, {r.x + 0.35f * r.width, r.y, 0.3f * r.width, 0.3f * r.height}, true);
+      DrawCursor(*view, st);
+    } else {
+      window->DrawFrame(
+          drawn,
+          {0, 0, static_cast<float>(fb.width - kPanelWidthPx), static_cast<float>(fb.height)},
+          false);
+    }
+    DrawPanel(&st, *pipeline, searches, f.k, fb,
+              view ? PointOfGazeText(st, choice->profile) : std::string());
     window->gl().Render(0.1f);
 
     const bool auto_shot = !f.screenshot.empty() && (st.shown >= f.frames || st.ended);
@@ -299,6 +450,11 @@ Runner RegisterLive(CLI::App& app) {
   AddStillsFlag(cmd, &f->stills);
   cmd->add_option("--publish", f->publish,
                   "publish each frame's gaze on a ZeroMQ PUB socket, e.g. tcp://127.0.0.1:5556");
+  cmd->add_option("--profile", f->profile,
+                  "a calibration profile (`gazebank calibrate`): the window stands for its screen "
+                  "and shows the corrected point of gaze as a cursor");
+  cmd->add_flag("--fullscreen", f->fullscreen,
+                "fill the primary monitor (with --profile: the cursor lands where you look)");
   cmd->add_option("--screenshot", f->screenshot, "save the window as PNG after --frames and exit");
   cmd->add_option("--frames", f->frames, "frames before --screenshot")->capture_default_str();
   cmd->add_option("--keys", f->keys, "keys pressed at start, one a frame, e.g. I (for scripts)")
@@ -310,6 +466,7 @@ Runner RegisterLive(CLI::App& app) {
   f->index = IndexFlags::ForTracking();
   f->index.Add(cmd);
   f->camera.Add(cmd);
+  f->screen.Add(cmd);
   return [f] { return ExitCodeOf(RunLive(*f)); };
 }
 

@@ -56,17 +56,13 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
   if (!cs.ok() || !*cs) return UsageError(Status::Error("--camera-size: expected WIDTHxHEIGHT"));
   auto camera = f.camera.Options();
   if (!camera.ok()) return UsageError(camera.status());
-  auto screen = f.screen.Geometry();
-  if (!screen.ok()) return UsageError(screen.status());
-  std::optional<tracker::CalibrationProfile> profile;
-  if (!f.profile.empty()) {
-    if (*screen)
-      return UsageError(
-          Status::Error("--profile carries its screen; leave out --screen and its "
-                        "geometry flags"));
-    GB_ASSIGN_OR_RETURN(profile, tracker::LoadProfile(f.profile));
-    *screen = profile->screen;
+  bool usage = false;
+  auto choice = ChooseScreen(f.screen, f.profile, &usage);
+  if (!choice.ok()) {
+    if (usage) return UsageError(choice.status());
+    return choice.status();
   }
+  const std::optional<tracker::CalibrationProfile>& profile = choice->profile;
   GB_ASSIGN_OR_RETURN(const std::string input, InputOrFirstCamera(f.input));
   GB_ASSIGN_OR_RETURN(const std::string bank_path, BankOrDefault(f.bank, f.assets));
   IndexFlags index_flags = f.index;
@@ -80,7 +76,7 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
   GB_ASSIGN_OR_RETURN(auto index, index_flags.Build(*bank));
   tracker::PipelineOptions po;
   po.camera = *camera;
-  po.screen = *screen;
+  po.screen = choice->screen;
   if (profile) po.calibration = profile->eyes;
   po.k = f.k;
   po.smooth = !f.no_smooth;
@@ -109,12 +105,7 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
     header["profile"] = {{"path", f.profile},
                          {"model", tracker::CalibrationModelName(profile->model)},
                          {"created", profile->created}};
-    if (profile->bank.is_object() && profile->bank.contains("payload_hash") &&
-        profile->bank != tracker::BankIdentity(*bank))
-      GB_LOG_WARN(
-          "the profile {} was made with another bank ({}); its correction may not fit "
-          "this bank's gaze: calibrate again with this one",
-          f.profile, profile->bank.dump());
+    WarnIfProfileOfAnotherBank(*profile, f.profile, *bank);
   }
   GB_ASSIGN_OR_RETURN(auto outputs,
                       tracker::TrackOutputs::Open({f.csv, f.jsonl, f.video}, source->nominal_fps(),

@@ -145,7 +145,7 @@ gazebank_test(tracker_pipeline_test
   SOURCES tracker/pipeline_test.cpp tracker/one_euro_test.cpp tracker/gaze_test.cpp
           tracker/camera_test.cpp tracker/video_eval_test.cpp tracker/head_pose_test.cpp
           tracker/landmarks_test.cpp tracker/screen_test.cpp tracker/calibration_test.cpp
-          tracker/publisher_test.cpp
+          tracker/publisher_test.cpp tracker/heatmap_test.cpp
   LIBS gazebank_tracker dlib::dlib)
 
 # Shell tests of `gazebank` on a real clip with the test bank: SCRIPT GAZEBANK BANK_STEM SHARED
@@ -181,6 +181,8 @@ if(TARGET gazebank)
   gazebank_clip_test(index index_test.sh)
   # Gaze streamed over ZeroMQ to a real subscriber (#12, item 4).
   gazebank_clip_test(publish publish_test.sh)
+  # Where a recording looked: fixation heat over the screen (#12, item 3).
+  gazebank_clip_test(heatmap heatmap_test.sh)
 endif()
 # track and live with no --bank and no --input (#16, item 1).
 if(TARGET gazebank AND TARGET gazebank-synth)
@@ -197,23 +199,23 @@ if(TARGET gazebank AND TARGET gazebank-synth)
   set_tests_properties(install.tree_and_deb PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
-# The live window in a real X server (Xvfb), screenshot checked.
+# Window tests in a real X server (Xvfb) on cap12 with the test bank, screenshots checked:
+# SCRIPT GAZEBANK BANK_STEM SHARED CLIP OUTDIR, exit 77 when something they need is missing.
+function(gazebank_window_test name script)
+  add_test(NAME window.${name}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/${script} $<TARGET_FILE:gazebank>
+                   ${GAZEBANK_TEST_BANK} ${GAZEBANK_SHARED_DIR}
+                   ${GAZEBANK_ROOT}/.cache/recordings/cap12.mp4
+                   ${CMAKE_CURRENT_BINARY_DIR}/window_${name}_test)
+  set_tests_properties(window.${name} PROPERTIES SKIP_RETURN_CODE 77 FIXTURES_REQUIRED test_bank)
+endfunction()
 if(TARGET gazebank AND GAZEBANK_HAVE_WINDOW)
-  add_test(NAME window.live_screenshot
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/window_test.sh $<TARGET_FILE:gazebank>
-                   ${GAZEBANK_TEST_BANK} ${GAZEBANK_SHARED_DIR}
-                   ${GAZEBANK_ROOT}/.cache/recordings/cap12.mp4
-                   ${CMAKE_CURRENT_BINARY_DIR}/window_test)
-  set_tests_properties(window.live_screenshot PROPERTIES SKIP_RETURN_CODE 77
-                       FIXTURES_REQUIRED test_bank)
-  # calibrate under Xvfb driven by a clip, its window's targets checked, track --profile (#12).
-  add_test(NAME window.calibrate
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/calibrate_test.sh $<TARGET_FILE:gazebank>
-                   ${GAZEBANK_TEST_BANK} ${GAZEBANK_SHARED_DIR}
-                   ${GAZEBANK_ROOT}/.cache/recordings/cap12.mp4
-                   ${CMAKE_CURRENT_BINARY_DIR}/calibrate_test)
-  set_tests_properties(window.calibrate PROPERTIES SKIP_RETURN_CODE 77
-                       FIXTURES_REQUIRED test_bank)
+  # The live window: the clip and the panel, I switching the search.
+  gazebank_window_test(live_screenshot window_test.sh)
+  # calibrate driven by a clip, its window's targets checked, track --profile (#12).
+  gazebank_window_test(calibrate calibrate_test.sh)
+  # live --profile: the cursor at the profile's point of gaze on a replayed clip (#12, item 3).
+  gazebank_window_test(live_cursor live_cursor_test.sh)
 endif()
 
 gazebank_test(tracker_v4l2_test

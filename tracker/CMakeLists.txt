@@ -20,6 +20,7 @@ add_library(gazebank_tracker
   dataset.cpp
   eval.cpp
   frame_source.cpp
+  heatmap.cpp
   landmarks.cpp
   one_euro.cpp
   overlay.cpp
