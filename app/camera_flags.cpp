@@ -108,6 +108,20 @@ StatusOr<std::optional<tracker::ScreenGeometry>> ScreenFlags::Geometry() const {
   return std::optional<tracker::ScreenGeometry>(g);
 }
 
+void PoseMatchFlags::Add(CLI::App* cmd) {
+  cmd->add_option("--pose-match", options.window_deg,
+                  "prefer neighbours rendered with the camera within this many deg of where the "
+                  "head pose puts it (0: off; README \"Head pose in the match\")")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_flag("--pose-match-yaw-only", options.yaw_only,
+                "--pose-match: compare the camera's yaw only, not its pitch");
+  cmd->add_option("--pose-candidates", options.candidates,
+                  "--pose-match: nearest neighbours the compatible ones are chosen from")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+}
+
 StatusOr<ScreenChoice> ChooseScreen(const ScreenFlags& flags, const std::string& profile_path,
                                     bool* usage) {
   *usage = true;

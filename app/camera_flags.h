@@ -14,6 +14,7 @@
 #include "core/status.h"
 #include "tracker/calibration.h"
 #include "tracker/camera.h"
+#include "tracker/pose_match.h"
 #include "tracker/screen.h"
 
 namespace gazebank::app {
@@ -35,6 +36,13 @@ struct ScreenFlags {
   void Add(CLI::App* cmd);
   // None without --screen; an error names the flag.
   StatusOr<std::optional<tracker::ScreenGeometry>> Geometry() const;
+};
+
+// Head pose in the match (tracker/pose_match.h): --pose-match DEG, --pose-match-yaw-only,
+// --pose-candidates N.
+struct PoseMatchFlags {
+  tracker::PoseMatchOptions options;
+  void Add(CLI::App* cmd);
 };
 
 // The screen of a command taking both --screen (with its geometry) and --profile: the profile's

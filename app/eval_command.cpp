@@ -135,6 +135,7 @@ struct GazeFlags {
   std::optional<double> corner_noise;
   tracker::CornerNoiseOptions noise;
   bool no_corner_filter = false, no_gaze_filter = false;
+  tracker::PoseFilterOptions pose;  // the head-pose study, when pose.match is enabled
 };
 
 // What every `eval gaze --json` line says about the run.
@@ -208,7 +209,11 @@ StatusOr<ExitCode> RunGaze(const GazeFlags& f) {
   tracker::GazeEvalOptions o;
   o.k = f.k;
   o.progress = !f.json;
+  o.pose = f.pose;
   if (f.k < 1) return UsageError(Status::Error("--k must be at least 1"));
+  if (!(f.pose.match.window_deg >= 0) || !(f.pose.noise_deg >= 0) || f.pose.match.candidates < 1)
+    return UsageError(
+        Status::Error("--pose-window and --pose-noise must be >= 0 and --pose-candidates >= 1"));
   auto size = ParseSizeFlag(f.size, "--size");
   if (!size.ok()) return UsageError(size.status());
   o.image_size = *size;
@@ -234,6 +239,11 @@ StatusOr<ExitCode> RunGaze(const GazeFlags& f) {
                         {"mean_gaze_error_deg", s.mean},
                         {"p90_gaze_error_deg", s.p90},
                         {"n", s.n}};
+    if (f.pose.match.enabled()) {
+      j["pose_filter"] = f.pose.match.ToJson();
+      j["pose_filter"]["noise_deg"] = f.pose.noise_deg;
+      j["pose_filter"]["seed"] = f.pose.seed;
+    }
     j.update(RunFacts(f, *bank, *index, r.invalid.size(), secs));
     fmt::print("{}\n", j.dump());
     return kExitOk;
@@ -254,6 +264,7 @@ struct VideoFlags {
   bool whole_pixel_landmarks = false;
   IndexFlags index;
   CameraFlags camera;
+  PoseMatchFlags pose_match;
 };
 
 std::string Num(double v, int decimals) {
@@ -284,6 +295,7 @@ StatusOr<ExitCode> RunVideo(const VideoFlags& f) {
   po.landmarks.model_path = f.landmarks;
   po.camera = *camera;
   po.medial_offset_crop_px = f.medial_offset;
+  po.pose_match = f.pose_match.options;
   if (Status st = po.Check(); !st.ok()) return UsageError(st);
   GB_ASSIGN_OR_RETURN(auto pipeline, tracker::Pipeline::Create(*bank, std::move(index), po));
   GB_LOG_INFO("input: {}; bank: {} samples, {}; k={}", source->Describe(), bank->size(),
@@ -388,6 +400,7 @@ StatusOr<ExitCode> RunVideo(const VideoFlags& f) {
       {"k", f.k},
       {"perspective", camera->perspective},
       {"seconds", secs}};
+  if (po.pose_match.enabled()) j["pose_match"] = po.pose_match.ToJson();
   if (s.looks_at_camera) {
     j["median_camera_angle_deg"] = JsonNum(s.median_camera_angle_deg);
     j["median_yaw_offset_deg"] = JsonNum(s.median_yaw_offset_deg);
@@ -455,6 +468,19 @@ Runner RegisterEval(CLI::App& app) {
   gaze->add_flag("--json", gf->json, "print one JSON object instead of text");
   gaze->add_option("--limit", gf->limit, "use only the bank's first N samples")
       ->capture_default_str();
+  gaze->add_option("--pose-window", gf->pose.match.window_deg,
+                   "study head pose in the match: keep neighbours whose camera is within this "
+                   "many deg of the sample's own head pose (the truth, plus --pose-noise)");
+  gaze->add_option("--pose-noise", gf->pose.noise_deg,
+                   "--pose-window: Gaussian noise on the head pose, deg per axis (seeded)")
+      ->capture_default_str();
+  gaze->add_option("--pose-candidates", gf->pose.match.candidates,
+                   "--pose-window: nearest neighbours the compatible ones are chosen from")
+      ->capture_default_str();
+  gaze->add_option("--pose-seed", gf->pose.seed, "--pose-window: seed of the noise")
+      ->capture_default_str();
+  gaze->add_flag("--pose-yaw-only", gf->pose.match.yaw_only,
+                 "--pose-window: compare the camera's yaw only, not its pitch");
   gaze->add_option("--corner-noise", gf->corner_noise,
                    "study gaze under landmark noise: each sample becomes a still clip whose "
                    "corners get this much Gaussian noise (sd, in corner distances; dlib on a "
@@ -514,6 +540,7 @@ Runner RegisterEval(CLI::App& app) {
       ->capture_default_str();
   vf->index.Add(video);  // exact by default: measurements must be reproducible
   vf->camera.Add(video);
+  vf->pose_match.Add(video);
   return [=] {
     if (video->parsed()) return ExitCodeOf(RunVideo(*vf));
     return ExitCodeOf(realism->parsed() ? RunRealism(*rf) : RunGaze(*gf));

@@ -53,6 +53,7 @@ struct LiveFlags {
   IndexFlags index;
   CameraFlags camera;
   ScreenFlags screen;
+  PoseMatchFlags pose_match;
 };
 
 using Clock = std::chrono::steady_clock;
@@ -322,6 +323,7 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
   po.landmarks.model_path = f.landmarks;
   po.stills = f.stills;
   po.screen = choice->screen;
+  po.pose_match = f.pose_match.options;
   if (choice->profile) {
     po.calibration = choice->profile->eyes;
     WarnIfProfileOfAnotherBank(*choice->profile, f.profile, *bank);
@@ -467,6 +469,7 @@ Runner RegisterLive(CLI::App& app) {
   f->index.Add(cmd);
   f->camera.Add(cmd);
   f->screen.Add(cmd);
+  f->pose_match.Add(cmd);
   return [f] { return ExitCodeOf(RunLive(*f)); };
 }
 

@@ -44,6 +44,7 @@ struct TrackFlags {
   IndexFlags index;
   CameraFlags camera;
   ScreenFlags screen;
+  PoseMatchFlags pose_match;
   std::string profile, publish;
 };
 
@@ -78,6 +79,7 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
   po.camera = *camera;
   po.screen = choice->screen;
   if (profile) po.calibration = profile->eyes;
+  po.pose_match = f.pose_match.options;
   po.k = f.k;
   po.smooth = !f.no_smooth;
   po.smooth_landmarks = !f.no_smooth && !f.no_landmark_filter;
@@ -101,6 +103,7 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
   if (!first) return Status::Error(fmt::format("{}: no frames", input));
   nlohmann::json header = tracker::TrackHeader(input, *bank, pipeline->index().Describe());
   if (po.screen) header["screen"] = tracker::ScreenToJson(*po.screen);
+  if (po.pose_match.enabled()) header["pose_match"] = po.pose_match.ToJson();
   if (profile) {
     header["profile"] = {{"path", f.profile},
                          {"model", tracker::CalibrationModelName(profile->model)},
@@ -203,6 +206,7 @@ Runner RegisterTrack(CLI::App& app) {
   f->index.Add(cmd);
   f->camera.Add(cmd);
   f->screen.Add(cmd);
+  f->pose_match.Add(cmd);
   cmd->add_option("--publish", f->publish,
                   "publish each frame's gaze on a ZeroMQ PUB socket, e.g. tcp://127.0.0.1:5556 "
                   "(topic \"gaze\", JSON; README \"Streaming\")");

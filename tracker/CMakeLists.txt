@@ -25,6 +25,7 @@ add_library(gazebank_tracker
   one_euro.cpp
   overlay.cpp
   pipeline.cpp
+  pose_match.cpp
   publisher.cpp
   screen.cpp
   track_outputs.cpp

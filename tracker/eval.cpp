@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include <fmt/format.h>
 
@@ -148,12 +149,30 @@ StatusOr<GazeQueries> LoadGazeQueries(const fs::path& dataset, const CropGeometr
     }
     SetMatchDescriptor(spec, &eye->prepared);
     q.truth.push_back(eye->sample.gaze_in_camera);
+    q.pose_rad.push_back({eye->sample.camera_pitch_rad, eye->eye == Eye::kRight
+                                                            ? -eye->sample.camera_yaw_rad
+                                                            : eye->sample.camera_yaw_rad});
     q.eyes.push_back(std::move(eye->prepared));
     q.json.push_back(f.json);
   }
   progress.Done();
   return q;
 }
+
+namespace {
+
+// The query's pose as a study's estimate (truth plus seeded noise), then the compatible rows.
+std::vector<Neighbor> PoseCompatible(const Bank& bank, const std::vector<Neighbor>& nb,
+                                     const glm::dvec2& pose_rad, size_t query,
+                                     const GazeEvalOptions& o) {
+  // The noise is drawn per query from (seed, query), so results do not depend on batching.
+  std::mt19937_64 rng(o.pose.seed * 0x9E3779B97F4A7C15ull + query);
+  std::normal_distribution<double> noise(0, DegToRad(o.pose.noise_deg));
+  const glm::dvec2 est = pose_rad + glm::dvec2(noise(rng), noise(rng));
+  return KeepPoseCompatible(bank, nb, est, o.pose.match, o.k);
+}
+
+}  // namespace
 
 GazeEvalResult ScoreGaze(const Bank& bank, const KnnIndex& index, const GazeQueries& q,
                          const GazeEvalOptions& o) {
@@ -170,8 +189,10 @@ GazeEvalResult ScoreGaze(const Bank& bank, const KnnIndex& index, const GazeQuer
       ptrs.push_back(q.eyes[j].match_data());
     }
     std::vector<std::vector<Neighbor>> found;
-    index.Search(ptrs, o.k, &found);
+    const bool pose = o.pose.match.enabled();
+    index.Search(ptrs, pose ? std::max(o.k, o.pose.match.candidates) : o.k, &found);
     for (size_t j = b; j < e; ++j) {
+      if (pose) found[j - b] = PoseCompatible(bank, found[j - b], q.pose_rad[j], j, o);
       const std::vector<Neighbor>& nb = found[j - b];
       const GazeEstimate est = EstimateGaze(bank, q.eyes[j].transform, nb);
       GazeEvalSample row;

@@ -20,6 +20,8 @@
 #include "tracker/gaze.h"
 #include "tracker/knn.h"
 
+#include "tracker/pose_match.h"
+
 namespace gazebank::tracker {
 
 struct RealismOptions {
@@ -56,9 +58,20 @@ StatusOr<RealismResult> EvaluateRealism(const Bank& bank, const KnnIndex& index,
 // labelled with its error.
 cv::Mat RealismSheet(const Bank& bank, const RealismResult& result, int pairs = 24, int scale = 2);
 
+// Head pose in the match (tracker/pose_match.h), as a study with known truth: each query's own
+// head pose (the render's camera pitch and yaw in its stored frame) plus Gaussian noise of
+// `noise_deg` per axis, as a pose estimate would have. What this gains is the most that a
+// head-pose estimate of that accuracy can add to matching.
+struct PoseFilterOptions {
+  PoseMatchOptions match;
+  double noise_deg = 0;
+  uint64_t seed = 1;
+};
+
 struct GazeEvalOptions {
   int k = 1;
   int batch = 32;
+  PoseFilterOptions pose;
   std::optional<cv::Size> image_size;  // for original UnityEyes files without extras
   bool progress = true;
 };
@@ -84,7 +97,8 @@ StatusOr<GazeEvalResult> EvaluateGaze(const Bank& bank, const KnnIndex& index,
 // dataset's eyes aligned and prepared once, then matched.
 struct GazeQueries {
   std::vector<PreparedEye> eyes;
-  std::vector<glm::dvec3> truth;  // gaze_in_camera labels
+  std::vector<glm::dvec3> truth;     // gaze_in_camera labels
+  std::vector<glm::dvec2> pose_rad;  // camera (pitch, yaw), yaw negated for right eyes (mirrored)
   std::vector<std::filesystem::path> json;
   std::vector<std::pair<std::filesystem::path, std::string>> invalid;
 };

@@ -57,6 +57,7 @@ Status PipelineOptions::Check() const {
     return Status::Error("the medial corner offset must be within +-20 crop pixels");
   GB_RETURN_IF_ERROR(landmark_filter.Check());
   if (screen) GB_RETURN_IF_ERROR(screen->Check().WithContext("screen"));
+  GB_RETURN_IF_ERROR(pose_match.Check());
   return camera.Check();
 }
 
@@ -192,7 +193,10 @@ std::vector<Pipeline::PendingEye> Pipeline::AlignEyes(
       SetMatchDescriptor(bank_.descriptor_spec(), &*prepared);
       const glm::dmat3 view_to_camera =
           options_.camera.perspective ? ViewToCamera(er.view_ray) : glm::dmat3(1.0);
-      pending.push_back({f, e, std::move(prepared).value(), view_to_camera});
+      std::optional<glm::dvec2> camera_pose;
+      if (options_.pose_match.enabled() && fr.has_head_pose)
+        camera_pose = EyeCameraPose(fr.head_pose, EyeballCentresInCamera(fr.head_pose)[e], el.eye);
+      pending.push_back({f, e, std::move(prepared).value(), view_to_camera, camera_pose});
     }
   }
   return pending;
@@ -202,7 +206,17 @@ void Pipeline::MatchEyes(const std::vector<PendingEye>& pending, GazeResult* out
   std::vector<const uint8_t*> batch;
   for (const auto& p : pending) batch.push_back(p.prepared.match_data());
   std::vector<std::vector<Neighbor>> found;
-  if (!batch.empty()) index_->Search(batch, options_.k, &found);
+  const int wanted = options_.pose_match.enabled()
+                         ? std::max(options_.k, options_.pose_match.candidates)
+                         : options_.k;
+  if (!batch.empty()) index_->Search(batch, wanted, &found);
+  for (size_t i = 0; i < pending.size(); ++i) {
+    if (pending[i].camera_pose_rad)
+      found[i] = KeepPoseCompatible(bank_, found[i], *pending[i].camera_pose_rad,
+                                    options_.pose_match, options_.k);
+    else if (found[i].size() > static_cast<size_t>(options_.k))
+      found[i].resize(options_.k);
+  }
   for (size_t i = 0; i < pending.size(); ++i) {
     EyeResult& er = out->faces[pending[i].face].eyes[pending[i].eye];
     if (found[i].empty()) {

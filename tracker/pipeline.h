@@ -31,6 +31,7 @@
 #include "tracker/knn.h"
 #include "tracker/landmarks.h"
 #include "tracker/one_euro.h"
+#include "tracker/pose_match.h"
 #include "tracker/screen.h"
 
 namespace gazebank::tracker {
@@ -69,6 +70,8 @@ struct PipelineOptions {
   // A per-user correction of each eye's gaze (tracker/calibration.h), applied to the filtered
   // (and held) gaze before the eyes are combined; raw_gaze stays uncorrected.
   std::optional<std::array<EyeCorrection, 2>> calibration;
+  // Head pose in the match (tracker/pose_match.h): off by default.
+  PoseMatchOptions pose_match;
   Status Check() const;  // OK, or what is wrong
 };
 
@@ -161,6 +164,7 @@ class Pipeline {
     int eye;
     PreparedEye prepared;
     glm::dmat3 view_to_camera;  // the eye's viewing frame to the camera's (identity: orthographic)
+    std::optional<glm::dvec2> camera_pose_rad;  // with pose_match and a head pose (EyeCameraPose)
   };
   // Each face's landmarks through its landmark filter (as they are when it is off).
   std::vector<std::array<cv::Point2f, 68>> FilterLandmarks(const std::vector<FaceLandmarks>& faces,

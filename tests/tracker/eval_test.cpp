@@ -128,6 +128,40 @@ TEST_F(RenderedEval, AOneSidedLampGivesNoCommonYawOffset) {
   EXPECT_LT(std::abs(with_descriptor), 2.0);
 }
 
+// Head pose in the match (tracker/pose_match.h) with each eye's own pose: it must lower the error
+// of left and right eyes alike (a wrong mirror convention for the camera's yaw would send right
+// eyes to the wrong side of the bank and raise theirs). The webcam set of 160 both-eye samples,
+// the whole test bank, exact, k = 5. Measured with the UnityEyes test bank: median 7.69 -> 5.92
+// deg (left eyes 7.72 -> 5.53, right 7.66 -> 6.11); with the built-in one 8.01 -> 7.19.
+TEST_F(RenderedEval, AnExactHeadPoseInTheMatchLowersTheErrorOfBothEyes) {
+  ExactIndex index(*full_bank_);
+  GazeEvalOptions o;
+  o.progress = false;
+  o.k = 5;
+  auto by_side = [&](const GazeEvalResult& r) {
+    std::vector<double> side[2];
+    for (const auto& s : r.samples) {
+      auto sample = ReadEyeSampleFile(s.json);
+      EXPECT_TRUE(sample.ok());
+      side[sample->extras->eye_side == Eye::kRight].push_back(s.error_deg);
+    }
+    return std::array<double, 2>{Summarise(side[0]).median, Summarise(side[1]).median};
+  };
+  auto plain = EvaluateGaze(*full_bank_, index, dir_ / "sidelit", o);
+  ASSERT_TRUE(plain.ok()) << plain.message();
+  o.pose.match.window_deg = 10;
+  auto posed = EvaluateGaze(*full_bank_, index, dir_ / "sidelit", o);
+  ASSERT_TRUE(posed.ok()) << posed.message();
+  const auto a = by_side(*plain), b = by_side(*posed);
+  std::printf(
+      "median error without / with the exact pose: all %.2f / %.2f, left %.2f / %.2f, "
+      "right %.2f / %.2f deg\n",
+      plain->summary.median, posed->summary.median, a[0], b[0], a[1], b[1]);
+  EXPECT_LT(posed->summary.median, plain->summary.median);
+  EXPECT_LT(b[0], a[0]);
+  EXPECT_LT(b[1], a[1]);
+}
+
 // The landmark-noise study on rendered eyes: without noise it is EvaluateGaze frame by frame;
 // rounding the corners to an 18 px eye's pixels costs the corner error of a uniform rounding
 // (mean distance of a point in a pixel from its centre: 0.383 px, 0.021 of the corner distance);
@@ -194,6 +228,19 @@ TEST_F(RenderedEval, ABankBuiltFromTheImagesMatchesEachSampleToItselfWithZeroGaz
     // The stored crop-frame gaze carried back by the same transform: float precision only.
     EXPECT_LT(s.error_deg, 0.01) << s.json;
   }
+  // The same with head pose in the match, a narrow window and one neighbour: each sample's own
+  // row (left and right eyes, the right ones stored mirrored) must count as compatible with its
+  // own pose, so the mirror conventions of rows and queries agree.
+  o.pose.match.window_deg = 0.5;
+  auto posed = EvaluateGaze(**bank, index, b.images_dir, o);
+  ASSERT_TRUE(posed.ok()) << posed.message();
+  int right = 0;
+  for (const auto& s : posed->samples) {
+    EXPECT_LT(s.pixel_error, 1e-6) << s.json;
+    EXPECT_LT(s.error_deg, 0.01) << s.json;
+    right += ReadEyeSampleFile(s.json)->extras->eye_side == Eye::kRight;
+  }
+  EXPECT_GE(right, 8);
 }
 
 TEST_F(RenderedEval, RealismFindsACropAndItsMirrorImage) {

@@ -1,0 +1,60 @@
+// SPDX-License-Identifier: MIT
+#include "tracker/pose_match.h"
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/angles.h"
+
+namespace gazebank::tracker {
+
+Status PoseMatchOptions::Check() const {
+  if (!(window_deg >= 0) || !std::isfinite(window_deg))
+    return Status::Error("the pose window must be an angle >= 0");
+  if (candidates < 1) return Status::Error("the pose match needs at least one candidate");
+  return Status::Ok();
+}
+
+nlohmann::json PoseMatchOptions::ToJson() const {
+  return {{"window_deg", window_deg}, {"yaw_only", yaw_only}, {"candidates", candidates}};
+}
+
+glm::dvec2 RowCameraPose(const BankRecord& r) {
+  // A right eye's sample has its yaw mirrored with its image; its crop is stored mirrored back.
+  return {r.head_pitch_rad,
+          r.eye == static_cast<uint8_t>(Eye::kRight) ? -r.head_yaw_rad : r.head_yaw_rad};
+}
+
+glm::dvec2 EyeCameraPose(const HeadPose& pose, const glm::dvec3& eye_centre_mm, Eye eye) {
+  // The lens seen from the eyeball's centre, in the face frame (x to the subject's left, y down,
+  // z into the head).
+  const glm::dvec3 d = glm::normalize(glm::transpose(pose.rotation) * -eye_centre_mm);
+  // The nasal side of the subject's left eye is towards -x; of the right eye (stored mirrored),
+  // towards +x.
+  const double nasal = eye == Eye::kRight ? d.x : -d.x;
+  return {std::asin(std::clamp(-d.y, -1.0, 1.0)), std::atan2(nasal, -d.z)};
+}
+
+std::vector<Neighbor> KeepPoseCompatible(const Bank& bank, const std::vector<Neighbor>& nb,
+                                         const glm::dvec2& pose_rad, const PoseMatchOptions& o,
+                                         int k) {
+  const double window = DegToRad(o.window_deg);
+  std::vector<Neighbor> kept, rest;
+  for (const Neighbor& n : nb) {
+    const glm::dvec2 row = RowCameraPose(bank.record(n.row));
+    const bool within = (o.yaw_only || std::abs(row.x - pose_rad.x) <= window) &&
+                        std::abs(row.y - pose_rad.y) <= window;
+    (within ? kept : rest).push_back(n);
+  }
+  for (const Neighbor& n : rest) {
+    if (kept.size() >= static_cast<size_t>(k)) break;
+    kept.push_back(n);
+  }
+  kept.resize(std::min(kept.size(), static_cast<size_t>(std::max(k, 0))));
+  return kept;
+}
+
+}  // namespace gazebank::tracker

@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: MIT
+// Head pose in the match: among an eye's nearest bank crops, prefer those rendered with the
+// camera where the head pose puts it.
+//
+// Every bank row records its camera's place on the sphere around the eye (BankRecord::
+// head_pitch_rad, head_yaw_rad). In the frame the crop is stored in (a left eye; right eyes
+// mirrored), pitch is positive with the camera above the eye and yaw positive with the camera on
+// the eye's nasal side. A tracked face's head pose gives the same two angles for each of its
+// eyes: the direction from the eyeball's centre to the lens, in the face's frame. Neighbours
+// whose camera lies within `window_deg` of that on each axis compared (both, or yaw alone) are
+// kept in order of distance; when fewer than k are, the rest fill up in order. With known truth
+// (`eval gaze --pose-window`, README "Head pose in the match") this lowers the rendered error;
+// on real faces it is only as good as the pose estimate.
+#pragma once
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <nlohmann/json.hpp>
+
+#include <vector>
+
+#include "core/bank.h"
+#include "core/eye.h"
+#include "tracker/head_pose.h"
+#include "tracker/knn.h"
+
+namespace gazebank::tracker {
+
+struct PoseMatchOptions {
+  double window_deg = 0;  // 0: off
+  bool yaw_only = false;  // compare yaw alone (a face's pitch is the harder half to estimate)
+  int candidates = 200;   // nearest neighbours the compatible ones are chosen from
+  bool enabled() const { return window_deg > 0; }
+  Status Check() const;
+  nlohmann::json ToJson() const;  // {"window_deg", "yaw_only", "candidates"}, for run records
+};
+
+// A bank row's camera (pitch, yaw) in its stored frame, radians.
+glm::dvec2 RowCameraPose(const BankRecord& record);
+
+// The camera's (pitch, yaw) in the stored frame of `eye` (kRight: the subject's right eye, whose
+// crop is mirrored) for a face at `pose` whose eyeball centre is `eye_centre_mm` (camera frame).
+glm::dvec2 EyeCameraPose(const HeadPose& pose, const glm::dvec3& eye_centre_mm, Eye eye);
+
+// The k nearest of `neighbors` (nearest first) whose camera is compatible with `pose_rad`,
+// filled up from the others when fewer than k are.
+std::vector<Neighbor> KeepPoseCompatible(const Bank& bank, const std::vector<Neighbor>& neighbors,
+                                         const glm::dvec2& pose_rad,
+                                         const PoseMatchOptions& options, int k);
+
+}  // namespace gazebank::tracker
