@@ -116,6 +116,8 @@ void PoseMatchFlags::Add(CLI::App* cmd) {
       ->capture_default_str();
   cmd->add_flag("--pose-match-yaw-only", options.yaw_only,
                 "--pose-match: compare the camera's yaw only, not its pitch");
+  cmd->add_flag("--pose-match-pitch-only", options.pitch_only,
+                "--pose-match: compare the camera's pitch only, not its yaw");
   cmd->add_option("--pose-candidates", options.candidates,
                   "--pose-match: nearest neighbours the compatible ones are chosen from")
       ->check(CLI::PositiveNumber)

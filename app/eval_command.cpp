@@ -211,9 +211,8 @@ StatusOr<ExitCode> RunGaze(const GazeFlags& f) {
   o.progress = !f.json;
   o.pose = f.pose;
   if (f.k < 1) return UsageError(Status::Error("--k must be at least 1"));
-  if (!(f.pose.match.window_deg >= 0) || !(f.pose.noise_deg >= 0) || f.pose.match.candidates < 1)
-    return UsageError(
-        Status::Error("--pose-window and --pose-noise must be >= 0 and --pose-candidates >= 1"));
+  if (!(f.pose.noise_deg >= 0)) return UsageError(Status::Error("--pose-noise must be >= 0"));
+  if (Status st = f.pose.match.Check(); !st.ok()) return UsageError(st);
   auto size = ParseSizeFlag(f.size, "--size");
   if (!size.ok()) return UsageError(size.status());
   o.image_size = *size;
@@ -481,6 +480,8 @@ Runner RegisterEval(CLI::App& app) {
       ->capture_default_str();
   gaze->add_flag("--pose-yaw-only", gf->pose.match.yaw_only,
                  "--pose-window: compare the camera's yaw only, not its pitch");
+  gaze->add_flag("--pose-pitch-only", gf->pose.match.pitch_only,
+                 "--pose-window: compare the camera's pitch only, not its yaw");
   gaze->add_option("--corner-noise", gf->corner_noise,
                    "study gaze under landmark noise: each sample becomes a still clip whose "
                    "corners get this much Gaussian noise (sd, in corner distances; dlib on a "

@@ -15,11 +15,16 @@ Status PoseMatchOptions::Check() const {
   if (!(window_deg >= 0) || !std::isfinite(window_deg))
     return Status::Error("the pose window must be an angle >= 0");
   if (candidates < 1) return Status::Error("the pose match needs at least one candidate");
+  if (yaw_only && pitch_only)
+    return Status::Error("the pose match: yaw only or pitch only, not both");
   return Status::Ok();
 }
 
 nlohmann::json PoseMatchOptions::ToJson() const {
-  return {{"window_deg", window_deg}, {"yaw_only", yaw_only}, {"candidates", candidates}};
+  return {{"window_deg", window_deg},
+          {"yaw_only", yaw_only},
+          {"pitch_only", pitch_only},
+          {"candidates", candidates}};
 }
 
 glm::dvec2 RowCameraPose(const BankRecord& r) {
@@ -46,7 +51,7 @@ std::vector<Neighbor> KeepPoseCompatible(const Bank& bank, const std::vector<Nei
   for (const Neighbor& n : nb) {
     const glm::dvec2 row = RowCameraPose(bank.record(n.row));
     const bool within = (o.yaw_only || std::abs(row.x - pose_rad.x) <= window) &&
-                        std::abs(row.y - pose_rad.y) <= window;
+                        (o.pitch_only || std::abs(row.y - pose_rad.y) <= window);
     (within ? kept : rest).push_back(n);
   }
   for (const Neighbor& n : rest) {

@@ -7,7 +7,7 @@
 // mirrored), pitch is positive with the camera above the eye and yaw positive with the camera on
 // the eye's nasal side. A tracked face's head pose gives the same two angles for each of its
 // eyes: the direction from the eyeball's centre to the lens, in the face's frame. Neighbours
-// whose camera lies within `window_deg` of that on each axis compared (both, or yaw alone) are
+// whose camera lies within `window_deg` of that on each axis compared (both, or one alone) are
 // kept in order of distance; when fewer than k are, the rest fill up in order. With known truth
 // (`eval gaze --pose-window`, README "Head pose in the match") this lowers the rendered error;
 // on real faces it is only as good as the pose estimate.
@@ -27,12 +27,13 @@
 namespace gazebank::tracker {
 
 struct PoseMatchOptions {
-  double window_deg = 0;  // 0: off
-  bool yaw_only = false;  // compare yaw alone (a face's pitch is the harder half to estimate)
-  int candidates = 200;   // nearest neighbours the compatible ones are chosen from
+  double window_deg = 0;    // 0: off
+  bool yaw_only = false;    // compare yaw alone (a face's pitch is the harder half to estimate)
+  bool pitch_only = false;  // compare pitch alone (an error in it moves both eyes alike)
+  int candidates = 200;     // nearest neighbours the compatible ones are chosen from
   bool enabled() const { return window_deg > 0; }
   Status Check() const;
-  nlohmann::json ToJson() const;  // {"window_deg", "yaw_only", "candidates"}, for run records
+  nlohmann::json ToJson() const;  // {"window_deg", "yaw_only", "pitch_only", "candidates"}
 };
 
 // A bank row's camera (pitch, yaw) in its stored frame, radians.

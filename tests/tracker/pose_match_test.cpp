@@ -91,7 +91,13 @@ TEST(PoseMatch, CompatibleRowsFirstThenTheRest) {
   o.yaw_only = true;  // row 3 (pitch 20, yaw 2: 4 deg off in yaw) now counts too
   EXPECT_EQ(rows_of(KeepPoseCompatible(**bank, nb, pose, o, 5)),
             (std::vector<uint64_t>{1, 2, 3, 4, 0}));
+  o.yaw_only = false;
+  o.pitch_only = true;  // all but row 3 (pitch 20) are within 5 deg of pitch 0
+  EXPECT_EQ(rows_of(KeepPoseCompatible(**bank, nb, pose, o, 5)),
+            (std::vector<uint64_t>{0, 1, 2, 4, 3}));
   EXPECT_EQ(KeepPoseCompatible(**bank, {}, pose, o, 5).size(), 0u);
+  o.yaw_only = true;
+  EXPECT_FALSE(o.Check().ok());  // not both
   EXPECT_FALSE(PoseMatchOptions{.window_deg = -1}.Check().ok());
   EXPECT_FALSE((PoseMatchOptions{.window_deg = 5, .candidates = 0}.Check().ok()));
 }
