@@ -79,15 +79,23 @@ TEST(Publisher, PublishingNeverWaitsForAbsentOrStalledSubscribers) {
   // Not a timing test: 20000 sends would take minutes if each waited for the reader; this only
   // fails when publishing blocks.
   EXPECT_LT(s, 60.0);
-  // The stalled subscriber, reading at last, gets the newest frame, not the oldest.
-  std::optional<nlohmann::json> m;
-  for (int i = 0; i < 50; ++i) {
-    auto r = (*stalled)->Receive(20);
+  // The stalled subscriber, reading at last, holds one message from late in the run, not a backlog
+  // from its start (with ZMQ_CONFLATE its queue keeps only the newest to arrive; which one that
+  // is depends on how far ZeroMQ's I/O thread had drained the pipe when the sends ended, so only
+  // "late" is asserted: a backlog would begin at frame 0).
+  auto first = (*stalled)->Receive(2000);
+  ASSERT_TRUE(first.ok());
+  ASSERT_TRUE(*first);
+  EXPECT_GE((**first)["frame"].get<int64_t>(), 10000);
+  // And a frame sent now reaches it.
+  std::optional<int64_t> got;
+  for (int i = 0; i < 300 && got != 20000; ++i) {
+    (*pub)->Publish(AFrame(20000));
+    auto r = (*stalled)->Receive(10);
     ASSERT_TRUE(r.ok());
-    if (*r) m = *r;
+    if (*r) got = (**r)["frame"].get<int64_t>();
   }
-  ASSERT_TRUE(m);
-  EXPECT_EQ((*m)["frame"].get<int64_t>(), 19999);
+  EXPECT_EQ(got, 20000);
 }
 
 TEST(Publisher, BadOrBusyEndpointsAreClearErrors) {
