@@ -2,7 +2,6 @@
 // `gazebank heatmap --csv F (--profile P | --screen ...) --out PNG [--background IMG]`: where a
 // recording looked, as fixation heat over the screen (tracker/heatmap.h). The picture (and the
 // fixations, with --fixations) are written whole or not at all.
-#include <glm/geometric.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -33,9 +32,7 @@ cv::Mat RenderHeatmap(const tracker::ScreenGeometry& s, const cv::Mat& density,
   } else {
     picture = cv::Mat(size, CV_8UC3, cv::Scalar(48, 48, 48));
     // The lens, where the camera sits in the screen's plane (on its top edge by default).
-    const glm::dvec3 rel = -s.top_centre_mm;
-    const glm::dvec2 lens =
-        s.MmToPx({glm::dot(rel, s.u()) + 0.5 * s.width_mm, glm::dot(rel, s.v())});
+    const glm::dvec2 lens = s.MmToPx(s.MmOf(glm::dvec3(0.0)));
     const cv::Point c(static_cast<int>(std::lround(lens.x)),
                       std::clamp(static_cast<int>(std::lround(lens.y)), 0, size.height - 1));
     if (c.x >= 0 && c.x < size.width) {
@@ -115,8 +112,7 @@ StatusOr<ExitCode> RunHeatmap(const HeatmapFlags& f) {
   int with_point = 0, on_screen = 0;
   for (const auto& s : points.samples) {
     with_point += s.px.has_value();
-    on_screen += s.px && s.px->x >= 0 && s.px->x <= screen.width_px && s.px->y >= 0 &&
-                 s.px->y <= screen.height_px;
+    on_screen += s.px && screen.ContainsPx(*s.px);
   }
   GB_LOG_INFO("{}: {} frames, {} with a point of gaze ({} on the screen), {}", f.csv,
               points.samples.size(), with_point, on_screen,

@@ -149,9 +149,8 @@ StatusOr<GazeQueries> LoadGazeQueries(const fs::path& dataset, const CropGeometr
     }
     SetMatchDescriptor(spec, &eye->prepared);
     q.truth.push_back(eye->sample.gaze_in_camera);
-    q.pose_rad.push_back({eye->sample.camera_pitch_rad, eye->eye == Eye::kRight
-                                                            ? -eye->sample.camera_yaw_rad
-                                                            : eye->sample.camera_yaw_rad});
+    q.pose_rad.push_back(
+        StoredCameraPose(eye->sample.camera_pitch_rad, eye->sample.camera_yaw_rad, eye->eye));
     q.eyes.push_back(std::move(eye->prepared));
     q.json.push_back(f.json);
   }

@@ -229,8 +229,7 @@ std::vector<Fixation> DetectFixations(const std::vector<ScreenSample>& samples,
       f.samples = static_cast<int>(b - a + 1);
       for (size_t k = a; k <= b; ++k) f.px += *samples[k].px;
       f.px /= static_cast<double>(f.samples);
-      f.on_screen =
-          f.px.x >= 0 && f.px.x <= screen.width_px && f.px.y >= 0 && f.px.y <= screen.height_px;
+      f.on_screen = screen.ContainsPx(f.px);
       out.push_back(f);
       a = b + 1;
     }

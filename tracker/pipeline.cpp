@@ -166,6 +166,8 @@ std::vector<Pipeline::PendingEye> Pipeline::AlignEyes(
     } else {
       fr.head_pose_reason = hp.message();
     }
+    const std::array<glm::dvec3, 2> eye_centres =
+        fr.has_head_pose ? EyeballCentresInCamera(fr.head_pose) : std::array<glm::dvec3, 2>{};
     for (int e = 0; e < 2; ++e) {
       EyeResult& er = fr.eyes[e];
       const EyeLandmarks& el = kEyes[e];
@@ -195,7 +197,7 @@ std::vector<Pipeline::PendingEye> Pipeline::AlignEyes(
           options_.camera.perspective ? ViewToCamera(er.view_ray) : glm::dmat3(1.0);
       std::optional<glm::dvec2> camera_pose;
       if (options_.pose_match.enabled() && fr.has_head_pose)
-        camera_pose = EyeCameraPose(fr.head_pose, EyeballCentresInCamera(fr.head_pose)[e], el.eye);
+        camera_pose = EyeCameraPose(fr.head_pose, eye_centres[e], el.eye);
       pending.push_back({f, e, std::move(prepared).value(), view_to_camera, camera_pose});
     }
   }

@@ -27,10 +27,12 @@ nlohmann::json PoseMatchOptions::ToJson() const {
           {"candidates", candidates}};
 }
 
+glm::dvec2 StoredCameraPose(double pitch_rad, double yaw_rad, Eye eye) {
+  return {pitch_rad, eye == Eye::kRight ? -yaw_rad : yaw_rad};
+}
+
 glm::dvec2 RowCameraPose(const BankRecord& r) {
-  // A right eye's sample has its yaw mirrored with its image; its crop is stored mirrored back.
-  return {r.head_pitch_rad,
-          r.eye == static_cast<uint8_t>(Eye::kRight) ? -r.head_yaw_rad : r.head_yaw_rad};
+  return StoredCameraPose(r.head_pitch_rad, r.head_yaw_rad, static_cast<Eye>(r.eye));
 }
 
 glm::dvec2 EyeCameraPose(const HeadPose& pose, const glm::dvec3& eye_centre_mm, Eye eye) {

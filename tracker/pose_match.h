@@ -36,6 +36,9 @@ struct PoseMatchOptions {
   nlohmann::json ToJson() const;  // {"window_deg", "yaw_only", "pitch_only", "candidates"}
 };
 
+// A sample's camera (pitch, yaw) as its sample metadata has it, in the frame its crop is stored
+// in: a right eye's yaw was mirrored with its image, and its crop is mirrored back.
+glm::dvec2 StoredCameraPose(double pitch_rad, double yaw_rad, Eye eye);
 // A bank row's camera (pitch, yaw) in its stored frame, radians.
 glm::dvec2 RowCameraPose(const BankRecord& record);
 

@@ -42,6 +42,19 @@ glm::dvec3 ScreenGeometry::PointInCamera(const glm::dvec2& mm) const {
   return top_centre_mm + (mm.x - width_mm / 2) * u() + mm.y * v();
 }
 
+glm::dvec2 ScreenGeometry::MmOf(const glm::dvec3& point) const {
+  const glm::dvec3 rel = point - top_centre_mm;
+  return {glm::dot(rel, u()) + 0.5 * width_mm, glm::dot(rel, v())};
+}
+
+bool ScreenGeometry::ContainsMm(const glm::dvec2& mm) const {
+  return mm.x >= 0 && mm.x <= width_mm && mm.y >= 0 && mm.y <= height_mm;
+}
+
+bool ScreenGeometry::ContainsPx(const glm::dvec2& px) const {
+  return px.x >= 0 && px.x <= width_px && px.y >= 0 && px.y <= height_px;
+}
+
 std::optional<ScreenPoint> IntersectScreen(const ScreenGeometry& s, const glm::dvec3& origin,
                                            const glm::dvec3& direction) {
   if (!s.Check().ok() || !Finite(origin) || !Finite(direction)) return std::nullopt;
@@ -53,11 +66,10 @@ std::optional<ScreenPoint> IntersectScreen(const ScreenGeometry& s, const glm::d
   if (std::abs(cos) < kParallelCos) return std::nullopt;
   const double t = glm::dot(n, s.top_centre_mm - origin) / cos;
   if (!(t > 0) || !std::isfinite(t)) return std::nullopt;  // behind the eye, or at infinity
-  const glm::dvec3 rel = origin + t * d - s.top_centre_mm;
   ScreenPoint p;
-  p.mm = {glm::dot(rel, s.u()) + 0.5 * s.width_mm, glm::dot(rel, s.v())};
+  p.mm = s.MmOf(origin + t * d);
   p.px = s.MmToPx(p.mm);
-  p.on_screen = p.mm.x >= 0 && p.mm.x <= s.width_mm && p.mm.y >= 0 && p.mm.y <= s.height_mm;
+  p.on_screen = s.ContainsMm(p.mm);
   p.distance_mm = t;
   return p;
 }
@@ -69,7 +81,7 @@ std::optional<ScreenPoint> CombineEyes(const ScreenGeometry& s, const std::optio
   p.mm = 0.5 * (a->mm + b->mm);
   p.px = 0.5 * (a->px + b->px);
   p.distance_mm = 0.5 * (a->distance_mm + b->distance_mm);
-  p.on_screen = p.mm.x >= 0 && p.mm.x <= s.width_mm && p.mm.y >= 0 && p.mm.y <= s.height_mm;
+  p.on_screen = s.ContainsMm(p.mm);
   return p;
 }
 

@@ -31,6 +31,11 @@ struct ScreenGeometry {
   // A point on the screen, mm from its top-left corner: in pixels, and in the camera frame.
   glm::dvec2 MmToPx(const glm::dvec2& mm) const;
   glm::dvec3 PointInCamera(const glm::dvec2& mm) const;
+  // A point in the camera frame as mm on the screen's axes (its projection onto the plane).
+  glm::dvec2 MmOf(const glm::dvec3& point_in_camera) const;
+  // Whether a point (mm, or px) lies on the rectangle.
+  bool ContainsMm(const glm::dvec2& mm) const;
+  bool ContainsPx(const glm::dvec2& px) const;
 };
 
 struct ScreenPoint {
