@@ -124,6 +124,34 @@ void PoseMatchFlags::Add(CLI::App* cmd) {
       ->capture_default_str();
 }
 
+namespace {
+
+// An eye-size ratio: 0 (off) or above 1.
+const CLI::Validator kEyeSizeRatio(
+    [](std::string& text) -> std::string {
+      double v = 0;
+      if (!CLI::detail::lexical_cast(text, v) || !(v == 0 || v > 1) || !std::isfinite(v))
+        return "must be 0 (off) or a ratio above 1, e.g. 1.4; got " + text;
+      return {};
+    },
+    "RATIO");
+
+}  // namespace
+
+void EyeSizeMatchFlags::Add(CLI::App* cmd) {
+  cmd->add_option("--eye-size-match", options.max_ratio,
+                  "prefer neighbours rendered from an eye whose width at the sensor is within "
+                  "this factor of the query eye's width in the frame (0: off; needs a bank "
+                  "rendered with the capture model's eye size; README \"The eye's pixel size in "
+                  "the match\")")
+      ->check(kEyeSizeRatio)
+      ->capture_default_str();
+  cmd->add_option("--eye-size-candidates", options.candidates,
+                  "--eye-size-match: nearest neighbours the compatible ones are chosen from")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+}
+
 StatusOr<ScreenChoice> ChooseScreen(const ScreenFlags& flags, const std::string& profile_path,
                                     bool* usage) {
   *usage = true;

@@ -14,6 +14,7 @@
 #include "core/status.h"
 #include "tracker/calibration.h"
 #include "tracker/camera.h"
+#include "tracker/eye_size_match.h"
 #include "tracker/pose_match.h"
 #include "tracker/screen.h"
 
@@ -42,6 +43,13 @@ struct ScreenFlags {
 // --pose-candidates N.
 struct PoseMatchFlags {
   tracker::PoseMatchOptions options;
+  void Add(CLI::App* cmd);
+};
+
+// The eye's pixel size in the match (tracker/eye_size_match.h): --eye-size-match RATIO,
+// --eye-size-candidates N.
+struct EyeSizeMatchFlags {
+  tracker::EyeSizeMatchOptions options;
   void Add(CLI::App* cmd);
 };
 

@@ -136,6 +136,7 @@ struct GazeFlags {
   tracker::CornerNoiseOptions noise;
   bool no_corner_filter = false, no_gaze_filter = false;
   tracker::PoseFilterOptions pose;  // the head-pose study, when pose.match is enabled
+  EyeSizeMatchFlags eye_size;       // the eye-size study (query sizes from the sample JSON)
 };
 
 // What every `eval gaze --json` line says about the run.
@@ -205,11 +206,16 @@ StatusOr<ExitCode> RunGazeUnderCornerNoise(const GazeFlags& f) {
 }
 
 StatusOr<ExitCode> RunGaze(const GazeFlags& f) {
-  if (f.corner_noise) return RunGazeUnderCornerNoise(f);
+  if (f.corner_noise) {
+    if (f.eye_size.options.enabled())
+      return UsageError(Status::Error("--eye-size-match is not part of the --corner-noise study"));
+    return RunGazeUnderCornerNoise(f);
+  }
   tracker::GazeEvalOptions o;
   o.k = f.k;
   o.progress = !f.json;
   o.pose = f.pose;
+  o.eye_size = f.eye_size.options;
   if (f.k < 1) return UsageError(Status::Error("--k must be at least 1"));
   if (!(f.pose.noise_deg >= 0)) return UsageError(Status::Error("--pose-noise must be >= 0"));
   if (Status st = f.pose.match.Check(); !st.ok()) return UsageError(st);
@@ -238,6 +244,7 @@ StatusOr<ExitCode> RunGaze(const GazeFlags& f) {
                         {"mean_gaze_error_deg", s.mean},
                         {"p90_gaze_error_deg", s.p90},
                         {"n", s.n}};
+    if (f.eye_size.options.enabled()) j["eye_size_match"] = f.eye_size.options.ToJson();
     if (f.pose.match.enabled()) {
       j["pose_filter"] = f.pose.match.ToJson();
       j["pose_filter"]["noise_deg"] = f.pose.noise_deg;
@@ -264,6 +271,7 @@ struct VideoFlags {
   IndexFlags index;
   CameraFlags camera;
   PoseMatchFlags pose_match;
+  EyeSizeMatchFlags eye_size_match;
 };
 
 std::string Num(double v, int decimals) {
@@ -295,6 +303,7 @@ StatusOr<ExitCode> RunVideo(const VideoFlags& f) {
   po.camera = *camera;
   po.medial_offset_crop_px = f.medial_offset;
   po.pose_match = f.pose_match.options;
+  po.eye_size_match = f.eye_size_match.options;
   if (Status st = po.Check(); !st.ok()) return UsageError(st);
   GB_ASSIGN_OR_RETURN(auto pipeline, tracker::Pipeline::Create(*bank, std::move(index), po));
   GB_LOG_INFO("input: {}; bank: {} samples, {}; k={}", source->Describe(), bank->size(),
@@ -400,6 +409,7 @@ StatusOr<ExitCode> RunVideo(const VideoFlags& f) {
       {"perspective", camera->perspective},
       {"seconds", secs}};
   if (po.pose_match.enabled()) j["pose_match"] = po.pose_match.ToJson();
+  if (po.eye_size_match.enabled()) j["eye_size_match"] = po.eye_size_match.ToJson();
   if (s.looks_at_camera) {
     j["median_camera_angle_deg"] = JsonNum(s.median_camera_angle_deg);
     j["median_yaw_offset_deg"] = JsonNum(s.median_yaw_offset_deg);
@@ -482,6 +492,7 @@ Runner RegisterEval(CLI::App& app) {
                  "--pose-window: compare the camera's yaw only, not its pitch");
   gaze->add_flag("--pose-pitch-only", gf->pose.match.pitch_only,
                  "--pose-window: compare the camera's pitch only, not its yaw");
+  gf->eye_size.Add(gaze);
   gaze->add_option("--corner-noise", gf->corner_noise,
                    "study gaze under landmark noise: each sample becomes a still clip whose "
                    "corners get this much Gaussian noise (sd, in corner distances; dlib on a "
@@ -542,6 +553,7 @@ Runner RegisterEval(CLI::App& app) {
   vf->index.Add(video);  // exact by default: measurements must be reproducible
   vf->camera.Add(video);
   vf->pose_match.Add(video);
+  vf->eye_size_match.Add(video);
   return [=] {
     if (video->parsed()) return ExitCodeOf(RunVideo(*vf));
     return ExitCodeOf(realism->parsed() ? RunRealism(*rf) : RunGaze(*gf));

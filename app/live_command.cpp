@@ -54,6 +54,7 @@ struct LiveFlags {
   CameraFlags camera;
   ScreenFlags screen;
   PoseMatchFlags pose_match;
+  EyeSizeMatchFlags eye_size_match;
 };
 
 using Clock = std::chrono::steady_clock;
@@ -324,6 +325,7 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
   po.stills = f.stills;
   po.screen = choice->screen;
   po.pose_match = f.pose_match.options;
+  po.eye_size_match = f.eye_size_match.options;
   if (choice->profile) {
     po.calibration = choice->profile->eyes;
     WarnIfProfileOfAnotherBank(*choice->profile, f.profile, *bank);
@@ -470,6 +472,7 @@ Runner RegisterLive(CLI::App& app) {
   f->camera.Add(cmd);
   f->screen.Add(cmd);
   f->pose_match.Add(cmd);
+  f->eye_size_match.Add(cmd);
   return [f] { return ExitCodeOf(RunLive(*f)); };
 }
 

@@ -45,6 +45,7 @@ struct TrackFlags {
   CameraFlags camera;
   ScreenFlags screen;
   PoseMatchFlags pose_match;
+  EyeSizeMatchFlags eye_size_match;
   std::string profile, publish;
 };
 
@@ -80,6 +81,7 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
   po.screen = choice->screen;
   if (profile) po.calibration = profile->eyes;
   po.pose_match = f.pose_match.options;
+  po.eye_size_match = f.eye_size_match.options;
   po.k = f.k;
   po.smooth = !f.no_smooth;
   po.smooth_landmarks = !f.no_smooth && !f.no_landmark_filter;
@@ -104,6 +106,7 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
   nlohmann::json header = tracker::TrackHeader(input, *bank, pipeline->index().Describe());
   if (po.screen) header["screen"] = tracker::ScreenToJson(*po.screen);
   if (po.pose_match.enabled()) header["pose_match"] = po.pose_match.ToJson();
+  if (po.eye_size_match.enabled()) header["eye_size_match"] = po.eye_size_match.ToJson();
   if (profile) {
     header["profile"] = {{"path", f.profile},
                          {"model", tracker::CalibrationModelName(profile->model)},
@@ -207,6 +210,7 @@ Runner RegisterTrack(CLI::App& app) {
   f->camera.Add(cmd);
   f->screen.Add(cmd);
   f->pose_match.Add(cmd);
+  f->eye_size_match.Add(cmd);
   cmd->add_option("--publish", f->publish,
                   "publish each frame's gaze on a ZeroMQ PUB socket, e.g. tcp://127.0.0.1:5556 "
                   "(topic \"gaze\", JSON; README \"Streaming\")");

@@ -43,7 +43,11 @@ struct BankRecord {
   float head_pitch_rad, head_yaw_rad;  // camera position on its sphere (synth's head pose)
   float roll_rad;                      // the crop transform's roll
   uint8_t eye;                         // Eye: 0 left, 1 right (stored mirrored, as a left eye)
-  uint8_t reserved[3];
+  // The eye's width between the corners at the sensor, whole pixels (the capture model's eye
+  // size, synth/capture.h); 0 = not resampled (sharp at the render's resolution) or a bank made
+  // before rows recorded it (which read 0 here: the bytes were reserved and zero).
+  uint8_t sensor_eye_px;
+  uint8_t reserved[2];
   uint64_t seed;
   uint64_t index;
 };

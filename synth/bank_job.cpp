@@ -88,6 +88,12 @@ StatusOr<BankSample> RenderBankSample(Renderer& renderer, const EyeModelPack& pa
   else
     out.crop = grey;
   out.record = MakeBankRecord(out.sample, *t, o.seed, index);
+  if (out.capture.eye_px > 0) {
+    // ApplyCapture only shrinks: an eye drawn larger than the canvas keeps the canvas's size.
+    const double canvas_eye = cv::norm(o.crop.lateral - o.crop.medial) * o.supersample;
+    out.record.sensor_eye_px = static_cast<uint8_t>(
+        std::clamp(std::lround(std::min(out.capture.eye_px, canvas_eye)), 1L, 255L));
+  }
   return out;
 }
 

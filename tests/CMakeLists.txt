@@ -101,6 +101,8 @@ gazebank_cli_failure(index_bad_nprobe 105 "nprobe must be" $<TARGET_FILE:gazeban
 gazebank_cli_failure(corner_noise_bad 2 "corner noise must be" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --corner-noise 2)
 gazebank_cli_failure(sensor_eye_bad 2 "sensor eye size" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --corner-noise 0.01 --sensor-eye-px 2)
 gazebank_cli_failure(index_bad_hub_k 105 "hub-k" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --hub-k -1)
+gazebank_cli_failure(eye_size_bad 105 "ratio above 1" $<TARGET_FILE:gazebank> track --input x --bank y --eye-size-match 0.5)
+gazebank_cli_failure(eye_size_with_corner_noise 2 "not part of the --corner-noise" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --corner-noise 0.01 --eye-size-match 1.5)
 gazebank_cli_failure(track_screen_flag_alone 2 "need --screen" $<TARGET_FILE:gazebank> track --input x --bank y --screen-tilt 10)
 gazebank_cli_failure(track_bad_screen_size 2 "screen-mm" $<TARGET_FILE:gazebank> track --input x --bank y --screen --screen-mm 300)
 gazebank_cli_failure(index_build_exact 2 "exact search needs none" $<TARGET_FILE:gazebank> index-build --bank ${tmp}/missing.bank --index exact)
@@ -146,6 +148,7 @@ gazebank_test(tracker_pipeline_test
           tracker/camera_test.cpp tracker/video_eval_test.cpp tracker/head_pose_test.cpp
           tracker/landmarks_test.cpp tracker/screen_test.cpp tracker/calibration_test.cpp
           tracker/publisher_test.cpp tracker/heatmap_test.cpp tracker/pose_match_test.cpp
+          tracker/eye_size_match_test.cpp
   LIBS gazebank_tracker dlib::dlib)
 
 # Shell tests of `gazebank` on a real clip with the test bank: SCRIPT GAZEBANK BANK_STEM SHARED

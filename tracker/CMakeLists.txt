@@ -26,6 +26,7 @@ add_library(gazebank_tracker
   overlay.cpp
   pipeline.cpp
   pose_match.cpp
+  eye_size_match.cpp
   publisher.cpp
   screen.cpp
   track_outputs.cpp

@@ -133,6 +133,25 @@ cv::Mat RealismSheet(const Bank& bank, const RealismResult& result, int pairs, i
   return sheet;
 }
 
+namespace {
+
+// The query eye's width at the sensor: the capture's eye size where it shrank the eye (it never
+// enlarges one), 0 where the sample records none.
+double CaptureEyePx(const EyeSample& s) {
+  if (!s.extras || !s.extras->details.is_object()) return 0;
+  const nlohmann::json& d = s.extras->details;
+  const auto c = d.find("capture");
+  if (c == d.end() || !c->is_object()) return 0;
+  const auto e = c->find("eye_px");
+  if (e == c->end() || !e->is_number()) return 0;
+  const double px = e->get<double>();
+  if (!(px > 0) || !std::isfinite(px)) return 0;
+  const double drawn = glm::length(s.extras->lateral_corner_px - s.extras->medial_corner_px);
+  return drawn > 0 ? std::min(px, drawn) : px;
+}
+
+}  // namespace
+
 StatusOr<GazeQueries> LoadGazeQueries(const fs::path& dataset, const CropGeometry& crop,
                                       const DescriptorSpec& spec, const GazeEvalOptions& o) {
   GB_ASSIGN_OR_RETURN(auto files, ListSamples(dataset));
@@ -151,6 +170,7 @@ StatusOr<GazeQueries> LoadGazeQueries(const fs::path& dataset, const CropGeometr
     q.truth.push_back(eye->sample.gaze_in_camera);
     q.pose_rad.push_back(
         StoredCameraPose(eye->sample.camera_pitch_rad, eye->sample.camera_yaw_rad, eye->eye));
+    q.eye_px.push_back(CaptureEyePx(eye->sample));
     q.eyes.push_back(std::move(eye->prepared));
     q.json.push_back(f.json);
   }
@@ -160,18 +180,26 @@ StatusOr<GazeQueries> LoadGazeQueries(const fs::path& dataset, const CropGeometr
 
 namespace {
 
-// The query's pose as a study's estimate (truth plus seeded noise), then the compatible rows.
-std::vector<Neighbor> PoseCompatible(const Bank& bank, const std::vector<Neighbor>& nb,
-                                     const glm::dvec2& pose_rad, size_t query,
-                                     const GazeEvalOptions& o) {
+// The query's pose as a study's estimate: truth plus seeded noise.
+glm::dvec2 PoseEstimate(const glm::dvec2& pose_rad, size_t query, const GazeEvalOptions& o) {
   // The noise is drawn per query from (seed, query), so results do not depend on batching.
   std::mt19937_64 rng(o.pose.seed * 0x9E3779B97F4A7C15ull + query);
   std::normal_distribution<double> noise(0, DegToRad(o.pose.noise_deg));
-  const glm::dvec2 est = pose_rad + glm::dvec2(noise(rng), noise(rng));
-  return KeepPoseCompatible(bank, nb, est, o.pose.match, o.k);
+  return pose_rad + glm::dvec2(noise(rng), noise(rng));
 }
 
 }  // namespace
+
+Status CheckEyeSizeStudy(const Bank& bank, const GazeQueries& q) {
+  GB_RETURN_IF_ERROR(CheckBankHasEyeSizes(bank));
+  for (size_t i = 0; i < q.eye_px.size(); ++i)
+    if (!(q.eye_px[i] > 0))
+      return Status::Error(fmt::format(
+          "{}: records no capture eye size (gazebank.details.capture.eye_px), so the eye-size "
+          "study has no query size: render the set with --capture eye=...",
+          q.json[i].string()));
+  return Status::Ok();
+}
 
 GazeEvalResult ScoreGaze(const Bank& bank, const KnnIndex& index, const GazeQueries& q,
                          const GazeEvalOptions& o) {
@@ -188,10 +216,20 @@ GazeEvalResult ScoreGaze(const Bank& bank, const KnnIndex& index, const GazeQuer
       ptrs.push_back(q.eyes[j].match_data());
     }
     std::vector<std::vector<Neighbor>> found;
-    const bool pose = o.pose.match.enabled();
-    index.Search(ptrs, pose ? std::max(o.k, o.pose.match.candidates) : o.k, &found);
+    const bool pose = o.pose.match.enabled(), size = o.eye_size.enabled();
+    int wanted = o.k;
+    if (pose) wanted = std::max(wanted, o.pose.match.candidates);
+    if (size) wanted = std::max(wanted, o.eye_size.candidates);
+    index.Search(ptrs, wanted, &found);
     for (size_t j = b; j < e; ++j) {
-      if (pose) found[j - b] = PoseCompatible(bank, found[j - b], q.pose_rad[j], j, o);
+      if (pose || size) {
+        const glm::dvec2 est = pose ? PoseEstimate(q.pose_rad[j], j, o) : glm::dvec2(0.0);
+        found[j - b] = KeepCompatible(found[j - b], o.k, [&](const Neighbor& n) {
+          const BankRecord& r = bank.record(n.row);
+          return (!pose || PoseCompatible(r, est, o.pose.match)) &&
+                 (!size || EyeSizeCompatible(r, q.eye_px[j], o.eye_size.max_ratio));
+        });
+      }
       const std::vector<Neighbor>& nb = found[j - b];
       const GazeEstimate est = EstimateGaze(bank, q.eyes[j].transform, nb);
       GazeEvalSample row;
@@ -215,6 +253,7 @@ StatusOr<GazeEvalResult> EvaluateGaze(const Bank& bank, const KnnIndex& index,
                                       const fs::path& dataset, const GazeEvalOptions& o) {
   if (bank.size() == 0) return Status::Error("the bank is empty");
   GB_ASSIGN_OR_RETURN(auto q, LoadGazeQueries(dataset, bank.crop(), bank.descriptor_spec(), o));
+  if (o.eye_size.enabled()) GB_RETURN_IF_ERROR(CheckEyeSizeStudy(bank, q));
   return ScoreGaze(bank, index, q, o);
 }
 

@@ -20,6 +20,7 @@
 #include "tracker/gaze.h"
 #include "tracker/knn.h"
 
+#include "tracker/eye_size_match.h"
 #include "tracker/pose_match.h"
 
 namespace gazebank::tracker {
@@ -72,6 +73,10 @@ struct GazeEvalOptions {
   int k = 1;
   int batch = 32;
   PoseFilterOptions pose;
+  // The eye's pixel size in the match (tracker/eye_size_match.h), each query's size being its
+  // capture's eye width (sample JSON gazebank.details.capture.eye_px): what a tracker measures
+  // from the corners in the frame.
+  EyeSizeMatchOptions eye_size;
   std::optional<cv::Size> image_size;  // for original UnityEyes files without extras
   bool progress = true;
 };
@@ -99,6 +104,7 @@ struct GazeQueries {
   std::vector<PreparedEye> eyes;
   std::vector<glm::dvec3> truth;     // gaze_in_camera labels
   std::vector<glm::dvec2> pose_rad;  // camera (pitch, yaw), yaw negated for right eyes (mirrored)
+  std::vector<double> eye_px;        // the capture's eye width at the sensor; 0: none recorded
   std::vector<std::filesystem::path> json;
   std::vector<std::pair<std::filesystem::path, std::string>> invalid;
 };
@@ -106,6 +112,8 @@ struct GazeQueries {
 StatusOr<GazeQueries> LoadGazeQueries(const std::filesystem::path& dataset,
                                       const CropGeometry& crop, const DescriptorSpec& spec,
                                       const GazeEvalOptions& options);
+// The eye-size study needs a bank whose rows record their size and queries that record theirs.
+Status CheckEyeSizeStudy(const Bank& bank, const GazeQueries& queries);
 GazeEvalResult ScoreGaze(const Bank& bank, const KnnIndex& index, const GazeQueries& queries,
                          const GazeEvalOptions& options);
 

@@ -58,6 +58,7 @@ Status PipelineOptions::Check() const {
   GB_RETURN_IF_ERROR(landmark_filter.Check());
   if (screen) GB_RETURN_IF_ERROR(screen->Check().WithContext("screen"));
   GB_RETURN_IF_ERROR(pose_match.Check());
+  GB_RETURN_IF_ERROR(eye_size_match.Check());
   return camera.Check();
 }
 
@@ -71,6 +72,7 @@ StatusOr<std::unique_ptr<Pipeline>> Pipeline::Create(const Bank& bank,
                                                      const PipelineOptions& options) {
   GB_RETURN_IF_ERROR(options.Check().WithContext("pipeline"));
   if (bank.size() == 0) return Status::Error("the bank is empty");
+  if (options.eye_size_match.enabled()) GB_RETURN_IF_ERROR(CheckBankHasEyeSizes(bank));
   GB_ASSIGN_OR_RETURN(auto lm, LandmarkTracker::Create(options.landmarks));
   std::unique_ptr<Pipeline> p(new Pipeline(bank, std::move(index), options));
   p->landmarks_ = std::move(lm);
@@ -198,7 +200,8 @@ std::vector<Pipeline::PendingEye> Pipeline::AlignEyes(
       std::optional<glm::dvec2> camera_pose;
       if (options_.pose_match.enabled() && fr.has_head_pose)
         camera_pose = EyeCameraPose(fr.head_pose, eye_centres[e], el.eye);
-      pending.push_back({f, e, std::move(prepared).value(), view_to_camera, camera_pose});
+      pending.push_back({f, e, std::move(prepared).value(), view_to_camera, camera_pose,
+                         cv::norm(cv::Point2d(er.lateral) - cv::Point2d(er.medial))});
     }
   }
   return pending;
@@ -208,14 +211,21 @@ void Pipeline::MatchEyes(const std::vector<PendingEye>& pending, GazeResult* out
   std::vector<const uint8_t*> batch;
   for (const auto& p : pending) batch.push_back(p.prepared.match_data());
   std::vector<std::vector<Neighbor>> found;
-  const int wanted = options_.pose_match.enabled()
-                         ? std::max(options_.k, options_.pose_match.candidates)
-                         : options_.k;
+  const PoseMatchOptions& pm = options_.pose_match;
+  const EyeSizeMatchOptions& sm = options_.eye_size_match;
+  int wanted = options_.k;
+  if (pm.enabled()) wanted = std::max(wanted, pm.candidates);
+  if (sm.enabled()) wanted = std::max(wanted, sm.candidates);
   if (!batch.empty()) index_->Search(batch, wanted, &found);
   for (size_t i = 0; i < pending.size(); ++i) {
-    if (pending[i].camera_pose_rad)
-      found[i] = KeepPoseCompatible(bank_, found[i], *pending[i].camera_pose_rad,
-                                    options_.pose_match, options_.k);
+    const PendingEye& p = pending[i];
+    const bool by_pose = p.camera_pose_rad.has_value(), by_size = sm.enabled();
+    if (by_pose || by_size)
+      found[i] = KeepCompatible(found[i], options_.k, [&](const Neighbor& n) {
+        const BankRecord& r = bank_.record(n.row);
+        return (!by_pose || PoseCompatible(r, *p.camera_pose_rad, pm)) &&
+               (!by_size || EyeSizeCompatible(r, p.eye_px, sm.max_ratio));
+      });
     else if (found[i].size() > static_cast<size_t>(options_.k))
       found[i].resize(options_.k);
   }

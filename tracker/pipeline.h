@@ -25,6 +25,7 @@
 #include "core/bank.h"
 #include "tracker/calibration.h"
 #include "tracker/camera.h"
+#include "tracker/eye_size_match.h"
 #include "tracker/frame_source.h"
 #include "tracker/gaze.h"
 #include "tracker/head_pose.h"
@@ -72,6 +73,9 @@ struct PipelineOptions {
   std::optional<std::array<EyeCorrection, 2>> calibration;
   // Head pose in the match (tracker/pose_match.h): off by default.
   PoseMatchOptions pose_match;
+  // The eye's pixel size in the match (tracker/eye_size_match.h): off by default; needs a bank
+  // whose rows record their sensor eye size.
+  EyeSizeMatchOptions eye_size_match;
   Status Check() const;  // OK, or what is wrong
 };
 
@@ -165,6 +169,7 @@ class Pipeline {
     PreparedEye prepared;
     glm::dmat3 view_to_camera;  // the eye's viewing frame to the camera's (identity: orthographic)
     std::optional<glm::dvec2> camera_pose_rad;  // with pose_match and a head pose (EyeCameraPose)
+    double eye_px;  // the eye's width in the frame, corner to corner (px)
   };
   // Each face's landmarks through its landmark filter (as they are when it is off).
   std::vector<std::array<cv::Point2f, 68>> FilterLandmarks(const std::vector<FaceLandmarks>& faces,

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "core/angles.h"
+#include "tracker/eye_size_match.h"
 
 namespace gazebank::tracker {
 
@@ -45,23 +46,19 @@ glm::dvec2 EyeCameraPose(const HeadPose& pose, const glm::dvec3& eye_centre_mm, 
   return {std::asin(std::clamp(-d.y, -1.0, 1.0)), std::atan2(nasal, -d.z)};
 }
 
+bool PoseCompatible(const BankRecord& record, const glm::dvec2& pose_rad,
+                    const PoseMatchOptions& o) {
+  const double window = DegToRad(o.window_deg);
+  const glm::dvec2 row = RowCameraPose(record);
+  return (o.yaw_only || std::abs(row.x - pose_rad.x) <= window) &&
+         (o.pitch_only || std::abs(row.y - pose_rad.y) <= window);
+}
+
 std::vector<Neighbor> KeepPoseCompatible(const Bank& bank, const std::vector<Neighbor>& nb,
                                          const glm::dvec2& pose_rad, const PoseMatchOptions& o,
                                          int k) {
-  const double window = DegToRad(o.window_deg);
-  std::vector<Neighbor> kept, rest;
-  for (const Neighbor& n : nb) {
-    const glm::dvec2 row = RowCameraPose(bank.record(n.row));
-    const bool within = (o.yaw_only || std::abs(row.x - pose_rad.x) <= window) &&
-                        (o.pitch_only || std::abs(row.y - pose_rad.y) <= window);
-    (within ? kept : rest).push_back(n);
-  }
-  for (const Neighbor& n : rest) {
-    if (kept.size() >= static_cast<size_t>(k)) break;
-    kept.push_back(n);
-  }
-  kept.resize(std::min(kept.size(), static_cast<size_t>(std::max(k, 0))));
-  return kept;
+  return KeepCompatible(
+      nb, k, [&](const Neighbor& n) { return PoseCompatible(bank.record(n.row), pose_rad, o); });
 }
 
 }  // namespace gazebank::tracker

@@ -46,6 +46,10 @@ glm::dvec2 RowCameraPose(const BankRecord& record);
 // crop is mirrored) for a face at `pose` whose eyeball centre is `eye_centre_mm` (camera frame).
 glm::dvec2 EyeCameraPose(const HeadPose& pose, const glm::dvec3& eye_centre_mm, Eye eye);
 
+// Whether row `record`'s camera is within the window of `pose_rad` on the compared axes.
+bool PoseCompatible(const BankRecord& record, const glm::dvec2& pose_rad,
+                    const PoseMatchOptions& options);
+
 // The k nearest of `neighbors` (nearest first) whose camera is compatible with `pose_rad`,
 // filled up from the others when fewer than k are.
 std::vector<Neighbor> KeepPoseCompatible(const Bank& bank, const std::vector<Neighbor>& neighbors,

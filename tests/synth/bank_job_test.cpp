@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "synth/capture.h"
 #include "synth/render_job.h"
 #include "tests/synth/shared_pack.h"
 #include "tests/test_paths.h"
@@ -161,6 +162,35 @@ TEST_F(BankJobTest, RefusesAFolderAsOutputAndBadOptions) {
   o_.scene.gaze_dpitch_deg = 200;
   EXPECT_FALSE(RunBankJob(o_).ok());
   EXPECT_FALSE(fs::exists(dir_ / "x.bank"));
+}
+
+// A bank made through the capture model's eye size records each row's sensor eye width (what
+// the tracker's eye-size match compares with a query's): the draw of that row, rounded, never
+// above the canvas's eye (the capture only shrinks); without an eye size rows record 0.
+TEST_F(BankJobTest, CapturedRowsRecordTheirSensorEyeWidth) {
+  auto capture = CaptureOptions::Parse("eye=12:120");
+  ASSERT_TRUE(capture.ok()) << capture.message();
+  o_.scene.capture = *capture;
+  o_.out = dir_ / "captured.bank";
+  ASSERT_TRUE(RunBankJob(o_).ok());
+  auto bank = Bank::Open(o_.out);
+  ASSERT_TRUE(bank.ok()) << bank.message();
+  const double canvas_eye = cv::norm(o_.crop.lateral - o_.crop.medial) * o_.supersample;
+  int capped = 0;
+  for (uint64_t i = 0; i < (*bank)->size(); ++i) {
+    const BankRecord& r = (*bank)->record(i);
+    const double drawn = SampleCapture(*capture, o_.seed, r.index).eye_px;
+    EXPECT_EQ(r.sensor_eye_px, std::lround(std::min(drawn, canvas_eye))) << r.index;
+    capped += drawn > canvas_eye;
+  }
+  RecordProperty("rows_capped_at_the_canvas", capped);
+
+  o_.scene.capture = CaptureOptions{};
+  o_.out = dir_ / "sharp.bank";
+  ASSERT_TRUE(RunBankJob(o_).ok());
+  auto sharp = Bank::Open(o_.out);
+  ASSERT_TRUE(sharp.ok());
+  for (uint64_t i = 0; i < (*sharp)->size(); ++i) EXPECT_EQ((*sharp)->record(i).sensor_eye_px, 0);
 }
 
 }  // namespace

@@ -268,6 +268,48 @@ TEST_F(ProcessFacesTest, BothEyesAreMeasuredFromTheirOwnCrops) {
   EXPECT_LT(AngularDistanceRad(f.gaze, glm::normalize(f.eyes[0].gaze + f.eyes[1].gaze)), 1e-9);
 }
 
+// The eye-size match: the eyes here are 40 px wide in the frame. Their own crops, recorded as
+// rendered from 10 px eyes, are nearest but outside a factor 1.5 of that, so other rows (40 px)
+// are matched; within a factor 5 the own crops come back. A bank whose rows record no size is
+// refused before anything runs.
+TEST_F(ProcessFacesTest, TheEyeSizeMatchPrefersRowsOfTheQuerysSensorSize) {
+  const fs::path sized = dir_ / "sized.bank";
+  {
+    auto w = BankWriter::Create(sized, bank_->crop());
+    ASSERT_TRUE(w.ok());
+    for (uint64_t i = 0; i < bank_->size(); ++i) {
+      BankRecord r = bank_->record(i);
+      r.sensor_eye_px = i < 2 ? 10 : 40;
+      ASSERT_TRUE(
+          (*w)->Add(std::span<const uint8_t>(bank_->descriptor(i), bank_->stride()), r).ok());
+    }
+    ASSERT_TRUE((*w)->Finish({}).ok());
+  }
+  auto bank = Bank::Open(sized);
+  ASSERT_TRUE(bank.ok()) << bank.message();
+  PipelineOptions o;
+  o.k = 1;
+  o.eye_size_match.max_ratio = 1.5;
+  for (double ratio : {1.5, 5.0}) {
+    o.eye_size_match.max_ratio = ratio;
+    auto p = Pipeline::Create(**bank, std::make_unique<ExactIndex>(**bank, 1), o);
+    ASSERT_TRUE(p.ok()) << p.message();
+    const GazeResult r = At(**p, 0.0);
+    ASSERT_EQ(r.faces.size(), 1u);
+    for (int e = 0; e < 2; ++e) {
+      const EyeResult& er = r.faces[0].eyes[e];
+      ASSERT_TRUE(er.measured) << e;
+      if (ratio == 1.5)
+        EXPECT_GE(er.neighbor_row, 2u) << e;
+      else
+        EXPECT_EQ(er.neighbor_row, static_cast<uint64_t>(e));
+    }
+  }
+  auto refused = Pipeline::Create(*bank_, std::make_unique<ExactIndex>(*bank_, 1), o);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find("pixel size"), std::string::npos) << refused.message();
+}
+
 // The corner convention's offset moves only where the crop is cut: dlib's corners are reported
 // as they are, and the crop is the one cut with the medial corner moved along the eye.
 TEST_F(ProcessFacesTest, TheMedialOffsetMovesTheCropNotTheReportedCorners) {
