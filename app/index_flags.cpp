@@ -8,6 +8,7 @@
 
 #include "core/geometry.h"
 #include "core/log.h"
+#include "tracker/domain_hubs.h"
 #include "tracker/hubness.h"
 
 namespace gazebank::app {
@@ -61,9 +62,27 @@ void IndexFlags::Add(CLI::App* cmd) {
   cmd->add_option("--hub-pool", hub_pool, "hub correction: nearest candidates re-ranked")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();
+  cmd->add_option("--domain-hubs", domain_hub_k,
+                  "query-domain hub correction: re-rank candidates by distance / sqrt(the row's "
+                  "mean distance to its K nearest --domain-eyes); 0 = off")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  cmd->add_option("--domain-eyes", domain_eyes,
+                  "--domain-hubs: a folder of unlabelled eyes like the queries (eye crops, e.g. "
+                  "MPIIGaze's normalised eyes, or rendered samples with JSON); never the clip "
+                  "that is measured");
+  cmd->add_option("--domain-crop", domain_crop,
+                  "--domain-hubs: the geometry of the --domain-eyes crops (paper, mpiigaze, or "
+                  "WxH:mx,my,lx,ly)")
+      ->capture_default_str();
   // Option values that only make sense together (pq_m dividing pca_dims, ...) are checked once
   // parsing is done, as CLI11 checks single values: a usage error before anything is opened.
   cmd->parse_complete_callback([this] {
+    if (domain_hub_k > 0 && domain_eyes.empty())
+      throw CLI::ValidationError("--domain-hubs",
+                                 "needs --domain-eyes DIR (e.g. ../shared/data/mpiigaze_eyes)");
+    if (domain_hub_k > 0 && hub_k > 0)
+      throw CLI::ValidationError("--domain-hubs", "--hub-k is another hub correction: use one");
     if (kind == "exact") return;
     if (Status s = Ann().Check(); !s.ok())
       throw CLI::ValidationError("--index " + kind, s.message());
@@ -79,7 +98,24 @@ tracker::AnnOptions IndexFlags::Ann() const {
 
 StatusOr<std::unique_ptr<tracker::KnnIndex>> IndexFlags::Build(const Bank& bank) const {
   GB_ASSIGN_OR_RETURN(std::unique_ptr<tracker::KnnIndex> inner, BuildInner(bank));
-  if (hub_k == 0) return inner;
+  if (hub_k == 0 && domain_hub_k == 0) return inner;
+  if (hub_k > 0 && domain_hub_k > 0)
+    return Status::Error("--hub-k and --domain-hubs are two hub corrections: use one");
+  if (domain_hub_k > 0) {
+    if (domain_eyes.empty())
+      return Status::Error(
+          "--domain-hubs needs --domain-eyes DIR (e.g. ../shared/data/mpiigaze_eyes)");
+    GB_ASSIGN_OR_RETURN(auto geometry, CropGeometry::Parse(domain_crop));
+    size_t skipped = 0;
+    GB_ASSIGN_OR_RETURN(auto eyes, tracker::LoadDomainEyes(domain_eyes, bank, geometry, &skipped));
+    if (skipped > 0) GB_LOG_WARN("{}: {} files skipped (unreadable)", domain_eyes, skipped);
+    GB_ASSIGN_OR_RETURN(auto scales,
+                        tracker::ComputeDomainScales(bank, eyes, domain_hub_k, threads));
+    GB_LOG_INFO("domain hubs: {} eyes of {}, K = {}", eyes.size(), domain_eyes, domain_hub_k);
+    return std::unique_ptr<tracker::KnnIndex>(new tracker::HubCorrectedIndex(
+        bank, std::move(inner), std::make_shared<const tracker::LocalScales>(std::move(scales)),
+        hub_pool));
+  }
   GB_ASSIGN_OR_RETURN(auto scales, tracker::LocalScalesFor(bank, hub_k, threads));
   return std::unique_ptr<tracker::KnnIndex>(
       new tracker::HubCorrectedIndex(bank, std::move(inner), std::move(scales), hub_pool));

@@ -34,6 +34,12 @@ struct IndexFlags {
   // averages; `hub_pool` nearest candidates are re-ranked by it.
   int hub_k = 0;
   int hub_pool = 50;
+  // Hubs of the query domain (tracker/domain_hubs.h): 0 = off, else the domain eyes (a folder of
+  // unlabelled eyes of the kind the queries are, in `domain_crop` geometry) each row's scale
+  // averages; re-ranked as --hub-k, on `hub_pool` candidates.
+  int domain_hub_k = 0;
+  std::string domain_eyes;
+  std::string domain_crop = "mpiigaze";
 
   // The tracking commands' default (`track`, `live`, `bench track`), chosen by `bench knn`
   // (README, "gazebank bench knn"): FAISS IVF, nprobe 32 - at the cost of FLANN's k-means tree
@@ -51,7 +57,7 @@ struct IndexFlags {
   // derived for that descriptor (Bank::WithDescriptor). Logs which descriptor is used.
   StatusOr<std::unique_ptr<Bank>> OpenForMatching(const std::string& path) const;
   StatusOr<std::unique_ptr<Bank>> ForMatching(const Bank& bank) const;  // the same, opened
-  // The search: the index of --index, hub-corrected when --hub-k > 0.
+  // The search: the index of --index, hub-corrected when --hub-k or --domain-hubs > 0.
   StatusOr<std::unique_ptr<tracker::KnnIndex>> Build(const Bank& bank) const;
   StatusOr<std::unique_ptr<tracker::KnnIndex>> BuildInner(const Bank& bank) const;
 };

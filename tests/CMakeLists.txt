@@ -72,7 +72,7 @@ gazebank_test(tracker_knn_test
   LIBS gazebank_tracker xxhash)
 
 gazebank_test(tracker_hubness_test
-  SOURCES tracker/hubness_test.cpp
+  SOURCES tracker/hubness_test.cpp tracker/domain_hubs_test.cpp
   LIBS gazebank_tracker)
 
 gazebank_test(tracker_eval_test NEEDS_BANK
@@ -103,6 +103,8 @@ gazebank_cli_failure(sensor_eye_bad 2 "sensor eye size" $<TARGET_FILE:gazebank> 
 gazebank_cli_failure(index_bad_hub_k 105 "hub-k" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --hub-k -1)
 gazebank_cli_failure(eye_size_bad 105 "ratio above 1" $<TARGET_FILE:gazebank> track --input x --bank y --eye-size-match 0.5)
 gazebank_cli_failure(eye_size_with_corner_noise 2 "not part of the --corner-noise" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --corner-noise 0.01 --eye-size-match 1.5)
+gazebank_cli_failure(domain_hubs_without_eyes 105 "needs --domain-eyes" $<TARGET_FILE:gazebank> eval video --input x --bank y --domain-hubs 10)
+gazebank_cli_failure(domain_hubs_with_hub_k 105 "another hub correction" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --domain-hubs 10 --domain-eyes z --hub-k 5)
 gazebank_cli_failure(track_screen_flag_alone 2 "need --screen" $<TARGET_FILE:gazebank> track --input x --bank y --screen-tilt 10)
 gazebank_cli_failure(track_bad_screen_size 2 "screen-mm" $<TARGET_FILE:gazebank> track --input x --bank y --screen --screen-mm 300)
 gazebank_cli_failure(index_build_exact 2 "exact search needs none" $<TARGET_FILE:gazebank> index-build --bank ${tmp}/missing.bank --index exact)

@@ -20,6 +20,7 @@
 #include "tracker/bank_build.h"
 #include "tracker/corner_noise_study.h"
 #include "tracker/dataset.h"
+#include "tracker/domain_hubs.h"
 
 namespace gazebank::tracker {
 namespace {
@@ -57,6 +58,11 @@ class RenderedEval : public ::testing::Test {
     r.scene.capture = *synth::CaptureOptions::Parse("eye=25,blur=0.7,noise=3,jpeg=75,lamp=0.4");
     auto sl = synth::RunRenderJob(r);
     ASSERT_TRUE(sl.ok()) << sl.message();
+    // More eyes of that kind, another seed: an unlabelled sample of the queries' domain.
+    r.out_dir = dir_ / "sidelit_domain";
+    r.seed = 98;
+    auto sd = synth::RunRenderJob(r);
+    ASSERT_TRUE(sd.ok()) << sd.message();
   }
   static void TearDownTestSuite() {
     if (!dir_.empty()) fs::remove_all(dir_);
@@ -160,6 +166,35 @@ TEST_F(RenderedEval, AnExactHeadPoseInTheMatchLowersTheErrorOfBothEyes) {
   EXPECT_LT(posed->summary.median, plain->summary.median);
   EXPECT_LT(b[0], a[0]);
   EXPECT_LT(b[1], a[1]);
+}
+
+// Hubs of the query domain (tracker/domain_hubs.h): scales from an unlabelled sample of eyes of
+// the queries' kind (the side-lit webcam set, another seed) must lower the mean error of the
+// side-lit set. Measured (k = 5, K = 10, the whole test bank, exact): UnityEyes test bank mean
+// 8.66 -> 8.43 deg, built-in 9.55 -> 9.22; across packs (bank of one, eyes and sample of the
+// other) 11.31 -> 10.54 and 11.13 -> 10.48. A sign error (promoting the rows the domain crowds)
+// or a sample aligned in the wrong geometry raises it.
+TEST_F(RenderedEval, DomainHubsFromAnUnlabelledSampleOfTheQueriesLowerTheMeanError) {
+  GazeEvalOptions o;
+  o.progress = false;
+  o.k = 5;
+  ExactIndex exact(*full_bank_);
+  auto plain = EvaluateGaze(*full_bank_, exact, dir_ / "sidelit", o);
+  ASSERT_TRUE(plain.ok()) << plain.message();
+  auto eyes = LoadDomainEyes(dir_ / "sidelit_domain", *full_bank_, CropGeometry::MpiiGaze());
+  ASSERT_TRUE(eyes.ok()) << eyes.message();
+  EXPECT_EQ(eyes->size(), 160u);  // rendered samples: aligned by their corners, not mirrored
+  auto scales = ComputeDomainScales(*full_bank_, *eyes, 10);
+  ASSERT_TRUE(scales.ok()) << scales.message();
+  HubCorrectedIndex corrected(*full_bank_, std::make_unique<ExactIndex>(*full_bank_),
+                              std::make_shared<const LocalScales>(std::move(*scales)), 50);
+  auto with = EvaluateGaze(*full_bank_, corrected, dir_ / "sidelit", o);
+  ASSERT_TRUE(with.ok()) << with.message();
+  std::printf(
+      "side-lit set, mean / median error without %.2f / %.2f, with domain hubs %.2f / %.2f\n",
+      plain->summary.mean, plain->summary.median, with->summary.mean, with->summary.median);
+  EXPECT_EQ(with->summary.n, plain->summary.n);
+  EXPECT_LT(with->summary.mean, plain->summary.mean);
 }
 
 // The landmark-noise study on rendered eyes: without noise it is EvaluateGaze frame by frame;

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <random>
 
+#include "tests/tracker/row_bank.h"
+
 namespace gazebank::tracker {
 namespace {
 namespace fs = std::filesystem;
@@ -16,33 +18,15 @@ namespace fs = std::filesystem;
 const CropGeometry kCrop = CropGeometry::Paper();
 
 fs::path TempPath(const std::string& name) {
-  return fs::temp_directory_path() /
-         ("gazebank_hubness_test_" + std::to_string(::getpid()) + "_" + name);
+  return gazebank::testing::ProcessTempPath("hubness_test", name);
 }
 
-// A bank whose rows are the given descriptor rows.
 std::unique_ptr<Bank> WriteBank(const fs::path& path,
                                 const std::vector<std::vector<uint8_t>>& rows) {
-  auto w = BankWriter::Create(path, kCrop);
-  EXPECT_TRUE(w.ok());
-  for (size_t i = 0; i < rows.size(); ++i) {
-    BankRecord r{};
-    r.index = i;
-    EXPECT_TRUE((*w)->Add(rows[i], r).ok());
-  }
-  EXPECT_TRUE((*w)->Finish({}).ok());
-  auto b = Bank::Open(path);
-  EXPECT_TRUE(b.ok()) << b.message();
-  return std::move(b).value();
+  return gazebank::testing::WriteRowBank(path, kCrop, rows);
 }
 
-// A row whose every descriptor value is `v`: the distance of two such rows is |v - w| in
-// quantised units times a constant, so the geometry can be laid out on a line.
-std::vector<uint8_t> Flat(int v) {
-  std::vector<uint8_t> row(DescriptorStride(kCrop), 0);
-  std::fill(row.begin(), row.begin() + kCrop.descriptor_length(), static_cast<uint8_t>(v));
-  return row;
-}
+std::vector<uint8_t> Flat(int v) { return gazebank::testing::FlatRow(kCrop, v); }
 
 std::vector<std::vector<uint8_t>> RandomRows(int n, uint32_t seed) {
   std::mt19937 rng(seed);

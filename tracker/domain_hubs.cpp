@@ -1,0 +1,115 @@
+// SPDX-License-Identifier: MIT
+#include "tracker/domain_hubs.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "core/image_io.h"
+#include "tracker/dataset.h"
+#include "tracker/knn.h"
+
+namespace gazebank::tracker {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The similarity that carries `from`'s corners onto `to`'s.
+cv::Mat CornerWarp(const CropGeometry& from, const CropGeometry& to) {
+  const cv::Point2d a = from.lateral - from.medial, b = to.lateral - to.medial;
+  const double s = cv::norm(b) / cv::norm(a);
+  const double angle = std::atan2(b.y, b.x) - std::atan2(a.y, a.x);
+  const double c = s * std::cos(angle), n = s * std::sin(angle);
+  // x' = R s (x - from.medial) + to.medial
+  cv::Mat m = (cv::Mat_<double>(2, 3) << c, -n, 0, n, c, 0);
+  m.at<double>(0, 2) = to.medial.x - (c * from.medial.x - n * from.medial.y);
+  m.at<double>(1, 2) = to.medial.y - (n * from.medial.x + c * from.medial.y);
+  return m;
+}
+
+}  // namespace
+
+StatusOr<std::vector<PreparedEye>> LoadDomainEyes(const fs::path& dir, const Bank& bank,
+                                                  const CropGeometry& crop_geometry,
+                                                  size_t* skipped) {
+  size_t bad = 0;
+  std::vector<PreparedEye> eyes;
+  GB_ASSIGN_OR_RETURN(auto samples, ListSamples(dir));
+  if (!samples.empty()) {
+    for (const SampleFiles& f : samples) {
+      auto eye = LoadLabelledEye(f.json, f.image, bank.crop());
+      if (!eye.ok()) {
+        ++bad;
+        continue;
+      }
+      SetMatchDescriptor(bank.descriptor_spec(), &eye->prepared);
+      eyes.push_back(std::move(eye->prepared));
+    }
+  } else {
+    GB_ASSIGN_OR_RETURN(auto images, ListImages(dir));
+    const cv::Mat warp = CornerWarp(crop_geometry, bank.crop());
+    for (const fs::path& path : images) {
+      auto img = ReadImageFile(path, cv::IMREAD_GRAYSCALE);
+      if (!img.ok() || img->size() != crop_geometry.size) {
+        ++bad;
+        continue;
+      }
+      cv::Mat aligned;
+      cv::warpAffine(*img, aligned, warp, bank.crop().size, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+      auto eye = PrepareCrop(aligned, bank.crop());
+      if (!eye.ok()) {
+        ++bad;
+        continue;
+      }
+      SetMatchDescriptor(bank.descriptor_spec(), &*eye);
+      eyes.push_back(MirrorPrepared(*eye, bank.crop()));
+      eyes.push_back(std::move(eye).value());
+    }
+  }
+  if (skipped) *skipped = bad;
+  if (eyes.empty())
+    return Status::Error(fmt::format(
+        "{}: no usable eye in it (expected rendered samples with JSON, or {}x{} eye crops)",
+        dir.string(), crop_geometry.size.width, crop_geometry.size.height));
+  return eyes;
+}
+
+StatusOr<LocalScales> ComputeDomainScales(const Bank& bank, const std::vector<PreparedEye>& domain,
+                                          int k, int threads) {
+  if (k < 1 || static_cast<size_t>(k) > domain.size())
+    return Status::Error(fmt::format(
+        "domain scales over {} eyes need k between 1 and the number of eyes", domain.size()));
+  for (const PreparedEye& e : domain)
+    if (e.spec != bank.descriptor_spec())
+      return Status::Error("a domain eye was prepared for another descriptor than the bank's");
+  const size_t bytes = bank.stride();
+  const int pixels = bank.crop().size.area();
+  LocalScales out;
+  out.k = k;
+  out.reference_rows = domain.size();
+  out.scale.resize(bank.size());
+  const int n_threads = std::max(1, ResolveThreadCount(threads));
+  std::vector<std::thread> pool;
+  for (int t = 0; t < n_threads; ++t)
+    pool.emplace_back([&, t] {
+      std::vector<uint32_t> sad(domain.size());
+      for (uint64_t r = t; r < bank.size(); r += n_threads) {
+        const uint8_t* row = bank.descriptor(r);
+        for (size_t d = 0; d < domain.size(); ++d)
+          sad[d] = DescriptorSad(row, domain[d].match_data(), bytes);
+        std::nth_element(sad.begin(), sad.begin() + (k - 1), sad.end());
+        double sum = 0;
+        for (int i = 0; i < k; ++i) sum += SadToDistance(sad[i], pixels);
+        out.scale[r] = std::max(kMinLocalScale, static_cast<float>(sum / k));
+      }
+    });
+  for (std::thread& th : pool) th.join();
+  return out;
+}
+
+}  // namespace gazebank::tracker
