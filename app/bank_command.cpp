@@ -5,8 +5,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "app/commands.h"
 #include "app/index_flags.h"
@@ -59,6 +61,17 @@ StatusOr<ExitCode> RunInfo(const InfoFlags& f) {
   if (b.size() > 0)
     fmt::print("gaze pitch {:.1f}..{:.1f} deg, yaw {:.1f}..{:.1f} deg\n", RadToDeg(pmin),
                RadToDeg(pmax), RadToDeg(ymin), RadToDeg(ymax));
+  // The sensor eye widths the rows record (what --eye-size-match compares).
+  std::vector<uint8_t> sizes;
+  for (uint64_t i = 0; i < b.size(); ++i)
+    if (b.record(i).sensor_eye_px > 0) sizes.push_back(b.record(i).sensor_eye_px);
+  if (sizes.empty()) {
+    fmt::print("sensor eye width: not recorded (--eye-size-match cannot use this bank)\n");
+  } else {
+    std::sort(sizes.begin(), sizes.end());
+    fmt::print("sensor eye width: {}..{} px, median {} ({} of {} rows)\n", sizes.front(),
+               sizes.back(), sizes[sizes.size() / 2], sizes.size(), b.size());
+  }
   fmt::print("metadata: {}\n", b.info().metadata.dump());
   if (!f.sheet.empty() && b.size() > 0) {
     const int n = static_cast<int>(std::min<uint64_t>(f.count, b.size())), cols = 8;

@@ -41,6 +41,26 @@ with open(f"{out}/sheet.png", "rb") as f:
     assert f.read(8) == b"\x89PNG\r\n\x1a\n", "the sheet is not a PNG"
 print("eval video:", {k: j[k] for k in keys})
 PY
+# The eye-size match on a real clip: cap12's eyes are 16-19 px between the corners, so with R = 2
+# every nearest row must come from a sensor eye of at most 38 px (fill-up from the rest is not
+# needed: about 80% of a 12-48 px bank is within reach). bank-info says what the rows record.
+"$gazebank" bank-info "$bank" | grep -Eq "^sensor eye width: 1[0-9]\.\.4[0-9] px" ||
+  { echo "bank-info does not list the rows' sensor eye widths"; exit 1; }
+json=$("$gazebank" eval video --input "$clip" --bank "$bank" --max-frames 60 --eye-size-match 2 \
+  --csv "$out/sized.csv" --json 2>"$out/log") || { echo "eval video --eye-size-match failed:"; cat "$out/log"; exit 1; }
+python3 - "$json" "$out" "$bank" <<'PY' || exit 1
+import csv, json, struct, sys
+j = json.loads(sys.argv[1])
+assert j["eye_size_match"]["max_ratio"] == 2, j
+raw = open(sys.argv[3], "rb").read()
+records, = struct.unpack_from("<Q", raw, 88)
+size = lambda row: raw[records + 64 * row + 45]  # BankRecord::sensor_eye_px
+rows = list(csv.DictReader(open(f"{sys.argv[2]}/sized.csv")))
+near = [size(int(r[f"eye{e}_neighbor_row"])) for r in rows for e in (0, 1) if r[f"eye{e}_measured"] == "1"]
+assert len(near) > 100, len(near)
+assert all(8 <= s <= 38 for s in near), sorted(near)
+print("eye-size match: nearest rows' sensor eyes", min(near), "..", max(near), "px")
+PY
 "$gazebank" eval video --input "$clip" --bank "$bank" --looks-at screen2 >/dev/null 2>&1
 rc=$?
 [ $rc = 2 ] || { echo "--looks-at screen2 exited $rc, expected 2 (usage)"; exit 1; }
