@@ -92,6 +92,7 @@ StatusOr<LocalScales> ComputeDomainScales(const Bank& bank, const std::vector<Pr
   LocalScales out;
   out.k = k;
   out.reference_rows = domain.size();
+  out.domain = true;
   out.scale.resize(bank.size());
   const int n_threads = std::max(1, ResolveThreadCount(threads));
   std::vector<std::thread> pool;

@@ -208,6 +208,9 @@ void HubCorrectedIndex::Search(QueryBatch queries, int k,
 }
 
 std::string HubCorrectedIndex::Describe() const {
+  if (scales_->domain)
+    return fmt::format("{}, hub-corrected (scales over the {} nearest of {} domain eyes, pool {})",
+                       inner_->Describe(), scales_->k, scales_->reference_rows, pool_);
   return fmt::format("{}, hub-corrected (local scales over {} rows, pool {})", inner_->Describe(),
                      scales_->k, pool_);
 }

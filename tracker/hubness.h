@@ -38,6 +38,7 @@ inline constexpr float kMinLocalScale = 1e-3f;
 struct LocalScales {
   int k = 0;                    // bank neighbours averaged
   uint64_t reference_rows = 0;  // rows each row was compared with
+  bool domain = false;          // compared with query-domain eyes (domain_hubs.h), not bank rows
   std::vector<float> scale;     // per bank row: mean distance to its k nearest other rows
 };
 

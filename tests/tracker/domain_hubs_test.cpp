@@ -88,6 +88,7 @@ TEST(DomainHubs, ARowTheDomainCrowdsIsPushedBehindOneItAvoids) {
   EXPECT_EQ(raw[0][0].row, 0u);
   EXPECT_EQ(corrected[0][0].row, 1u);
   EXPECT_EQ(corrected[0][1].distance, raw[0][0].distance);
+  EXPECT_NE(hub.Describe().find("2 nearest of 4 domain eyes"), std::string::npos) << hub.Describe();
 }
 
 // MPIIGaze-style crops (60x36, corners at (14, 20) and (45, 20)) are carried by their corners into
