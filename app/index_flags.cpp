@@ -78,15 +78,20 @@ void IndexFlags::Add(CLI::App* cmd) {
   // Option values that only make sense together (pq_m dividing pca_dims, ...) are checked once
   // parsing is done, as CLI11 checks single values: a usage error before anything is opened.
   cmd->parse_complete_callback([this] {
-    if (domain_hub_k > 0 && domain_eyes.empty())
-      throw CLI::ValidationError("--domain-hubs",
-                                 "needs --domain-eyes DIR (e.g. ../shared/data/mpiigaze_eyes)");
-    if (domain_hub_k > 0 && hub_k > 0)
-      throw CLI::ValidationError("--domain-hubs", "--hub-k is another hub correction: use one");
+    if (Status s = CheckHubs(); !s.ok()) throw CLI::ValidationError("--domain-hubs", s.message());
     if (kind == "exact") return;
     if (Status s = Ann().Check(); !s.ok())
       throw CLI::ValidationError("--index " + kind, s.message());
   });
+}
+
+Status IndexFlags::CheckHubs() const {
+  if (domain_hub_k > 0 && domain_eyes.empty())
+    return Status::Error(
+        "--domain-hubs needs --domain-eyes DIR (e.g. ../shared/data/mpiigaze_eyes)");
+  if (domain_hub_k > 0 && hub_k > 0)
+    return Status::Error("--domain-hubs and --hub-k: --hub-k is another hub correction, use one");
+  return Status::Ok();
 }
 
 tracker::AnnOptions IndexFlags::Ann() const {
@@ -99,12 +104,8 @@ tracker::AnnOptions IndexFlags::Ann() const {
 StatusOr<std::unique_ptr<tracker::KnnIndex>> IndexFlags::Build(const Bank& bank) const {
   GB_ASSIGN_OR_RETURN(std::unique_ptr<tracker::KnnIndex> inner, BuildInner(bank));
   if (hub_k == 0 && domain_hub_k == 0) return inner;
-  if (hub_k > 0 && domain_hub_k > 0)
-    return Status::Error("--hub-k and --domain-hubs are two hub corrections: use one");
+  GB_RETURN_IF_ERROR(CheckHubs());
   if (domain_hub_k > 0) {
-    if (domain_eyes.empty())
-      return Status::Error(
-          "--domain-hubs needs --domain-eyes DIR (e.g. ../shared/data/mpiigaze_eyes)");
     GB_ASSIGN_OR_RETURN(auto geometry, CropGeometry::Parse(domain_crop));
     size_t skipped = 0;
     GB_ASSIGN_OR_RETURN(auto eyes, tracker::LoadDomainEyes(domain_eyes, bank, geometry, &skipped));

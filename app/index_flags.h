@@ -53,6 +53,7 @@ struct IndexFlags {
 
   void Add(CLI::App* cmd);
   tracker::AnnOptions Ann() const;  // `ann` with the kind and threads of these flags
+  Status CheckHubs() const;         // --domain-hubs needs --domain-eyes and excludes --hub-k
   // Opens the bank (OpenBank) as it is matched: with --descriptor, or the bank's own, its rows
   // derived for that descriptor (Bank::WithDescriptor). Logs which descriptor is used.
   StatusOr<std::unique_ptr<Bank>> OpenForMatching(const std::string& path) const;

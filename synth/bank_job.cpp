@@ -75,25 +75,26 @@ StatusOr<BankSample> RenderBankSample(Renderer& renderer, const EyeModelPack& pa
   if (!canvas.ok()) return canvas.status().WithContext(fmt::format("sample {}", index));
   cv::Mat grey;
   cv::cvtColor(*canvas, grey, cv::COLOR_BGR2GRAY);
+  uint8_t sensor_eye_px = 0;  // none: the eye at the render's resolution
   if (o.scene.capture.enabled()) {
     // The eye on the canvas: the crop's corners, scaled with the pixel centres aligned.
     const double f = o.supersample;
     const cv::Point2d m = (o.crop.medial + cv::Point2d(0.5, 0.5)) * f - cv::Point2d(0.5, 0.5);
     const cv::Point2d l = (o.crop.lateral + cv::Point2d(0.5, 0.5)) * f - cv::Point2d(0.5, 0.5);
     out.capture = SampleCapture(o.scene.capture, o.seed, index);
-    grey = ApplyCapture(grey, cv::norm(l - m), 0.5 * (m + l), out.capture);
+    const double canvas_eye = cv::norm(l - m);
+    grey = ApplyCapture(grey, canvas_eye, 0.5 * (m + l), out.capture);
+    // The eye's width at the sensor, as ApplyCapture made it (it only shrinks an eye).
+    if (out.capture.eye_px > 0)
+      sensor_eye_px = static_cast<uint8_t>(
+          std::clamp(std::lround(std::min(out.capture.eye_px, canvas_eye)), 1L, 255L));
   }
   if (o.supersample > 1)
     cv::resize(grey, out.crop, o.crop.size, 0, 0, cv::INTER_AREA);
   else
     out.crop = grey;
   out.record = MakeBankRecord(out.sample, *t, o.seed, index);
-  if (out.capture.eye_px > 0) {
-    // ApplyCapture only shrinks: an eye drawn larger than the canvas keeps the canvas's size.
-    const double canvas_eye = cv::norm(o.crop.lateral - o.crop.medial) * o.supersample;
-    out.record.sensor_eye_px = static_cast<uint8_t>(
-        std::clamp(std::lround(std::min(out.capture.eye_px, canvas_eye)), 1L, 255L));
-  }
+  out.record.sensor_eye_px = sensor_eye_px;
   return out;
 }
 

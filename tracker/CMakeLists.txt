@@ -27,6 +27,7 @@ add_library(gazebank_tracker
   pipeline.cpp
   pose_match.cpp
   eye_size_match.cpp
+  neighbor_preferences.cpp
   domain_hubs.cpp
   publisher.cpp
   screen.cpp

@@ -2,7 +2,6 @@
 #include "tracker/domain_hubs.h"
 
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <thread>
@@ -16,23 +15,6 @@
 namespace gazebank::tracker {
 
 namespace fs = std::filesystem;
-
-namespace {
-
-// The similarity that carries `from`'s corners onto `to`'s.
-cv::Mat CornerWarp(const CropGeometry& from, const CropGeometry& to) {
-  const cv::Point2d a = from.lateral - from.medial, b = to.lateral - to.medial;
-  const double s = cv::norm(b) / cv::norm(a);
-  const double angle = std::atan2(b.y, b.x) - std::atan2(a.y, a.x);
-  const double c = s * std::cos(angle), n = s * std::sin(angle);
-  // x' = R s (x - from.medial) + to.medial
-  cv::Mat m = (cv::Mat_<double>(2, 3) << c, -n, 0, n, c, 0);
-  m.at<double>(0, 2) = to.medial.x - (c * from.medial.x - n * from.medial.y);
-  m.at<double>(1, 2) = to.medial.y - (n * from.medial.x + c * from.medial.y);
-  return m;
-}
-
-}  // namespace
 
 StatusOr<std::vector<PreparedEye>> LoadDomainEyes(const fs::path& dir, const Bank& bank,
                                                   const CropGeometry& crop_geometry,
@@ -52,16 +34,15 @@ StatusOr<std::vector<PreparedEye>> LoadDomainEyes(const fs::path& dir, const Ban
     }
   } else {
     GB_ASSIGN_OR_RETURN(auto images, ListImages(dir));
-    const cv::Mat warp = CornerWarp(crop_geometry, bank.crop());
     for (const fs::path& path : images) {
       auto img = ReadImageFile(path, cv::IMREAD_GRAYSCALE);
       if (!img.ok() || img->size() != crop_geometry.size) {
         ++bad;
         continue;
       }
-      cv::Mat aligned;
-      cv::warpAffine(*img, aligned, warp, bank.crop().size, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-      auto eye = PrepareCrop(aligned, bank.crop());
+      // Cut as the tracker cuts a frame, with the crop's corners where its geometry puts them.
+      auto eye =
+          PrepareEye(*img, crop_geometry.medial, crop_geometry.lateral, Eye::kLeft, bank.crop());
       if (!eye.ok()) {
         ++bad;
         continue;

@@ -13,11 +13,13 @@
 
 #include "core/angles.h"
 #include "core/check.h"
+#include "core/eye_crop.h"
 #include "core/eye_sample.h"
 #include "core/image_io.h"
 #include "core/progress.h"
 #include "tracker/dataset.h"
 #include "tracker/gaze.h"
+#include "tracker/neighbor_preferences.h"
 
 namespace gazebank::tracker {
 namespace fs = std::filesystem;
@@ -146,8 +148,10 @@ double CaptureEyePx(const EyeSample& s) {
   if (e == c->end() || !e->is_number()) return 0;
   const double px = e->get<double>();
   if (!(px > 0) || !std::isfinite(px)) return 0;
-  const double drawn = glm::length(s.extras->lateral_corner_px - s.extras->medial_corner_px);
-  return drawn > 0 ? std::min(px, drawn) : px;
+  // The eye's width in the render, measured as the capture measured it (render_job.cpp).
+  const auto corners = AlignmentCorners(s);
+  if (!corners.ok()) return px;
+  return std::min(px, cv::norm(corners->lateral - corners->medial));
 }
 
 }  // namespace
@@ -216,20 +220,12 @@ GazeEvalResult ScoreGaze(const Bank& bank, const KnnIndex& index, const GazeQuer
       ptrs.push_back(q.eyes[j].match_data());
     }
     std::vector<std::vector<Neighbor>> found;
-    const bool pose = o.pose.match.enabled(), size = o.eye_size.enabled();
-    int wanted = o.k;
-    if (pose) wanted = std::max(wanted, o.pose.match.candidates);
-    if (size) wanted = std::max(wanted, o.eye_size.candidates);
-    index.Search(ptrs, wanted, &found);
+    index.Search(ptrs, CandidatesWanted(o.k, o.pose.match, o.eye_size), &found);
     for (size_t j = b; j < e; ++j) {
-      if (pose || size) {
-        const glm::dvec2 est = pose ? PoseEstimate(q.pose_rad[j], j, o) : glm::dvec2(0.0);
-        found[j - b] = KeepCompatible(found[j - b], o.k, [&](const Neighbor& n) {
-          const BankRecord& r = bank.record(n.row);
-          return (!pose || PoseCompatible(r, est, o.pose.match)) &&
-                 (!size || EyeSizeCompatible(r, q.eye_px[j], o.eye_size.max_ratio));
-        });
-      }
+      std::optional<glm::dvec2> pose;
+      if (o.pose.match.enabled()) pose = PoseEstimate(q.pose_rad[j], j, o);
+      found[j - b] =
+          KeepPreferred(bank, found[j - b], o.k, pose, o.pose.match, q.eye_px[j], o.eye_size);
       const std::vector<Neighbor>& nb = found[j - b];
       const GazeEstimate est = EstimateGaze(bank, q.eyes[j].transform, nb);
       GazeEvalSample row;

@@ -41,22 +41,4 @@ bool EyeSizeCompatible(const BankRecord& record, double query_eye_px, double max
   return ratio <= max_ratio && ratio * max_ratio >= 1.0;
 }
 
-std::vector<Neighbor> KeepCompatible(const std::vector<Neighbor>& neighbors, int k,
-                                     const std::function<bool(const Neighbor&)>& compatible) {
-  const size_t want = static_cast<size_t>(std::max(k, 0));
-  std::vector<Neighbor> kept, rest;
-  for (const Neighbor& n : neighbors) {
-    if (compatible(n)) {
-      if (kept.size() < want) kept.push_back(n);
-    } else if (rest.size() < want) {
-      rest.push_back(n);
-    }
-  }
-  for (const Neighbor& n : rest) {
-    if (kept.size() >= want) break;
-    kept.push_back(n);
-  }
-  return kept;
-}
-
 }  // namespace gazebank::tracker

@@ -14,7 +14,6 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
-#include <functional>
 #include <vector>
 
 #include "core/bank.h"
@@ -39,10 +38,5 @@ Status CheckBankHasEyeSizes(const Bank& bank);
 // Whether row `record`'s sensor eye is within a factor `max_ratio` of `query_eye_px` (a row
 // without a size never is).
 bool EyeSizeCompatible(const BankRecord& record, double query_eye_px, double max_ratio);
-
-// The k nearest of `neighbors` (nearest first) for which `compatible` holds, filled up in order
-// from the others when fewer than k do.
-std::vector<Neighbor> KeepCompatible(const std::vector<Neighbor>& neighbors, int k,
-                                     const std::function<bool(const Neighbor&)>& compatible);
 
 }  // namespace gazebank::tracker

@@ -10,6 +10,7 @@
 #include "core/angles.h"
 #include "tracker/eval.h"
 #include "tracker/gaze.h"
+#include "tracker/neighbor_preferences.h"
 
 namespace gazebank::tracker {
 
@@ -211,24 +212,12 @@ void Pipeline::MatchEyes(const std::vector<PendingEye>& pending, GazeResult* out
   std::vector<const uint8_t*> batch;
   for (const auto& p : pending) batch.push_back(p.prepared.match_data());
   std::vector<std::vector<Neighbor>> found;
-  const PoseMatchOptions& pm = options_.pose_match;
-  const EyeSizeMatchOptions& sm = options_.eye_size_match;
-  int wanted = options_.k;
-  if (pm.enabled()) wanted = std::max(wanted, pm.candidates);
-  if (sm.enabled()) wanted = std::max(wanted, sm.candidates);
-  if (!batch.empty()) index_->Search(batch, wanted, &found);
-  for (size_t i = 0; i < pending.size(); ++i) {
-    const PendingEye& p = pending[i];
-    const bool by_pose = p.camera_pose_rad.has_value(), by_size = sm.enabled();
-    if (by_pose || by_size)
-      found[i] = KeepCompatible(found[i], options_.k, [&](const Neighbor& n) {
-        const BankRecord& r = bank_.record(n.row);
-        return (!by_pose || PoseCompatible(r, *p.camera_pose_rad, pm)) &&
-               (!by_size || EyeSizeCompatible(r, p.eye_px, sm.max_ratio));
-      });
-    else if (found[i].size() > static_cast<size_t>(options_.k))
-      found[i].resize(options_.k);
-  }
+  if (!batch.empty())
+    index_->Search(
+        batch, CandidatesWanted(options_.k, options_.pose_match, options_.eye_size_match), &found);
+  for (size_t i = 0; i < pending.size(); ++i)
+    found[i] = KeepPreferred(bank_, found[i], options_.k, pending[i].camera_pose_rad,
+                             options_.pose_match, pending[i].eye_px, options_.eye_size_match);
   for (size_t i = 0; i < pending.size(); ++i) {
     EyeResult& er = out->faces[pending[i].face].eyes[pending[i].eye];
     if (found[i].empty()) {

@@ -8,7 +8,6 @@
 #include <cmath>
 
 #include "core/angles.h"
-#include "tracker/eye_size_match.h"
 
 namespace gazebank::tracker {
 
@@ -52,13 +51,6 @@ bool PoseCompatible(const BankRecord& record, const glm::dvec2& pose_rad,
   const glm::dvec2 row = RowCameraPose(record);
   return (o.yaw_only || std::abs(row.x - pose_rad.x) <= window) &&
          (o.pitch_only || std::abs(row.y - pose_rad.y) <= window);
-}
-
-std::vector<Neighbor> KeepPoseCompatible(const Bank& bank, const std::vector<Neighbor>& nb,
-                                         const glm::dvec2& pose_rad, const PoseMatchOptions& o,
-                                         int k) {
-  return KeepCompatible(
-      nb, k, [&](const Neighbor& n) { return PoseCompatible(bank.record(n.row), pose_rad, o); });
 }
 
 }  // namespace gazebank::tracker

@@ -50,10 +50,4 @@ glm::dvec2 EyeCameraPose(const HeadPose& pose, const glm::dvec3& eye_centre_mm, 
 bool PoseCompatible(const BankRecord& record, const glm::dvec2& pose_rad,
                     const PoseMatchOptions& options);
 
-// The k nearest of `neighbors` (nearest first) whose camera is compatible with `pose_rad`,
-// filled up from the others when fewer than k are.
-std::vector<Neighbor> KeepPoseCompatible(const Bank& bank, const std::vector<Neighbor>& neighbors,
-                                         const glm::dvec2& pose_rad,
-                                         const PoseMatchOptions& options, int k);
-
 }  // namespace gazebank::tracker

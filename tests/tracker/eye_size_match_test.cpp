@@ -5,6 +5,8 @@
 
 #include <filesystem>
 
+#include "tracker/neighbor_preferences.h"
+
 namespace gazebank::tracker {
 namespace {
 

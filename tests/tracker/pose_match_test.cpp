@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "core/angles.h"
+#include "tracker/neighbor_preferences.h"
 
 namespace gazebank::tracker {
 namespace {
@@ -85,17 +86,18 @@ TEST(PoseMatch, CompatibleRowsFirstThenTheRest) {
     return r;
   };
   // Within 5 deg of (0, -2) on both axes: rows 1 (2, -4), 2 (-3, -4 stored), 4 (1, -2 stored).
-  EXPECT_EQ(rows_of(KeepPoseCompatible(**bank, nb, pose, o, 3)), (std::vector<uint64_t>{1, 2, 4}));
-  EXPECT_EQ(rows_of(KeepPoseCompatible(**bank, nb, pose, o, 4)),
+  EXPECT_EQ(rows_of(KeepPreferred(**bank, nb, 3, pose, o, 0, {})),
+            (std::vector<uint64_t>{1, 2, 4}));
+  EXPECT_EQ(rows_of(KeepPreferred(**bank, nb, 4, pose, o, 0, {})),
             (std::vector<uint64_t>{1, 2, 4, 0}));
   o.yaw_only = true;  // row 3 (pitch 20, yaw 2: 4 deg off in yaw) now counts too
-  EXPECT_EQ(rows_of(KeepPoseCompatible(**bank, nb, pose, o, 5)),
+  EXPECT_EQ(rows_of(KeepPreferred(**bank, nb, 5, pose, o, 0, {})),
             (std::vector<uint64_t>{1, 2, 3, 4, 0}));
   o.yaw_only = false;
   o.pitch_only = true;  // all but row 3 (pitch 20) are within 5 deg of pitch 0
-  EXPECT_EQ(rows_of(KeepPoseCompatible(**bank, nb, pose, o, 5)),
+  EXPECT_EQ(rows_of(KeepPreferred(**bank, nb, 5, pose, o, 0, {})),
             (std::vector<uint64_t>{0, 1, 2, 4, 3}));
-  EXPECT_EQ(KeepPoseCompatible(**bank, {}, pose, o, 5).size(), 0u);
+  EXPECT_EQ(KeepPreferred(**bank, {}, 5, pose, o, 0, {}).size(), 0u);
   o.yaw_only = true;
   EXPECT_FALSE(o.Check().ok());  // not both
   EXPECT_FALSE(PoseMatchOptions{.window_deg = -1}.Check().ok());
