@@ -148,6 +148,65 @@ struct ShapeModel {
   double variance_explained = 0;
 };
 
+// A PCA of the rows of `data` (what cv::PCA computes: the covariance scaled by 1 / rows, or the
+// rows' Gram matrix when they are fewer than the columns, then OpenCV's own Jacobi
+// eigensolver), with every product summed here in a fixed order. cv::PCA's products go through
+// the system BLAS (OpenCV's LAPACK layer), whose last bits differ between the reference BLAS and
+// OpenBLAS and, for OpenBLAS's threaded build, with its thread count: the pack, and so every
+// built-in render and bank, must be the same wherever it is built.
+struct ShapePca {
+  cv::Mat mean;          // 1 x d
+  cv::Mat eigenvalues;   // k x 1, descending
+  cv::Mat eigenvectors;  // k x d, unit rows
+};
+
+ShapePca FitShapePca(const cv::Mat& data, int max_components) {
+  const int n = data.rows, d = data.cols;
+  ShapePca p;
+  p.mean = cv::Mat::zeros(1, d, CV_64F);
+  for (int s = 0; s < n; ++s)
+    for (int c = 0; c < d; ++c) p.mean.at<double>(0, c) += data.at<double>(s, c);
+  p.mean /= n;
+  cv::Mat x(n, d, CV_64F);
+  for (int s = 0; s < n; ++s)
+    for (int c = 0; c < d; ++c)
+      x.at<double>(s, c) = data.at<double>(s, c) - p.mean.at<double>(0, c);
+  const bool gram = d > n;  // the eigenvectors of X X^T, carried over by X^T
+  const int m = gram ? n : d;
+  cv::Mat cov(m, m, CV_64F);
+  for (int i = 0; i < m; ++i)
+    for (int j = i; j < m; ++j) {
+      double sum = 0;
+      if (gram) {
+        for (int c = 0; c < d; ++c) sum += x.at<double>(i, c) * x.at<double>(j, c);
+      } else {
+        for (int s = 0; s < n; ++s) sum += x.at<double>(s, i) * x.at<double>(s, j);
+      }
+      cov.at<double>(i, j) = cov.at<double>(j, i) = sum / n;
+    }
+  cv::Mat values, vectors;
+  cv::eigen(cov, values, vectors);  // symmetric: OpenCV's Jacobi, no BLAS
+  const int k = std::min(max_components, m);
+  p.eigenvalues = values.rowRange(0, k).clone();
+  p.eigenvectors = cv::Mat(k, d, CV_64F);
+  for (int i = 0; i < k; ++i) {
+    double norm = 0;
+    for (int c = 0; c < d; ++c) {
+      double v = 0;
+      if (gram) {
+        for (int s = 0; s < n; ++s) v += vectors.at<double>(i, s) * x.at<double>(s, c);
+      } else {
+        v = vectors.at<double>(i, c);
+      }
+      p.eigenvectors.at<double>(i, c) = v;
+      norm += v * v;
+    }
+    norm = std::sqrt(norm);
+    for (int c = 0; c < d; ++c) p.eigenvectors.at<double>(i, c) /= norm;
+  }
+  return p;
+}
+
 StatusOr<ShapeModel> WriteShapeModel(PackWriter& w, const BuiltinPackOptions& o) {
   ShapeModel out;
   out.canonical = Layout(MeanAnatomy());
@@ -163,13 +222,15 @@ StatusOr<ShapeModel> WriteShapeModel(PackWriter& w, const BuiltinPackOptions& o)
       for (int k = 0; k < 3; ++k) data.at<double>(s, 3 * v + k) = f[k];
     }
   }
-  cv::PCA pca(data, cv::noArray(), cv::PCA::DATA_AS_ROW, o.max_components);
+  const ShapePca pca = FitShapePca(data, o.max_components);
   const cv::Mat& ev = pca.eigenvalues;  // column, descending
   double total = 0;
-  {
-    cv::Mat centred = data - cv::repeat(pca.mean, data.rows, 1);
-    total = cv::sum(centred.mul(centred))[0] / (data.rows - 1);
-  }
+  for (int s = 0; s < data.rows; ++s)
+    for (int c = 0; c < data.cols; ++c) {
+      const double x = data.at<double>(s, c) - pca.mean.at<double>(0, c);
+      total += x * x;
+    }
+  total /= data.rows - 1;
   int keep = 0;
   double kept = 0;
   while (keep < ev.rows && keep < o.max_components) {

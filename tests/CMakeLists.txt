@@ -138,6 +138,10 @@ gazebank_cli_failure(synth_bank_out_is_folder 1 "is a folder" $<TARGET_FILE:gaze
 gazebank_cli_failure(synth_merge_missing 1 "bank .*missing.bank" $<TARGET_FILE:gazebank-synth> bank-merge ${tmp}/missing.bank --out ${tmp}/m.bank)
 gazebank_cli_failure(synth_pack_not_a_pack 1 "not an eye model pack" $<TARGET_FILE:gazebank-synth> pack --assets ${tmp})
 gazebank_cli_failure(synth_render_bad_pack 1 "not an eye model pack" $<TARGET_FILE:gazebank-synth> render --out ${tmp}/r --assets ${tmp}/nowhere)
+# The built-in pack does not depend on the system BLAS's thread count (#15: OpenBLAS).
+add_test(NAME cli.pack_same_on_any_blas_threads
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/pack_blas_test.sh $<TARGET_FILE:gazebank-make-pack>
+                 ${CMAKE_CURRENT_BINARY_DIR}/pack_blas_test)
 gazebank_cli_failure(make_pack_bad_size 105 "skin-size" $<TARGET_FILE:gazebank-make-pack> --out ${tmp}/p --skin-size 3)
 gazebank_cli_failure(bank_build_empty 1 "no UnityEyes .json samples" $<TARGET_FILE:gazebank> bank-build --images ${tmp} --out ${tmp}/b.bank)
 
