@@ -93,6 +93,7 @@ AnnIndex::~AnnIndex() = default;
 StatusOr<std::unique_ptr<AnnIndex>> AnnIndex::Build(const Bank& bank, const AnnOptions& options,
                                                     const Progress& progress) {
   GB_RETURN_IF_ERROR(options.Check().WithContext(options.kind));
+  PinBlasToOneThread();  // the PCA (OpenCV's, on the system BLAS) and FAISS's k-means
   if (bank.size() < 2)
     return Status::Error(fmt::format("{}: the bank needs at least 2 samples", options.kind));
   if (bank.size() > static_cast<uint64_t>(std::numeric_limits<int32_t>::max()))
@@ -198,11 +199,10 @@ Status AnnIndex::Save(const std::filesystem::path& path) const {
   std::string payload;
   reduction_.AppendTo(&payload);
   payload += backend;
-  const nlohmann::json header = {{"format", kIndexFormat},
-                                 {"build", nlohmann::json::parse(options_.BuildKey())},
-                                 {"bank", BankIdentity(bank_)},
-                                 {"build_seconds", build_seconds_},
-                                 {"gazebank", GazebankVersion()}};
+  const nlohmann::json header = {
+      {"format", kIndexFormat},      {"build", nlohmann::json::parse(options_.BuildKey())},
+      {"bank", BankIdentity(bank_)}, {"build_seconds", build_seconds_},
+      {"blas", BlasName()},          {"gazebank", GazebankVersion()}};
   const std::string h = header.dump();
   GB_ASSIGN_OR_RETURN(const std::string key, IndexSigningKey());
   const std::string mac = IndexMac(key, h, payload);
@@ -223,6 +223,7 @@ StatusOr<std::unique_ptr<AnnIndex>> AnnIndex::Load(const Bank& bank,
   auto fail = [&](const std::string& why) {
     return Status::Error(fmt::format("index {}: {}", path.string(), why));
   };
+  PinBlasToOneThread();  // queries are projected with the system BLAS
   GB_ASSIGN_OR_RETURN(const std::string file, ReadFile(path));
   if (file.size() < sizeof kIndexMagic ||
       std::memcmp(file.data(), kIndexMagic, sizeof kIndexMagic) != 0)

@@ -42,6 +42,17 @@ StatusOr<std::unique_ptr<AnnBackend>> BuildFaissBackend(const AnnOptions& o,
 StatusOr<std::unique_ptr<AnnBackend>> LoadFaissBackend(const AnnOptions& o, std::string_view bytes,
                                                        uint64_t n, int dims);
 
+// The BLAS under the index's PCA (OpenCV's gemm) and FAISS's k-means and cell search, as a saved
+// index records it: OpenBLAS's configuration line, or "reference". The sums, and so the index a
+// seed gives, depend on it.
+std::string BlasName();
+
+// Makes an OpenBLAS that runs its own threads (Debian's pthread build, chosen by alternatives)
+// run one: its sums then depend on neither OPENBLAS_NUM_THREADS nor the machine's cores, and FAISS
+// already parallelises around its calls. Once per process, from AnnIndex::Build and ::Load (every
+// search goes through one); does nothing for a serial BLAS or the reference one.
+void PinBlasToOneThread();
+
 // Limits OpenMP to `threads` threads (<= 0: all hardware threads) for parallel regions this
 // thread starts while it lives (FAISS parallelises with OpenMP), then restores the limit.
 class OmpThreads {

@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The FAISS backends: IVF (flat), HNSW (flat) and IVF-PQ over the reduced rows.
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -100,7 +102,7 @@ class FaissBackend final : public AnnBackend {
         ivf->own_fields = true;
         ivf->cp.seed = static_cast<int>(options_.seed);
         // Coarse cells need not be fine k-means: fewer iterations on fewer rows make the build
-        // several times faster (BLAS here is Debian's reference one) for no measurable recall.
+        // several times faster for no measurable recall.
         ivf->cp.niter = kCellIterations;
         ivf->cp.max_points_per_centroid = kCellTrainingRows;
         if (progress) progress("training", 0.5);
@@ -200,6 +202,24 @@ class FaissBackend final : public AnnBackend {
 };
 
 }  // namespace
+
+// OpenBLAS's entry points are looked up, not linked: the project links whichever libblas.so.3
+// the system's alternatives name, and only OpenBLAS has them.
+void PinBlasToOneThread() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    using SetThreads = void (*)(int);
+    if (auto* set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
+      set(1);
+  });
+}
+
+std::string BlasName() {
+  using GetConfig = char* (*)();
+  if (auto* get = reinterpret_cast<GetConfig>(dlsym(RTLD_DEFAULT, "openblas_get_config")))
+    if (const char* config = get()) return config;  // "OpenBLAS 0.3.21 ... SINGLE_THREADED"
+  return "reference";
+}
 
 StatusOr<std::unique_ptr<AnnBackend>> BuildFaissBackend(const AnnOptions& o,
                                                         std::vector<float> reduced, uint64_t n,

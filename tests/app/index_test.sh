@@ -5,7 +5,8 @@
 # thread count (the default FAISS IVF index and FLANN); `index-build` saves an index that `track`
 # then loads, with the output of a fresh build; a saved index for another descriptor is refused;
 # hub correction (--hub-k) caches its local scales beside the bank, gives the same output from
-# the cache and on one thread, and changes the matches.
+# the cache and on one thread, and changes the matches. The index a seed gives does not follow a
+# threaded OpenBLAS's own thread count (OPENBLAS_NUM_THREADS), which gazebank pins to one.
 # Exit 77 (skipped) when the bank or the clip is missing.
 set -uo pipefail
 gazebank=$1 stem=$2 shared=$3 clip=$4 out=$5
@@ -39,6 +40,20 @@ same flann1 flann_t1 "flann on 1 and on all threads"
 [ -s "$out/b.bank.faiss-ivf" ] || { echo "no saved index"; cat "$out/build.log"; exit 1; }
 grep -Eq "([0-9]+) of \1 bank rows find themselves" "$out/build.log" ||
   { echo "the saved index does not find the bank's own rows:"; cat "$out/build.log"; exit 1; }
+# The payload's XXH3 (8 bytes after the header and the payload's length) names the index built.
+payload_hash() {
+  local hlen
+  hlen=$(od -An -t u8 -j 8 -N 8 "$1" | tr -d ' ')
+  od -An -t x8 -j $((8 + 8 + hlen + 8)) -N 8 "$1" | tr -d ' '
+}
+for t in 1 2; do
+  OPENBLAS_NUM_THREADS=$t "$gazebank" index-build --bank "$out/b.bank" --index faiss-ivf --quiet \
+    --out "$out/blas$t.faiss-ivf" >"$out/blas$t.log" 2>&1 || { echo "index-build failed:"; cat "$out/blas$t.log"; exit 1; }
+done
+[ "$(payload_hash "$out/blas1.faiss-ivf")" = "$(payload_hash "$out/blas2.faiss-ivf")" ] ||
+  { echo "the index differs on 1 and 2 OpenBLAS threads"; exit 1; }
+[ "$(payload_hash "$out/blas1.faiss-ivf")" = "$(payload_hash "$out/b.bank.faiss-ivf")" ] ||
+  { echo "the index differs with OPENBLAS_NUM_THREADS=1 and unset"; exit 1; }
 track ivf_saved --index faiss-ivf
 grep -q "loaded faiss ivf" "$out/ivf_saved.log" || { echo "the saved index was not loaded:"; cat "$out/ivf_saved.log"; exit 1; }
 same ivf1 ivf_saved "the saved index and a fresh build"
