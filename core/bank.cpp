@@ -13,7 +13,9 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <new>
 #include <queue>
@@ -251,6 +253,21 @@ StatusOr<std::unique_ptr<Bank>> Bank::WithOwnDescriptor() const {
   return WithDescriptor(spec);
 }
 
+uint64_t AvailableMemoryBytes() {
+  if (const char* cap = std::getenv("GAZEBANK_AVAILABLE_MEMORY_MB"); cap && *cap) {
+    char* end = nullptr;
+    const double mb = std::strtod(cap, &end);
+    if (end != cap && *end == 0 && std::isfinite(mb) && mb >= 0) return uint64_t(mb * 1048576);
+  }
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key;
+  uint64_t kb = 0;
+  std::string unit;
+  while (meminfo >> key >> kb >> unit)
+    if (key == "MemAvailable:") return kb * 1024;
+  return std::numeric_limits<uint64_t>::max();  // unknown: no limit
+}
+
 StatusOr<std::unique_ptr<Bank>> Bank::WithDescriptor(const DescriptorSpec& spec) const {
   GB_RETURN_IF_ERROR(spec.Check());
   std::unique_ptr<Bank> b = Prefix(info_.count);
@@ -263,6 +280,17 @@ StatusOr<std::unique_ptr<Bank>> Bank::WithDescriptor(const DescriptorSpec& spec)
   const size_t stride = info_.stride, count = info_.count;
   if (count > static_cast<size_t>(std::numeric_limits<int>::max()))
     return Status::Error(fmt::format("{} samples are too many to derive descriptors for", count));
+  // The derived rows live in memory, as many bytes as the bank's rows, and an approximate index
+  // over them takes up to a quarter as much again (the reduced rows): a bank whose copy does not
+  // fit in the memory left (10M rows are 23 GB) is refused here, at once, rather than killed by
+  // the kernel once the copy is made (a 10M bank on 23 GB was, after 8 minutes of deriving).
+  const uint64_t need = count * stride + count * stride / 4;
+  if (const uint64_t free = AvailableMemoryBytes(); need > free)
+    return Status::Error(fmt::format(
+        "matching {} ({} rows) with the {} descriptor holds {:.1f} GB of derived rows in memory "
+        "({:.1f} GB with an index over them), more than the {:.1f} GB available; match its stored "
+        "rows with --descriptor raw (no copy), or use a smaller bank",
+        path_.string(), count, spec.ToString(), count * stride / 1e9, need / 1e9, free / 1e9));
   constexpr std::align_val_t kAlign{64};
   auto* rows = static_cast<uint8_t*>(::operator new[](std::max<size_t>(1, count * stride), kAlign));
   b->derived_ = std::shared_ptr<const void>(

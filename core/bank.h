@@ -99,6 +99,10 @@ class BankWriter {
   uint64_t count_ = 0;
 };
 
+// The memory a process may still take, in bytes: GAZEBANK_AVAILABLE_MEMORY_MB where set, else
+// /proc/meminfo's MemAvailable (the maximum when neither is known).
+uint64_t AvailableMemoryBytes();
+
 // A bank opened read-only and memory-mapped.
 class Bank {
  public:
@@ -118,6 +122,8 @@ class Bank {
   // The bank as it is matched with `spec` (core/descriptor.h): the same records, metadata and
   // stored crops, with descriptor() rows derived from the stored crops and held in memory (one
   // stride per sample). For raw it shares this bank's rows. Deterministic whatever the threads.
+  // Refused when the derived rows would not fit in the memory available (MemAvailable, or
+  // GAZEBANK_AVAILABLE_MEMORY_MB where set: a budget, and the tests' way to reach this).
   StatusOr<std::unique_ptr<Bank>> WithDescriptor(const DescriptorSpec& spec) const;
   // The same with the descriptor the bank's metadata names (raw when it names none).
   StatusOr<std::unique_ptr<Bank>> WithOwnDescriptor() const;

@@ -142,6 +142,21 @@ TEST(DescriptorTest, BankWithDescriptorDerivesRowsAndKeepsTheCrops) {
   EXPECT_EQ(std::memcmp(prefix->descriptor(9), row9.data(), row9.size()), 0);
   EXPECT_EQ(prefix->descriptor_spec(), spec);
   EXPECT_FALSE((*bank)->WithDescriptor(DescriptorSpec::BandPass(5, 1)).ok());
+  // Derived rows that would not fit in the memory left are refused with what to do instead
+  // (40 rows of 2304 bytes need 92 KB, 115 KB with an index; a budget of 105 KB is too
+  // little), and raw matching,
+  // which copies nothing, still works.
+  ::setenv("GAZEBANK_AVAILABLE_MEMORY_MB", "0.1", 1);
+  auto refused = (*bank)->WithDescriptor(spec);
+  auto raw = (*bank)->WithDescriptor(DescriptorSpec::Raw());
+  ::setenv("GAZEBANK_AVAILABLE_MEMORY_MB", "1", 1);
+  auto fits = (*bank)->WithDescriptor(spec);
+  ::unsetenv("GAZEBANK_AVAILABLE_MEMORY_MB");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find("--descriptor raw"), std::string::npos) << refused.message();
+  EXPECT_NE(refused.message().find("more than the"), std::string::npos) << refused.message();
+  EXPECT_TRUE(raw.ok()) << raw.message();
+  EXPECT_TRUE(fits.ok()) << fits.message();
   fs::remove_all(dir);
 }
 
