@@ -33,7 +33,7 @@ struct KnnBenchFlags {
   std::vector<int> checks, nprobe, ef_search;  // empty: the study's defaults
   std::string csv = "out/bench/knn.csv", plot = "out/bench/knn.png", size;
   tracker::AnnOptions build;
-  int rerank = 32, threads = 0, timed = 60;
+  int rerank = 32, threads = 0, timed = 60, exact_timed = 0;
   uint64_t tile_to = 0;
   IndexFlags matching;  // only its --descriptor
 };
@@ -41,8 +41,8 @@ struct KnnBenchFlags {
 std::string Table(const std::vector<tracker::KnnStudyRow>& rows) {
   std::string t =
       "| bank | index | ms/query | ms/2 eyes | recall@1 | median err k=1 | best k | median err "
-      "best k | memory MB | build s |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | "
-      "--- |\n";
+      "best k | memory MB | resident MB | build s |\n| --- | --- | --- | --- | --- | --- | --- | "
+      "--- | --- | --- | --- |\n";
   for (size_t i = 0; i < rows.size(); ++i) {
     const auto& r = rows[i];
     if (r.k != 1 && r.accuracy_measured) continue;
@@ -54,14 +54,16 @@ std::string Table(const std::vector<tracker::KnnStudyRow>& rows) {
       if (o.median_error_deg < best->median_error_deg) best = &o;
     }
     if (!r.accuracy_measured)
-      t +=
-          fmt::format("| {} (tiled) | {} | {:.3f} | {:.3f} | - | - | - | - | {:.0f} | {:.1f} |\n",
-                      r.bank_size, r.Name(), r.ms_per_query, r.ms_per_pair, r.memory_mb, r.build_s);
+      t += fmt::format(
+          "| {} (tiled) | {} | {:.3f} | {:.3f} | - | - | - | - | {:.0f} | {:.0f} | {:.1f} |\n",
+          r.bank_size, r.Name(), r.ms_per_query, r.ms_per_pair, r.memory_mb, r.resident_mb,
+          r.build_s);
     else
       t += fmt::format(
-          "| {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.2f} | {} | {:.2f} | {:.0f} | {:.1f} |\n",
+          "| {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.2f} | {} | {:.2f} | {:.0f} | {:.0f} | {:.1f} "
+          "|\n",
           r.bank_size, r.Name(), r.ms_per_query, r.ms_per_pair, r.recall_at_1, r.median_error_deg,
-          best->k, best->median_error_deg, r.memory_mb, r.build_s);
+          best->k, best->median_error_deg, r.memory_mb, r.resident_mb, r.build_s);
   }
   return t;
 }
@@ -72,6 +74,7 @@ StatusOr<ExitCode> RunKnnBench(const KnnBenchFlags& f) {
   o.rerank = f.rerank;
   o.threads = f.threads;
   o.timed_queries = f.timed;
+  o.exact_timed_queries = f.exact_timed;
   if (!f.sizes.empty()) o.sizes = f.sizes;
   o.ks = f.ks;
   o.pca_dims = f.pca_dims;
@@ -257,6 +260,28 @@ StatusOr<ExitCode> RunTrackBench(const TrackBenchFlags& f) {
   return kExitOk;
 }
 
+struct JitterBankFlags {
+  std::string bank, out;
+  uint64_t rows = 0;
+  tracker::JitterOptions jitter;
+  bool quiet = false;
+};
+
+StatusOr<ExitCode> RunJitterBank(const JitterBankFlags& f) {
+  if (Status s = f.jitter.Check(); !s.ok()) return UsageError(s);
+  GB_ASSIGN_OR_RETURN(auto bank, Bank::Open(f.bank));
+  if (f.rows < bank->size())
+    return UsageError(Status::Error(
+        fmt::format("--rows {} is fewer than the bank's {} rows", f.rows, bank->size())));
+  GB_LOG_INFO("writing {} rows varied from the {} of {} to {} (seed {})", f.rows, bank->size(),
+              f.bank, f.out, f.jitter.seed);
+  GB_RETURN_IF_ERROR(tracker::WriteJitteredBank(*bank, f.rows, f.jitter, f.out, !f.quiet));
+  GB_ASSIGN_OR_RETURN(auto made, Bank::Open(f.out, false));
+  fmt::print("{}: {} rows ({:.1f} GB), the first {} those of {}\n", f.out, made->size(),
+             made->file_bytes() / 1e9, bank->size(), f.bank);
+  return kExitOk;
+}
+
 }  // namespace
 
 Runner RegisterBench(CLI::App& app) {
@@ -304,6 +329,10 @@ Runner RegisterBench(CLI::App& app) {
   knn->add_option("--rerank", f->rerank, "candidates re-ranked exactly")->capture_default_str();
   knn->add_option("--threads", f->threads, "search threads (0 = all)")->capture_default_str();
   knn->add_option("--timed", f->timed, "queries timed per setting")->capture_default_str();
+  knn->add_option("--exact-timed", f->exact_timed,
+                  "queries timed for exact search (0 = --timed; a bank larger than RAM reads the "
+                  "disk for each)")
+      ->capture_default_str();
   knn->add_option("--descriptor", f->matching.descriptor,
                   "what is matched: raw, bandpass:H or bandpass:L,H; default: the bank's own");
   knn->add_option("--tile-to", f->tile_to,
@@ -328,7 +357,31 @@ Runner RegisterBench(CLI::App& app) {
   t->index = IndexFlags::ForTracking();
   t->index.Add(track);
   t->camera.Add(track);
-  return [f, t, knn] { return ExitCodeOf(knn->parsed() ? RunKnnBench(*f) : RunTrackBench(*t)); };
+  auto j = std::make_shared<JitterBankFlags>();
+  auto* jitter = bench->add_subcommand(
+      "jitter-bank",
+      "a bank of --rows rows for search at scale: the bank's rows, then copies of them each "
+      "shifted, rescaled and noised from its own seed (not a render: for bench knn)");
+  jitter->add_option("--bank", j->bank, "source bank")->required();
+  jitter->add_option("--rows", j->rows, "rows of the new bank (at least the source's)")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  jitter->add_option("--out", j->out, "the new bank file")->required();
+  jitter->add_option("--seed", j->jitter.seed, "seed of the variations")->capture_default_str();
+  jitter->add_option("--shift", j->jitter.shift_px, "largest shift, crop pixels")
+      ->capture_default_str();
+  jitter->add_option("--gain", j->jitter.gain, "contrast varies by 1 +- this")
+      ->capture_default_str();
+  jitter->add_option("--bias", j->jitter.bias, "brightness varies by +- this (grey levels)")
+      ->capture_default_str();
+  jitter->add_option("--noise", j->jitter.noise, "Gaussian noise sigma (grey levels)")
+      ->capture_default_str();
+  jitter->add_flag("--quiet", j->quiet, "no progress bar");
+  return [f, t, j, knn, track] {
+    if (knn->parsed()) return ExitCodeOf(RunKnnBench(*f));
+    if (track->parsed()) return ExitCodeOf(RunTrackBench(*t));
+    return ExitCodeOf(RunJitterBank(*j));
+  };
 }
 
 }  // namespace gazebank::app

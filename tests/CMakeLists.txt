@@ -2,6 +2,7 @@
 include(GoogleTest)
 # The landmark test compares against dlib::shape_predictor itself.
 find_package(dlib REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)  # tests that set the thread count
 
 # Where the data beside the project lives (../shared by default); tests that need it say so
 # and are reported as skipped, never as passed, when it is absent.
@@ -71,6 +72,10 @@ gazebank_test(tracker_knn_test
   SOURCES tracker/knn_test.cpp
   LIBS gazebank_tracker xxhash)
 
+gazebank_test(tracker_knn_study_test
+  SOURCES tracker/knn_study_test.cpp
+  LIBS gazebank_tracker OpenMP::OpenMP_CXX)
+
 gazebank_test(tracker_hubness_test
   SOURCES tracker/hubness_test.cpp tracker/domain_hubs_test.cpp
   LIBS gazebank_tracker)
@@ -119,6 +124,8 @@ foreach(tool gazebank gazebank-synth gazebank-make-pack)
 endforeach()
 gazebank_cli_failure(bench_bad_list 105 "--checks.*Value x" $<TARGET_FILE:gazebank> bench knn --bank ${tmp}/missing.bank --dataset ${tmp} --checks 1,x)
 gazebank_cli_failure(bench_bad_size 2 "--size: '400': expected WIDTHxHEIGHT" $<TARGET_FILE:gazebank> bench knn --bank ${tmp}/missing.bank --dataset ${tmp} --size 400)
+gazebank_cli_failure(jitter_bad_shift 2 "shift 9 px: 0 to 4" $<TARGET_FILE:gazebank> bench jitter-bank --bank ${tmp}/missing.bank --rows 10 --out ${tmp}/j.bank --shift 9)
+gazebank_cli_failure(jitter_missing_bank 1 "missing.bank" $<TARGET_FILE:gazebank> bench jitter-bank --bank ${tmp}/missing.bank --rows 10 --out ${tmp}/j.bank)
 gazebank_cli_failure(track_bad_camera_size 2 "--camera-size" $<TARGET_FILE:gazebank> track --input x --bank ${tmp}/missing.bank --camera-size 0x3)
 gazebank_cli_failure(synth_bank_bad_crop 2 "--crop: crop geometry" $<TARGET_FILE:gazebank-synth> bank --out ${tmp}/x.bank --crop 60x38:50,19,10,19)
 gazebank_cli_failure(synth_render_bad_shard 2 "--shard: '2/2'" $<TARGET_FILE:gazebank-synth> render --out ${tmp}/r --shard 2/2)

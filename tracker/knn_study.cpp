@@ -1,17 +1,21 @@
 // SPDX-License-Identifier: MIT
 #include "tracker/knn_study.h"
 
+#include <malloc.h>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <map>
 
 #include <fmt/format.h>
 
 #include "core/angles.h"
 #include "core/log.h"
+#include "core/progress.h"
+#include "core/random.h"
 #include "tracker/gaze.h"
 
 namespace gazebank::tracker {
@@ -41,11 +45,13 @@ double TimeSearch(const KnnIndex& index, const GazeQueries& q, int batch, int ro
   return Median(ms);
 }
 
-std::vector<std::vector<Neighbor>> SearchAll(const KnnIndex& index, const GazeQueries& q, int k) {
+// Every query's k nearest, `batch` queries per search (exact search reads the bank once a batch).
+std::vector<std::vector<Neighbor>> SearchAll(const KnnIndex& index, const GazeQueries& q, int k,
+                                             size_t batch = 32) {
   std::vector<std::vector<Neighbor>> all;
-  for (size_t b = 0; b < q.eyes.size(); b += 32) {
+  for (size_t b = 0; b < q.eyes.size(); b += batch) {
     std::vector<const uint8_t*> ptrs;
-    for (size_t j = b; j < std::min(q.eyes.size(), b + 32); ++j)
+    for (size_t j = b; j < std::min(q.eyes.size(), b + batch); ++j)
       ptrs.push_back(q.eyes[j].match_data());
     std::vector<std::vector<Neighbor>> out;
     index.Search(ptrs, k, &out);
@@ -102,15 +108,17 @@ std::vector<KnnStudyRow> RunKnnStudy(const Bank& full, const GazeQueries& q,
     KnnStudyRow base;
     base.bank_size = bank->size();
     base.index = "exact";
-    base.ms_per_query = TimeSearch(exact, q, 1, o.timed_queries);
-    base.ms_per_pair = TimeSearch(exact, q, 2, o.timed_queries);
+    const int exact_timed = o.exact_timed_queries > 0 ? o.exact_timed_queries : o.timed_queries;
+    base.ms_per_query = TimeSearch(exact, q, 1, exact_timed);
+    base.ms_per_pair = TimeSearch(exact, q, 2, exact_timed);
+    base.resident_mb = ResidentAnonMb();
     base.memory_mb = bank_mb;
     base.accuracy_measured = !timing_only;
     GB_LOG_INFO("bank {}: exact {:.2f} ms/query, {:.2f} ms/pair", size, base.ms_per_query,
                 base.ms_per_pair);
     std::vector<std::vector<Neighbor>> exact_found;
     if (!timing_only) {
-      exact_found = SearchAll(exact, q, kmax);
+      exact_found = SearchAll(exact, q, kmax, 128);
       AddAccuracyRows(*bank, q, exact_found, nullptr, base, o.ks, &rows);
     } else {
       rows.push_back(base);
@@ -144,6 +152,7 @@ std::vector<KnnStudyRow> RunKnnStudy(const Bank& full, const GazeQueries& q,
           r.memory_mb = bank_mb + index.memory_bytes() / 1e6;
           r.ms_per_query = TimeSearch(*searcher, q, 1, o.timed_queries);
           r.ms_per_pair = TimeSearch(*searcher, q, 2, o.timed_queries);
+          r.resident_mb = ResidentAnonMb();
           GB_LOG_INFO("bank {}: {} {:.3f} ms/query", size, searcher->Describe(), r.ms_per_query);
           if (!timing_only) {
             AddAccuracyRows(*bank, q, SearchAll(*searcher, q, kmax), &exact_found, r, o.ks, &rows);
@@ -171,12 +180,14 @@ std::string KnnStudyRow::Name() const {
 std::string KnnStudyCsv(const std::vector<KnnStudyRow>& rows) {
   std::string out =
       "bank_size,index,pca_dims,knob,effort,rerank,k,ms_per_query,ms_per_pair,recall_at_1,"
-      "median_gaze_error_deg,mean_gaze_error_deg,memory_mb,build_s,accuracy_measured\n";
+      "median_gaze_error_deg,mean_gaze_error_deg,memory_mb,build_s,accuracy_measured,"
+      "resident_mb\n";
   for (const auto& r : rows)
-    out += fmt::format("{},{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{:.1f},{:.2f},{}\n",
-                       r.bank_size, r.index, r.pca_dims, r.knob, r.effort, r.rerank, r.k,
-                       r.ms_per_query, r.ms_per_pair, r.recall_at_1, r.median_error_deg,
-                       r.mean_error_deg, r.memory_mb, r.build_s, r.accuracy_measured ? 1 : 0);
+    out += fmt::format(
+        "{},{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{:.1f},{:.2f},{},{:.0f}\n",
+        r.bank_size, r.index, r.pca_dims, r.knob, r.effort, r.rerank, r.k, r.ms_per_query,
+        r.ms_per_pair, r.recall_at_1, r.median_error_deg, r.mean_error_deg, r.memory_mb, r.build_s,
+        r.accuracy_measured ? 1 : 0, r.resident_mb);
   return out;
 }
 
@@ -300,6 +311,96 @@ Status WriteTiledBank(const Bank& bank, uint64_t rows, const std::filesystem::pa
   }
   return w->Finish({{"generator", "gazebank bench knn (tiled, timing only)"},
                     {"tiled_from", bank.path().string()}});
+}
+
+Status JitterOptions::Check() const {
+  auto bad = [](double v, double most) { return !std::isfinite(v) || v < 0 || v > most; };
+  if (bad(shift_px, 4)) return Status::Error(fmt::format("shift {} px: 0 to 4", shift_px));
+  if (bad(gain, 0.5)) return Status::Error(fmt::format("gain {}: 0 to 0.5", gain));
+  if (bad(bias, 64)) return Status::Error(fmt::format("bias {}: 0 to 64 grey levels", bias));
+  if (bad(noise, 32)) return Status::Error(fmt::format("noise {}: 0 to 32 grey levels", noise));
+  return Status::Ok();
+}
+
+Status WriteJitteredBank(const Bank& bank, uint64_t rows, const JitterOptions& o,
+                         const std::filesystem::path& path, bool progress) {
+  if (bank.size() == 0) return Status::Error("cannot grow an empty bank");
+  GB_RETURN_IF_ERROR(o.Check());
+  const CropGeometry& crop = bank.crop();
+  const int w = crop.size.width, h = crop.size.height;
+  const size_t stride = bank.stride();
+  GB_ASSIGN_OR_RETURN(auto writer, BankWriter::Create(path, crop));
+  ProgressOptions po;
+  po.label = "jitter";
+  po.enabled = progress;
+  ProgressReporter bar(rows, po);
+  // Noise comes from one table of normal draws (from the seed), read from a random place per row:
+  // a draw per pixel would make writing 10M rows take far longer than searching them.
+  constexpr uint32_t kNoiseTable = 1 << 16;
+  std::vector<float> noise(kNoiseTable);
+  {
+    RandomStream rng(o.seed, 0, "bank-jitter-noise");
+    for (float& v : noise) v = static_cast<float>(o.noise * rng.Normal());
+  }
+  // Blocks of rows made in parallel, each row from its own random stream, then written in order.
+  constexpr uint64_t kBlock = 8192;
+  std::vector<uint8_t> block(kBlock * stride);
+  for (uint64_t b = 0; b < rows; b += kBlock) {
+    const uint64_t e = std::min(rows, b + kBlock);
+    std::fill(block.begin(), block.end(), 0);
+#pragma omp parallel for schedule(static)
+    for (int64_t i = static_cast<int64_t>(b); i < static_cast<int64_t>(e); ++i) {
+      const uint64_t src = static_cast<uint64_t>(i) % bank.size();
+      uint8_t* dst = block.data() + (i - b) * stride;
+      const cv::Mat in(h, w, CV_8U, const_cast<uint8_t*>(bank.crop_row(src)));
+      cv::Mat out(h, w, CV_8U, dst);
+      if (static_cast<uint64_t>(i) < bank.size()) {
+        in.copyTo(out);
+        continue;
+      }
+      RandomStream rng(o.seed, static_cast<uint64_t>(i), "bank-jitter");
+      const double dx = rng.Uniform(-o.shift_px, o.shift_px);
+      const double dy = rng.Uniform(-o.shift_px, o.shift_px);
+      const double gain = 1 + rng.Uniform(-o.gain, o.gain), bias = rng.Uniform(-o.bias, o.bias);
+      const cv::Matx23d shift(1, 0, dx, 0, 1, dy);
+      cv::Mat moved;
+      cv::warpAffine(in, moved, shift, in.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+      uint32_t at = rng.UniformInt(kNoiseTable);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x, at = (at + 1) % kNoiseTable) {
+          const double v = gain * moved.at<uint8_t>(y, x) + bias + noise[at];
+          out.at<uint8_t>(y, x) = cv::saturate_cast<uint8_t>(v);
+        }
+    }
+    for (uint64_t i = b; i < e; ++i) {
+      BankRecord r = bank.record(i % bank.size());
+      r.index = i;
+      GB_RETURN_IF_ERROR(writer->Add({block.data() + (i - b) * stride, stride}, r));
+    }
+    bar.Add(e - b);
+  }
+  bar.Done();
+  nlohmann::json meta = bank.info().metadata;
+  meta.erase("indices");  // its rows are not rendered sample indices
+  meta["generator"] = "gazebank bench jitter-bank (rows varied from another bank; not a render)";
+  meta["jittered_from"] = {{"path", bank.path().string()},
+                           {"rows", bank.size()},
+                           {"payload_hash", fmt::format("{:016x}", bank.info().payload_hash)}};
+  meta["jitter"] = {{"seed", o.seed},
+                    {"shift_px", o.shift_px},
+                    {"gain", o.gain},
+                    {"bias", o.bias},
+                    {"noise", o.noise}};
+  return writer->Finish(meta);
+}
+
+double ResidentAnonMb() {
+  malloc_trim(0);  // freed build buffers go back to the system before counting
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("RssAnon:", 0) == 0) return std::atof(line.c_str() + 8) / 1024.0;
+  return 0;
 }
 
 }  // namespace gazebank::tracker

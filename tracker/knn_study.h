@@ -30,6 +30,9 @@ struct KnnStudyOptions {
   int rerank = 32;
   int threads = 0;
   int timed_queries = 60;  // queries timed one by one (and in pairs)
+  // The same for exact search (0: timed_queries): on a bank larger than RAM each exact query
+  // reads the disk, so a few are enough.
+  int exact_timed_queries = 0;
   bool progress = true;
 };
 
@@ -47,6 +50,9 @@ struct KnnStudyRow {
   double recall_at_1 = 1;
   double median_error_deg = 0, mean_error_deg = 0;
   double memory_mb = 0;  // bank rows searched + index
+  // The process's anonymous resident memory after the index was built and searched (the
+  // mapped bank's pages are the page cache's, not counted): what the index costs in RAM.
+  double resident_mb = 0;
   double build_s = 0;
   bool accuracy_measured = true;  // false for timing-only (tiled) banks
   std::string Name() const;       // "exact", "faiss-ivf pca64 nprobe16"
@@ -68,5 +74,22 @@ double ReadBandwidthGBps(const Bank& bank, int threads);
 // A bank of `rows` samples made by repeating `bank`'s rows (timing only: repeated rows make
 // recall and error meaningless), written to `path`.
 Status WriteTiledBank(const Bank& bank, uint64_t rows, const std::filesystem::path& path);
+
+// A bank of `rows` samples for studying search at sizes no render here reaches (10M rows): row
+// i is row i mod n of `bank`, with its labels, and every copy after the first is moved by a
+// sub-pixel shift (uniform, up to `shift_px` in x and y), a contrast gain (1 +- `gain`), an offset
+// (+- `bias` grey levels) and Gaussian noise (sigma `noise` levels), all drawn from (seed, i), so
+// rows differ as renders of nearby eyes do. Not a render: gaze figures on it are the source
+// bank's; what it measures is search (time, recall, memory) at its size.
+struct JitterOptions {
+  uint64_t seed = 1;
+  double shift_px = 1.0, gain = 0.1, bias = 6, noise = 2;
+  Status Check() const;
+};
+Status WriteJitteredBank(const Bank& bank, uint64_t rows, const JitterOptions& options,
+                         const std::filesystem::path& path, bool progress = true);
+
+// The process's anonymous resident memory in MB (RssAnon of /proc/self/status; 0 if unknown).
+double ResidentAnonMb();
 
 }  // namespace gazebank::tracker
