@@ -25,6 +25,7 @@
 #include "core/angles.h"
 #include "core/file_io.h"
 #include "core/json_limits.h"
+#include "core/log.h"
 
 namespace gazebank {
 namespace fs = std::filesystem;
@@ -258,13 +259,13 @@ uint64_t AvailableMemoryBytes() {
     char* end = nullptr;
     const double mb = std::strtod(cap, &end);
     if (end != cap && *end == 0 && std::isfinite(mb) && mb >= 0) return uint64_t(mb * 1048576);
+    GB_LOG_WARN("GAZEBANK_AVAILABLE_MEMORY_MB={} is not a size in MB; using MemAvailable", cap);
   }
+  // A line at a time: some of meminfo's lines (HugePages_*) carry no unit.
   std::ifstream meminfo("/proc/meminfo");
-  std::string key;
-  uint64_t kb = 0;
-  std::string unit;
-  while (meminfo >> key >> kb >> unit)
-    if (key == "MemAvailable:") return kb * 1024;
+  for (std::string line; std::getline(meminfo, line);)
+    if (line.rfind("MemAvailable:", 0) == 0)
+      return std::strtoull(line.c_str() + 13, nullptr, 10) * 1024;
   return std::numeric_limits<uint64_t>::max();  // unknown: no limit
 }
 
@@ -287,10 +288,10 @@ StatusOr<std::unique_ptr<Bank>> Bank::WithDescriptor(const DescriptorSpec& spec)
   const uint64_t need = count * stride + count * stride / 4;
   if (const uint64_t free = AvailableMemoryBytes(); need > free)
     return Status::Error(fmt::format(
-        "matching {} ({} rows) with the {} descriptor holds {:.1f} GB of derived rows in memory "
-        "({:.1f} GB with an index over them), more than the {:.1f} GB available; match its stored "
+        "matching {} ({} rows) with the {} descriptor holds {:.0f} MB of derived rows in memory "
+        "({:.0f} MB with an index over them), more than the {:.0f} MB available; match its stored "
         "rows with --descriptor raw (no copy), or use a smaller bank",
-        path_.string(), count, spec.ToString(), count * stride / 1e9, need / 1e9, free / 1e9));
+        path_.string(), count, spec.ToString(), count * stride / 1e6, need / 1e6, free / 1e6));
   constexpr std::align_val_t kAlign{64};
   auto* rows = static_cast<uint8_t*>(::operator new[](std::max<size_t>(1, count * stride), kAlign));
   b->derived_ = std::shared_ptr<const void>(

@@ -143,9 +143,8 @@ TEST(DescriptorTest, BankWithDescriptorDerivesRowsAndKeepsTheCrops) {
   EXPECT_EQ(prefix->descriptor_spec(), spec);
   EXPECT_FALSE((*bank)->WithDescriptor(DescriptorSpec::BandPass(5, 1)).ok());
   // Derived rows that would not fit in the memory left are refused with what to do instead
-  // (40 rows of 2304 bytes need 92 KB, 115 KB with an index; a budget of 105 KB is too
-  // little), and raw matching,
-  // which copies nothing, still works.
+  // (40 rows of 2304 bytes need 92 KB, 115 KB with an index; a budget of 105 KB is too little),
+  // and raw matching, which copies nothing, still works.
   ::setenv("GAZEBANK_AVAILABLE_MEMORY_MB", "0.1", 1);
   auto refused = (*bank)->WithDescriptor(spec);
   auto raw = (*bank)->WithDescriptor(DescriptorSpec::Raw());
