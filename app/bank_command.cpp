@@ -15,8 +15,8 @@
 #include "core/angles.h"
 #include "core/exit_code.h"
 #include "core/log.h"
-#include "tracker/bank_build.h"
-#include "tracker/eval.h"
+#include "tracker/gaze/bank_build.h"
+#include "tracker/gaze/gaze.h"
 
 namespace gazebank::app {
 namespace {

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // `gazebank bench knn --bank FILE --dataset DIR`: the matcher's speed/accuracy study
-// (tracker/knn_study.h), written as CSV, a PNG plot and a Markdown table.
+// (tracker/studies/knn_study.h), written as CSV, a PNG plot and a Markdown table.
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
 
@@ -17,10 +17,10 @@
 #include "core/exit_code.h"
 #include "core/file_io.h"
 #include "core/log.h"
-#include "tracker/frame_source.h"
-#include "tracker/knn.h"
-#include "tracker/knn_study.h"
-#include "tracker/pipeline.h"
+#include "tracker/gaze/pipeline.h"
+#include "tracker/search/knn.h"
+#include "tracker/sources/frame_source.h"
+#include "tracker/studies/knn_study.h"
 
 namespace gazebank::app {
 namespace {
@@ -356,7 +356,7 @@ Runner RegisterBench(CLI::App& app) {
                     "time with a bank of this many rows made by repeating the bank");
   t->index = IndexFlags::ForTracking();
   t->index.Add(track);
-  t->camera.Add(track);
+  t->camera.Add(track, /*study=*/true);
   auto j = std::make_shared<JitterBankFlags>();
   auto* jitter = bench->add_subcommand(
       "jitter-bank",

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // `gazebank calibrate --input (/dev/videoN | VIDEO) --bank B --out PROFILE.json`: a window shows
-// calibration targets one at a time (tracker/calibration_session.h), the tracker's gaze is
+// calibration targets one at a time (tracker/outputs/calibration_session.h), the tracker's gaze is
 // sampled once the eye has settled on each, a per-user correction is fitted and checked on the
-// validation targets (tracker/calibration.h), and the profile is written only when the fit
+// validation targets (tracker/screen/calibration.h), and the profile is written only when the fit
 // helps; a failed or stopped calibration leaves any existing profile as it was.
 //
 // The session runs on the input's clock (frame timestamps), so a recorded session replays the
@@ -25,11 +25,11 @@
 #include "core/exit_code.h"
 #include "core/file_io.h"
 #include "core/log.h"
-#include "tracker/ann.h"
-#include "tracker/calibration.h"
-#include "tracker/calibration_session.h"
-#include "tracker/frame_source.h"
-#include "tracker/pipeline.h"
+#include "tracker/gaze/pipeline.h"
+#include "tracker/outputs/calibration_session.h"
+#include "tracker/screen/calibration.h"
+#include "tracker/search/ann.h"
+#include "tracker/sources/frame_source.h"
 
 namespace gazebank::app {
 namespace {
@@ -100,6 +100,30 @@ void PrintReport(const tracker::CalibrationResult& r) {
                r.before.eyes[i].accuracy_deg, r.before.eyes[i].accuracy_px,
                r.after.eyes[i].accuracy_deg, r.after.eyes[i].accuracy_px,
                r.after.eyes[i].precision_deg);
+}
+
+// The fit's profile, written to --out (with a warning when its accuracy is poor).
+Status WriteProfile(const CalibrateFlags& f, const tracker::ScreenGeometry& screen,
+                    const tracker::CalibrationResult& result, const Bank& bank) {
+  // What eye trackers call a poor calibration; the profile is still written (it helps), but the
+  // user should know.
+  constexpr double kPoorAccuracyDeg = 5.0;
+  if (result.after.eyes[2].accuracy_deg > kPoorAccuracyDeg)
+    GB_LOG_WARN(
+        "the validation accuracy is poor ({:.1f} deg): calibrate again with the head still "
+        "and the eyes on each dot, or use a bank closer to this camera",
+        result.after.eyes[2].accuracy_deg);
+  tracker::CalibrationProfile p;
+  p.screen = screen;
+  p.model = result.model;
+  p.eyes = result.eyes;
+  p.before = result.before;
+  p.after = result.after;
+  p.bank = tracker::BankIdentity(bank);
+  p.camera = {{"fov_deg", f.camera.fov_deg}, {"matrix", f.camera.matrix}};
+  GB_RETURN_IF_ERROR(tracker::SaveProfile(f.out, p));
+  GB_LOG_INFO("wrote {} (use it with `gazebank track --profile {}`)", f.out, f.out);
+  return Status::Ok();
 }
 
 StatusOr<ExitCode> RunCalibrate(const CalibrateFlags& f) {
@@ -187,24 +211,7 @@ StatusOr<ExitCode> RunCalibrate(const CalibrateFlags& f) {
                                          ? fmt::format(" ({} is left as it was)", f.out)
                                          : std::string()));
   PrintReport(*result);
-  // What eye trackers call a poor calibration; the profile is still written (it helps), but the
-  // user should know.
-  constexpr double kPoorAccuracyDeg = 5.0;
-  if (result->after.eyes[2].accuracy_deg > kPoorAccuracyDeg)
-    GB_LOG_WARN(
-        "the validation accuracy is poor ({:.1f} deg): calibrate again with the head still "
-        "and the eyes on each dot, or use a bank closer to this camera",
-        result->after.eyes[2].accuracy_deg);
-  tracker::CalibrationProfile p;
-  p.screen = screen;
-  p.model = result->model;
-  p.eyes = result->eyes;
-  p.before = result->before;
-  p.after = result->after;
-  p.bank = tracker::BankIdentity(*bank);
-  p.camera = {{"fov_deg", f.camera.fov_deg}, {"matrix", f.camera.matrix}};
-  GB_RETURN_IF_ERROR(tracker::SaveProfile(out, p));
-  GB_LOG_INFO("wrote {} (use it with `gazebank track --profile {}`)", f.out, f.out);
+  GB_RETURN_IF_ERROR(WriteProfile(f, screen, *result, *bank));
   return kExitOk;
 }
 
@@ -214,39 +221,49 @@ Runner RegisterCalibrate(CLI::App& app) {
   auto f = std::make_shared<CalibrateFlags>();
   auto* cmd = app.add_subcommand(
       "calibrate", "per-user calibration: look at the dots, get a profile for track --profile");
-  cmd->add_option("--input", f->input,
-                  "/dev/videoN camera or a video file (default: first camera)");
-  cmd->add_option("--bank", f->bank, "bank file (default: the default bank)");
-  AddDefaultBankAssetsFlag(cmd, &f->assets);
-  cmd->add_option("--out", f->out, "the profile to write (JSON)")->required();
-  cmd->add_option(
-      "--window", f->window,
-      "show the targets in a WxH window standing for the screen (default: full screen)");
-  cmd->add_option("--seed", f->seed, "order of the targets")->capture_default_str();
-  cmd->add_option("--settle-s", f->schedule.settle_s, "seconds before a target is sampled")
-      ->capture_default_str();
-  cmd->add_option("--dwell-s", f->schedule.dwell_s, "seconds a target is sampled")
-      ->capture_default_str();
-  cmd->add_option("--min-confidence", f->fit.min_confidence,
-                  "drop samples under this tracker confidence (0..1)")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  cmd->add_option("--outlier-deg", f->fit.outlier_deg,
-                  "drop samples this far from their target's median gaze")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  cmd->add_option("--screenshots", f->screenshots, "save the window once per target (PNG) here");
-  cmd->add_option("--landmarks", f->landmarks, "dlib 68-point shape predictor")
-      ->capture_default_str();
-  cmd->add_option("--screen-mm", f->screen.size_mm,
-                  "screen's visible area WxH in mm (default: the monitor's, else 344x194)");
-  cmd->add_option("--screen-offset-mm", f->screen.offset_mm,
-                  "the screen's top-edge centre X,Y,Z in the camera frame, mm (default 0,0,0)");
-  cmd->add_option("--screen-tilt", f->screen.tilt_deg, "screen's tilt about the camera's x axis")
-      ->capture_default_str();
-  f->index = IndexFlags::ForTracking();
-  f->index.Add(cmd);
-  f->camera.Add(cmd);
+  InGroup(cmd, kInputGroup, [&] {
+    cmd->add_option("--input", f->input,
+                    "/dev/videoN camera or a video file (default: first camera)");
+    cmd->add_option("--landmarks", f->landmarks, "dlib 68-point shape predictor")
+        ->capture_default_str();
+  });
+  InGroup(cmd, kBankGroup, [&] {
+    cmd->add_option("--bank", f->bank, "bank file (default: the default bank)");
+    AddDefaultBankAssetsFlag(cmd, &f->assets);
+    f->index = IndexFlags::ForTracking();
+    f->index.Add(cmd, IndexFlags::Scope::kTracking);
+  });
+  InGroup(cmd, kCameraGroup, [&] {
+    f->camera.Add(cmd);
+    cmd->add_option("--screen-mm", f->screen.size_mm,
+                    "screen's visible area WxH in mm (default: the monitor's, else 344x194)");
+    cmd->add_option("--screen-offset-mm", f->screen.offset_mm,
+                    "the screen's top-edge centre X,Y,Z in the camera frame, mm (default 0,0,0)");
+    cmd->add_option("--screen-tilt", f->screen.tilt_deg, "screen's tilt about the camera's x axis")
+        ->capture_default_str();
+    cmd->add_option(
+        "--window", f->window,
+        "show the targets in a WxH window standing for the screen (default: full screen)");
+  });
+  InGroup(cmd, "Calibration", [&] {
+    cmd->add_option("--out", f->out, "the profile to write (JSON)")->required();
+    cmd->add_option("--seed", f->seed, "order of the targets")->capture_default_str();
+    cmd->add_option("--settle-s", f->schedule.settle_s, "seconds before a target is sampled")
+        ->capture_default_str();
+    cmd->add_option("--dwell-s", f->schedule.dwell_s, "seconds a target is sampled")
+        ->capture_default_str();
+    cmd->add_option("--min-confidence", f->fit.min_confidence,
+                    "drop samples under this tracker confidence (0..1)")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
+    cmd->add_option("--outlier-deg", f->fit.outlier_deg,
+                    "drop samples this far from their target's median gaze")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+  });
+  InGroup(cmd, kScriptGroup, [&] {
+    cmd->add_option("--screenshots", f->screenshots, "save the window once per target (PNG) here");
+  });
   return [f] { return ExitCodeOf(RunCalibrate(*f)); };
 }
 

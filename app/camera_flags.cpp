@@ -4,21 +4,23 @@
 #include <fmt/format.h>
 
 #include "core/log.h"
-#include "tracker/ann.h"
+#include "tracker/search/ann.h"
 
 #include <cmath>
 #include <sstream>
 
 namespace gazebank::app {
 
-void CameraFlags::Add(CLI::App* cmd) {
+void CameraFlags::Add(CLI::App* cmd, bool study) {
   cmd->add_option("--fov", fov_deg,
                   "camera's horizontal field of view in degrees (for perspective; without "
                   "--camera-matrix)")
       ->capture_default_str();
   cmd->add_option("--camera-matrix", matrix, "camera intrinsics fx,fy,cx,cy in pixels");
-  cmd->add_flag("--no-perspective", no_perspective,
-                "take every eye as seen along the optical axis (the bank's view; for comparison)");
+  if (study)
+    cmd->add_flag("--no-perspective", no_perspective,
+                  "take every eye as seen along the optical axis (the bank's view; for "
+                  "comparison)");
 }
 
 StatusOr<tracker::CameraOptions> CameraFlags::Options() const {
@@ -108,12 +110,13 @@ StatusOr<std::optional<tracker::ScreenGeometry>> ScreenFlags::Geometry() const {
   return std::optional<tracker::ScreenGeometry>(g);
 }
 
-void PoseMatchFlags::Add(CLI::App* cmd) {
+void PoseMatchFlags::Add(CLI::App* cmd, bool study) {
   cmd->add_option("--pose-match", options.window_deg,
                   "prefer neighbours rendered with the camera within this many deg of where the "
-                  "head pose puts it (0: off; README \"Head pose in the match\")")
+                  "head pose puts it (0: off; docs/results/head-pose-match.md)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  if (!study) return;
   cmd->add_flag("--pose-match-yaw-only", options.yaw_only,
                 "--pose-match: compare the camera's yaw only, not its pitch");
   cmd->add_flag("--pose-match-pitch-only", options.pitch_only,
@@ -142,8 +145,8 @@ void EyeSizeMatchFlags::Add(CLI::App* cmd) {
   cmd->add_option("--eye-size-match", options.max_ratio,
                   "prefer neighbours rendered from an eye whose width at the sensor is within "
                   "this factor of the query eye's width in the frame (0: off; needs a bank "
-                  "rendered with the capture model's eye size; README \"The eye's pixel size in "
-                  "the match\")")
+                  "rendered with the capture model's eye size; "
+                  "docs/results/eye-size-match.md)")
       ->check(kEyeSizeRatio)
       ->capture_default_str();
   cmd->add_option("--eye-size-candidates", options.candidates,

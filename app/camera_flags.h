@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The camera flags of the commands that turn real eyes into gaze (`track`, `live`, `eval video`,
-// `bench track`): --fov, --camera-matrix, --no-perspective (tracker/camera.h); and where the screen
-// is, for the point of gaze (`track`, `live`, `heatmap`: --screen and its geometry,
-// tracker/screen.h, or a calibration profile's screen).
+// `bench track`): --fov, --camera-matrix, --no-perspective (tracker/face/camera.h); and where the
+// screen is, for the point of gaze (`track`, `live`, `heatmap`: --screen and its geometry,
+// tracker/screen/screen.h, or a calibration profile's screen).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -12,11 +12,11 @@
 
 #include "core/bank.h"
 #include "core/status.h"
-#include "tracker/calibration.h"
-#include "tracker/camera.h"
-#include "tracker/eye_size_match.h"
-#include "tracker/pose_match.h"
-#include "tracker/screen.h"
+#include "tracker/face/camera.h"
+#include "tracker/gaze/eye_size_match.h"
+#include "tracker/gaze/pose_match.h"
+#include "tracker/screen/calibration.h"
+#include "tracker/screen/screen.h"
 
 namespace gazebank::app {
 
@@ -25,7 +25,8 @@ struct CameraFlags {
   std::string matrix;  // "fx,fy,cx,cy"; empty: from --fov
   bool no_perspective = false;
 
-  void Add(CLI::App* cmd);
+  // `study`: also --no-perspective (the old orthographic reading, for comparison: eval, bench).
+  void Add(CLI::App* cmd, bool study = false);
   StatusOr<tracker::CameraOptions> Options() const;  // an error names the flag
 };
 
@@ -39,15 +40,17 @@ struct ScreenFlags {
   StatusOr<std::optional<tracker::ScreenGeometry>> Geometry() const;
 };
 
-// Head pose in the match (tracker/pose_match.h): --pose-match DEG, --pose-match-yaw-only,
-// --pose-candidates N.
+// Head pose in the match (tracker/gaze/pose_match.h): --pose-match DEG; for studies also
+// --pose-match-yaw-only, --pose-match-pitch-only (each gained less on rendered truth than both
+// axes, docs/results/head-pose-match.md) and --pose-candidates N.
 struct PoseMatchFlags {
   tracker::PoseMatchOptions options;
-  void Add(CLI::App* cmd);
+  void Add(CLI::App* cmd, bool study = false);
 };
 
-// The eye's pixel size in the match (tracker/eye_size_match.h): --eye-size-match RATIO,
-// --eye-size-candidates N.
+// The eye's pixel size in the match (tracker/gaze/eye_size_match.h): --eye-size-match RATIO,
+// --eye-size-candidates N. A study option (`eval gaze`, `eval video`): it gained nothing on
+// rendered truth (docs/results/eye-size-match.md), so the tracking commands do not offer it.
 struct EyeSizeMatchFlags {
   tracker::EyeSizeMatchOptions options;
   void Add(CLI::App* cmd);

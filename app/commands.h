@@ -6,10 +6,29 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <vector>
 
 namespace gazebank::app {
 
 using Runner = std::function<int()>;
+
+// Help headings shared by the tracking commands (`track`, `live`, `calibrate`).
+inline constexpr const char* kInputGroup = "Input";
+inline constexpr const char* kBankGroup = "Bank and search";
+inline constexpr const char* kCameraGroup = "Camera and screen";
+inline constexpr const char* kOutputGroup = "Outputs";
+inline constexpr const char* kStreamGroup = "Streaming";
+inline constexpr const char* kScriptGroup = "Scripting and tests";
+
+// Lists the options that `add` adds to `cmd` under the help heading `group` (CLI11's option
+// groups of the help; parsing is unchanged).
+template <class AddOptions>
+void InGroup(CLI::App* cmd, const char* group, AddOptions&& add) {
+  const size_t before = cmd->get_options().size();
+  add();
+  const std::vector<CLI::Option*> options = cmd->get_options();
+  for (size_t i = before; i < options.size(); ++i) options[i]->group(group);
+}
 
 Runner RegisterInspect(CLI::App& app);
 Runner RegisterBankBuild(CLI::App& app);

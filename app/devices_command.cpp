@@ -10,7 +10,7 @@
 #include "app/commands.h"
 #include "core/exit_code.h"
 #include "core/log.h"
-#include "tracker/v4l2_source.h"
+#include "tracker/sources/v4l2_source.h"
 
 namespace gazebank::app {
 namespace {

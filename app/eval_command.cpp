@@ -2,7 +2,7 @@
 // `gazebank eval realism --bank FILE --images DIR`: the paper's pixel error of real eyes.
 // `gazebank eval gaze --bank FILE --dataset DIR`: gaze error on a labelled rendered set.
 // `gazebank eval video --input CLIP --bank FILE [--looks-at camera]`: label-free measures of
-// gaze on real video (tracker/video_eval.h).
+// gaze on real video (tracker/studies/video_eval.h).
 // Each ends with one machine-readable line (key=value, or a JSON object with --json).
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
@@ -20,12 +20,12 @@
 #include "core/file_io.h"
 #include "core/log.h"
 #include "core/progress.h"
-#include "tracker/corner_noise_study.h"
-#include "tracker/dataset.h"
-#include "tracker/eval.h"
-#include "tracker/frame_source.h"
-#include "tracker/pipeline.h"
-#include "tracker/video_eval.h"
+#include "tracker/gaze/pipeline.h"
+#include "tracker/sources/dataset.h"
+#include "tracker/sources/frame_source.h"
+#include "tracker/studies/corner_noise_study.h"
+#include "tracker/studies/eval.h"
+#include "tracker/studies/video_eval.h"
 
 namespace gazebank::app {
 namespace {
@@ -128,10 +128,12 @@ StatusOr<ExitCode> RunRealism(const RealismFlags& f) {
 struct GazeFlags {
   std::string bank, dataset, size, csv;
   uint64_t limit = 0;
-  int k = 1;
+  // What `track` runs (k, the bank's own descriptor, its search), so that a user who checks the
+  // tracker's accuracy measures what they use; the paper's k = 1 and exact search by flag.
+  int k = tracker::kDefaultNeighbours;
   bool json = false;
-  IndexFlags index;
-  // Landmark-noise study (tracker/corner_noise_study.h), when corner_noise is given.
+  IndexFlags index = IndexFlags::ForTracking();
+  // Landmark-noise study (tracker/studies/corner_noise_study.h), when corner_noise is given.
   std::optional<double> corner_noise;
   tracker::CornerNoiseOptions noise;
   bool no_corner_filter = false, no_gaze_filter = false;
@@ -279,6 +281,132 @@ std::string Num(double v, int decimals) {
 }
 nlohmann::json JsonNum(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
+// The real crops' pixel error to their nearest raw bank crop (the paper's realism, exact) for
+// each measured eye of the frame's first face, and the (real, matched) crop pairs of the sheet.
+std::array<double, 2> RealCropErrors(const tracker::GazeResult& r, const Bank& bank,
+                                     const Bank& raw_bank, const tracker::ExactIndex& realism_index,
+                                     std::vector<tracker::CropPair>* pairs) {
+  std::array<double, 2> pixel_error{tracker::VideoFrameMetrics::kNone,
+                                    tracker::VideoFrameMetrics::kNone};
+  if (!r.faces.empty()) {
+    std::vector<tracker::PreparedEye> eyes;
+    std::vector<int> which;
+    for (int e = 0; e < 2; ++e) {
+      const tracker::EyeResult& er = r.faces.front().eyes[e];
+      if (!er.measured) continue;
+      auto p = tracker::PrepareCrop(er.crop, bank.crop());
+      if (!p.ok()) continue;
+      eyes.push_back(std::move(p).value());
+      which.push_back(e);
+    }
+    std::vector<const uint8_t*> batch;
+    for (const auto& e : eyes) batch.push_back(e.descriptor.data());
+    std::vector<std::vector<tracker::Neighbor>> found;
+    if (!batch.empty()) realism_index.Search(batch, 1, &found);
+    for (size_t i = 0; i < eyes.size(); ++i) {
+      if (found[i].empty()) continue;
+      const int e = which[i];
+      pixel_error[e] = tracker::ExactDistance(eyes[i].normalised, raw_bank, found[i][0].row);
+      const tracker::EyeResult& er = r.faces.front().eyes[e];
+      pairs->push_back({r.frame, e, tracker::NormalisedToImage(eyes[i].normalised),
+                        er.neighbor_crop, er.pixel_error});
+    }
+  }
+  return pixel_error;
+}
+
+// Per-frame measures as CSV, written whole or not at all.
+Status WriteVideoCsv(const std::string& path, const tracker::VideoEvaluator& evaluator) {
+  std::string text =
+      "frame,face,eye0_measured,eye1_measured,eye0_pitch_deg,eye0_yaw_deg,eye1_pitch_deg,"
+      "eye1_yaw_deg,eye0_pixel_error,eye1_pixel_error,disagreement_deg,jitter_deg,"
+      "camera_angle_deg,yaw_offset_deg,pitch_offset_deg,eye0_neighbor_row,eye1_neighbor_row\n";
+  for (const auto& m : evaluator.frames())
+    text +=
+        fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", m.frame, int(m.face),
+                    int(m.measured[0]), int(m.measured[1]), Num(m.pitch_deg[0], 3),
+                    Num(m.yaw_deg[0], 3), Num(m.pitch_deg[1], 3), Num(m.yaw_deg[1], 3),
+                    Num(m.pixel_error[0], 4), Num(m.pixel_error[1], 4), Num(m.disagreement_deg, 3),
+                    Num(m.jitter_deg, 3), Num(m.camera_angle_deg, 3), Num(m.yaw_offset_deg, 3),
+                    Num(m.pitch_offset_deg, 3), m.neighbor_row[0], m.neighbor_row[1]);
+  GB_RETURN_IF_ERROR(WriteFileAtomic(path, text));
+  GB_LOG_INFO("wrote {}", path);
+  return Status::Ok();
+}
+
+// The sheet of real crops beside the bank crops they matched, pairs spread evenly over the clip.
+Status WriteVideoSheet(const VideoFlags& f, const std::vector<tracker::CropPair>& pairs) {
+  std::vector<tracker::CropPair> shown;
+  const size_t n = std::min<size_t>(static_cast<size_t>(std::max(1, f.sheet_pairs)), pairs.size());
+  for (size_t i = 0; i < n; ++i)
+    shown.push_back(pairs[n > 1 ? i * (pairs.size() - 1) / (n - 1) : 0]);
+  if (!cv::imwrite(f.sheet, tracker::CropPairSheet(shown)))
+    return Status::Error(fmt::format("cannot write {}", f.sheet));
+  GB_LOG_INFO("wrote {} ({} pairs: real crop, then the bank crop it was matched to)", f.sheet,
+              shown.size());
+  return Status::Ok();
+}
+
+// The summary as one JSON object (`--json`).
+nlohmann::json VideoJson(const VideoFlags& f, const tracker::VideoEvalSummary& s, const Bank& bank,
+                         const tracker::PipelineOptions& po, const std::string& index,
+                         bool perspective, double secs) {
+  nlohmann::json j = {
+      {"frames", s.frames},
+      {"frames_with_face", s.frames_with_face},
+      {"both_eyes_share", s.both_eyes_share},
+      {"median_disagreement_deg", JsonNum(s.median_disagreement_deg)},
+      {"median_pixel_error", JsonNum(s.median_pixel_error)},
+      {"median_jitter_deg", JsonNum(s.median_jitter_deg)},
+      {"median_yaw_deg", {JsonNum(s.median_yaw_deg[0]), JsonNum(s.median_yaw_deg[1])}},
+      {"median_pitch_deg", {JsonNum(s.median_pitch_deg[0]), JsonNum(s.median_pitch_deg[1])}},
+      {"top_neighbor_share", {JsonNum(s.top_neighbor_share[0]), JsonNum(s.top_neighbor_share[1])}},
+      {"distinct_neighbors", {s.distinct_neighbors[0], s.distinct_neighbors[1]}},
+      {"bank", f.bank},
+      {"bank_size", bank.size()},
+      {"descriptor", bank.descriptor_spec().ToString()},
+      {"index", index},
+      {"k", f.k},
+      {"perspective", perspective},
+      {"seconds", secs}};
+  if (po.pose_match.enabled()) j["pose_match"] = po.pose_match.ToJson();
+  if (po.eye_size_match.enabled()) j["eye_size_match"] = po.eye_size_match.ToJson();
+  if (s.looks_at_camera) {
+    j["median_camera_angle_deg"] = JsonNum(s.median_camera_angle_deg);
+    j["median_yaw_offset_deg"] = JsonNum(s.median_yaw_offset_deg);
+    j["median_pitch_offset_deg"] = JsonNum(s.median_pitch_offset_deg);
+    j["share_within"] = JsonNum(s.share_within);
+    j["within_deg"] = s.within_deg;
+  }
+  return j;
+}
+
+// The summary for people, ending with one key=value line for scripts.
+void PrintVideoSummary(const tracker::VideoEvalSummary& s, double secs) {
+  fmt::print("{} frames ({:.1f} s), a face in {}, both eyes measured in {:.0f}%\n", s.frames, secs,
+             s.frames_with_face, 100 * s.both_eyes_share);
+  fmt::print("  median yaw / pitch: eye 0 {} / {} deg, eye 1 {} / {} deg\n",
+             Num(s.median_yaw_deg[0], 1), Num(s.median_pitch_deg[0], 1),
+             Num(s.median_yaw_deg[1], 1), Num(s.median_pitch_deg[1], 1));
+  fmt::print(
+      "  nearest bank crops: eye 0 {} distinct, the most frequent in {}% of its frames; eye 1 "
+      "{} distinct, {}%\n",
+      s.distinct_neighbors[0], Num(100 * s.top_neighbor_share[0], 0), s.distinct_neighbors[1],
+      Num(100 * s.top_neighbor_share[1], 0));
+  std::string line = fmt::format(
+      "median_disagreement_deg={} median_pixel_error={} median_jitter_deg={} "
+      "both_eyes_share={:.3f} top_neighbor_share={},{}",
+      Num(s.median_disagreement_deg, 2), Num(s.median_pixel_error, 4), Num(s.median_jitter_deg, 2),
+      s.both_eyes_share, Num(s.top_neighbor_share[0], 3), Num(s.top_neighbor_share[1], 3));
+  if (s.looks_at_camera)
+    line += fmt::format(
+        " median_camera_angle_deg={} median_yaw_offset_deg={} median_pitch_offset_deg={} "
+        "share_within_{:.0f}deg={}",
+        Num(s.median_camera_angle_deg, 2), Num(s.median_yaw_offset_deg, 2),
+        Num(s.median_pitch_offset_deg, 2), s.within_deg, Num(s.share_within, 3));
+  fmt::print("{}\n", line);
+}
+
 StatusOr<ExitCode> RunVideo(const VideoFlags& f) {
   if (!f.looks_at.empty() && f.looks_at != "camera")
     return UsageError(
@@ -326,32 +454,8 @@ StatusOr<ExitCode> RunVideo(const VideoFlags& f) {
     }
     if (!*next) break;
     const tracker::GazeResult r = pipeline->Process(frame);
-    std::array<double, 2> pixel_error{tracker::VideoFrameMetrics::kNone,
-                                      tracker::VideoFrameMetrics::kNone};
-    if (!r.faces.empty()) {
-      std::vector<tracker::PreparedEye> eyes;
-      std::vector<int> which;
-      for (int e = 0; e < 2; ++e) {
-        const tracker::EyeResult& er = r.faces.front().eyes[e];
-        if (!er.measured) continue;
-        auto p = tracker::PrepareCrop(er.crop, bank->crop());
-        if (!p.ok()) continue;
-        eyes.push_back(std::move(p).value());
-        which.push_back(e);
-      }
-      std::vector<const uint8_t*> batch;
-      for (const auto& e : eyes) batch.push_back(e.descriptor.data());
-      std::vector<std::vector<tracker::Neighbor>> found;
-      if (!batch.empty()) realism_index.Search(batch, 1, &found);
-      for (size_t i = 0; i < eyes.size(); ++i) {
-        if (found[i].empty()) continue;
-        const int e = which[i];
-        pixel_error[e] = tracker::ExactDistance(eyes[i].normalised, *raw_bank, found[i][0].row);
-        const tracker::EyeResult& er = r.faces.front().eyes[e];
-        pairs.push_back({r.frame, e, tracker::NormalisedToImage(eyes[i].normalised),
-                         er.neighbor_crop, er.pixel_error});
-      }
-    }
+    const std::array<double, 2> pixel_error =
+        RealCropErrors(r, *bank, *raw_bank, realism_index, &pairs);
     evaluator.Add(r, pixel_error);
     progress.Add();
   }
@@ -359,100 +463,25 @@ StatusOr<ExitCode> RunVideo(const VideoFlags& f) {
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const tracker::VideoEvalSummary s = evaluator.Summary();
   if (s.frames == 0) return Status::Error(fmt::format("{}: no frames", f.input));
-  if (!f.csv.empty()) {
-    std::string text =
-        "frame,face,eye0_measured,eye1_measured,eye0_pitch_deg,eye0_yaw_deg,eye1_pitch_deg,"
-        "eye1_yaw_deg,eye0_pixel_error,eye1_pixel_error,disagreement_deg,jitter_deg,"
-        "camera_angle_deg,yaw_offset_deg,pitch_offset_deg,eye0_neighbor_row,eye1_neighbor_row\n";
-    for (const auto& m : evaluator.frames())
-      text += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", m.frame,
-                          int(m.face), int(m.measured[0]), int(m.measured[1]),
-                          Num(m.pitch_deg[0], 3), Num(m.yaw_deg[0], 3), Num(m.pitch_deg[1], 3),
-                          Num(m.yaw_deg[1], 3), Num(m.pixel_error[0], 4), Num(m.pixel_error[1], 4),
-                          Num(m.disagreement_deg, 3), Num(m.jitter_deg, 3),
-                          Num(m.camera_angle_deg, 3), Num(m.yaw_offset_deg, 3),
-                          Num(m.pitch_offset_deg, 3), m.neighbor_row[0], m.neighbor_row[1]);
-    GB_RETURN_IF_ERROR(WriteFileAtomic(f.csv, text));
-    GB_LOG_INFO("wrote {}", f.csv);
-  }
-  if (!f.sheet.empty()) {
-    // Pairs spread evenly over the clip.
-    std::vector<tracker::CropPair> shown;
-    const size_t n =
-        std::min<size_t>(static_cast<size_t>(std::max(1, f.sheet_pairs)), pairs.size());
-    for (size_t i = 0; i < n; ++i)
-      shown.push_back(pairs[n > 1 ? i * (pairs.size() - 1) / (n - 1) : 0]);
-    if (!cv::imwrite(f.sheet, tracker::CropPairSheet(shown)))
-      return Status::Error(fmt::format("cannot write {}", f.sheet));
-    GB_LOG_INFO("wrote {} ({} pairs: real crop, then the bank crop it was matched to)", f.sheet,
-                shown.size());
-  }
+  if (!f.csv.empty()) GB_RETURN_IF_ERROR(WriteVideoCsv(f.csv, evaluator));
+  if (!f.sheet.empty()) GB_RETURN_IF_ERROR(WriteVideoSheet(f, pairs));
   if (!stream_error.ok())
     GB_LOG_ERROR("the input failed after {} frames: {} (measured up to there)", s.frames,
                  stream_error.message());
-  nlohmann::json j = {
-      {"frames", s.frames},
-      {"frames_with_face", s.frames_with_face},
-      {"both_eyes_share", s.both_eyes_share},
-      {"median_disagreement_deg", JsonNum(s.median_disagreement_deg)},
-      {"median_pixel_error", JsonNum(s.median_pixel_error)},
-      {"median_jitter_deg", JsonNum(s.median_jitter_deg)},
-      {"median_yaw_deg", {JsonNum(s.median_yaw_deg[0]), JsonNum(s.median_yaw_deg[1])}},
-      {"median_pitch_deg", {JsonNum(s.median_pitch_deg[0]), JsonNum(s.median_pitch_deg[1])}},
-      {"top_neighbor_share", {JsonNum(s.top_neighbor_share[0]), JsonNum(s.top_neighbor_share[1])}},
-      {"distinct_neighbors", {s.distinct_neighbors[0], s.distinct_neighbors[1]}},
-      {"bank", f.bank},
-      {"bank_size", bank->size()},
-      {"descriptor", bank->descriptor_spec().ToString()},
-      {"index", pipeline->index().Describe()},
-      {"k", f.k},
-      {"perspective", camera->perspective},
-      {"seconds", secs}};
-  if (po.pose_match.enabled()) j["pose_match"] = po.pose_match.ToJson();
-  if (po.eye_size_match.enabled()) j["eye_size_match"] = po.eye_size_match.ToJson();
-  if (s.looks_at_camera) {
-    j["median_camera_angle_deg"] = JsonNum(s.median_camera_angle_deg);
-    j["median_yaw_offset_deg"] = JsonNum(s.median_yaw_offset_deg);
-    j["median_pitch_offset_deg"] = JsonNum(s.median_pitch_offset_deg);
-    j["share_within"] = JsonNum(s.share_within);
-    j["within_deg"] = s.within_deg;
-  }
-  if (f.json) {
+  const nlohmann::json j =
+      VideoJson(f, s, *bank, po, pipeline->index().Describe(), camera->perspective, secs);
+  if (f.json)
     fmt::print("{}\n", j.dump());
-  } else {
-    fmt::print("{} frames ({:.1f} s), a face in {}, both eyes measured in {:.0f}%\n", s.frames,
-               secs, s.frames_with_face, 100 * s.both_eyes_share);
-    fmt::print("  median yaw / pitch: eye 0 {} / {} deg, eye 1 {} / {} deg\n",
-               Num(s.median_yaw_deg[0], 1), Num(s.median_pitch_deg[0], 1),
-               Num(s.median_yaw_deg[1], 1), Num(s.median_pitch_deg[1], 1));
-    fmt::print(
-        "  nearest bank crops: eye 0 {} distinct, the most frequent in {}% of its frames; eye 1 "
-        "{} distinct, {}%\n",
-        s.distinct_neighbors[0], Num(100 * s.top_neighbor_share[0], 0), s.distinct_neighbors[1],
-        Num(100 * s.top_neighbor_share[1], 0));
-    std::string line = fmt::format(
-        "median_disagreement_deg={} median_pixel_error={} median_jitter_deg={} "
-        "both_eyes_share={:.3f} top_neighbor_share={},{}",
-        Num(s.median_disagreement_deg, 2), Num(s.median_pixel_error, 4),
-        Num(s.median_jitter_deg, 2), s.both_eyes_share, Num(s.top_neighbor_share[0], 3),
-        Num(s.top_neighbor_share[1], 3));
-    if (s.looks_at_camera)
-      line += fmt::format(
-          " median_camera_angle_deg={} median_yaw_offset_deg={} median_pitch_offset_deg={} "
-          "share_within_{:.0f}deg={}",
-          Num(s.median_camera_angle_deg, 2), Num(s.median_yaw_offset_deg, 2),
-          Num(s.median_pitch_offset_deg, 2), s.within_deg, Num(s.share_within, 3));
-    fmt::print("{}\n", line);
-  }
+  else
+    PrintVideoSummary(s, secs);
   return stream_error.ok() ? kExitOk : kExitIncomplete;
 }
 
 }  // namespace
 
-Runner RegisterEval(CLI::App& app) {
-  auto* eval = app.add_subcommand("eval", "measure realism or gaze accuracy of a bank");
-  eval->require_subcommand(1);
-  auto rf = std::make_shared<RealismFlags>();
+namespace {
+
+CLI::App* AddRealismCommand(CLI::App* eval, const std::shared_ptr<RealismFlags>& rf) {
   auto* realism = eval->add_subcommand(
       "realism", "pixel error of real aligned eye images (e.g. MPIIGaze) to their nearest crop");
   realism->add_option("--bank", rf->bank, "bank file")->required();
@@ -467,11 +496,15 @@ Runner RegisterEval(CLI::App& app) {
       ->capture_default_str();
   rf->index.descriptor = "raw";  // the paper's measure; another descriptor picks other neighbours
   rf->index.Add(realism);
-  auto gf = std::make_shared<GazeFlags>();
+  return realism;
+}
+
+CLI::App* AddGazeCommand(CLI::App* eval, const std::shared_ptr<GazeFlags>& gf) {
   auto* gaze = eval->add_subcommand("gaze", "gaze error on a labelled UnityEyes-format folder");
   gaze->add_option("--bank", gf->bank, "bank file")->required();
   gaze->add_option("--dataset", gf->dataset, "folder of <n>.jpg|png + <n>.json")->required();
-  gaze->add_option("--k", gf->k, "neighbours blended (1 = the paper)")->capture_default_str();
+  gaze->add_option("--k", gf->k, "neighbours blended (the tracker's; 1 = the paper)")
+      ->capture_default_str();
   gaze->add_option("--size", gf->size, "image size WxH of original UnityEyes files");
   gaze->add_option("--csv", gf->csv, "write per-sample errors");
   gaze->add_flag("--json", gf->json, "print one JSON object instead of text");
@@ -520,7 +553,10 @@ Runner RegisterEval(CLI::App& app) {
   gaze->add_option("--seed", gf->noise.seed, "--corner-noise: seed of the noise")
       ->capture_default_str();
   gf->index.Add(gaze);
-  auto vf = std::make_shared<VideoFlags>();
+  return gaze;
+}
+
+CLI::App* AddVideoCommand(CLI::App* eval, const std::shared_ptr<VideoFlags>& vf) {
   auto* video = eval->add_subcommand(
       "video",
       "label-free gaze measures on a real clip: two-eye agreement, jitter, realism, "
@@ -550,10 +586,25 @@ Runner RegisterEval(CLI::App& app) {
                    "move dlib's medial corners this many crop pixels towards the lateral ones "
                    "(for measuring the corner convention)")
       ->capture_default_str();
-  vf->index.Add(video);  // exact by default: measurements must be reproducible
-  vf->camera.Add(video);
-  vf->pose_match.Add(video);
+  vf->index = IndexFlags::ForTracking();  // what track runs; every index is seeded: reproducible
+  vf->index.Add(video);
+  vf->camera.Add(video, /*study=*/true);
+  vf->pose_match.Add(video, /*study=*/true);
   vf->eye_size_match.Add(video);
+  return video;
+}
+
+}  // namespace
+
+Runner RegisterEval(CLI::App& app) {
+  auto* eval = app.add_subcommand("eval", "measure realism or gaze accuracy of a bank");
+  eval->require_subcommand(1);
+  auto rf = std::make_shared<RealismFlags>();
+  auto gf = std::make_shared<GazeFlags>();
+  auto vf = std::make_shared<VideoFlags>();
+  CLI::App* realism = AddRealismCommand(eval, rf);
+  AddGazeCommand(eval, gf);
+  CLI::App* video = AddVideoCommand(eval, vf);
   return [=] {
     if (video->parsed()) return ExitCodeOf(RunVideo(*vf));
     return ExitCodeOf(realism->parsed() ? RunRealism(*rf) : RunGaze(*gf));

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // `gazebank heatmap --csv F (--profile P | --screen ...) --out PNG [--background IMG]`: where a
-// recording looked, as fixation heat over the screen (tracker/heatmap.h). The picture (and the
-// fixations, with --fixations) are written whole or not at all.
+// recording looked, as fixation heat over the screen (tracker/screen/heatmap.h). The picture (and
+// the fixations, with --fixations) are written whole or not at all.
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -15,7 +15,7 @@
 #include "core/file_io.h"
 #include "core/image_io.h"
 #include "core/log.h"
-#include "tracker/heatmap.h"
+#include "tracker/screen/heatmap.h"
 
 namespace gazebank::app {
 namespace {

@@ -11,7 +11,7 @@
 #include "core/exit_code.h"
 #include "core/log.h"
 #include "core/progress.h"
-#include "tracker/ann.h"
+#include "tracker/search/ann.h"
 
 namespace gazebank::app {
 namespace {

@@ -8,12 +8,14 @@
 
 #include "core/geometry.h"
 #include "core/log.h"
-#include "tracker/domain_hubs.h"
-#include "tracker/hubness.h"
+#include "tracker/gaze/domain_hubs.h"
+#include "tracker/search/hubness.h"
 
 namespace gazebank::app {
 
-void IndexFlags::Add(CLI::App* cmd) {
+void IndexFlags::Add(CLI::App* cmd, Scope scope) {
+  const bool all = scope == Scope::kAll;
+  any_saved_build = !all;
   std::vector<std::string> kinds = {"exact"};
   kinds.insert(kinds.end(), tracker::AnnKinds().begin(), tracker::AnnKinds().end());
   cmd->add_option("--index", kind,
@@ -21,60 +23,56 @@ void IndexFlags::Add(CLI::App* cmd) {
                   "or faiss-ivfpq")
       ->check(CLI::IsMember(kinds))
       ->capture_default_str();
-  cmd->add_option("--descriptor", descriptor,
-                  "what is matched: raw, bandpass:H or bandpass:L,H (sigmas in crop pixels); "
-                  "default: the bank's own")
-      ->check(CLI::Validator(
-          [](std::string& text) {
-            auto parsed = DescriptorSpec::Parse(text);
-            return parsed.ok() ? std::string() : parsed.message();
-          },
-          "DESCRIPTOR"));
+  if (all)
+    cmd->add_option("--descriptor", descriptor,
+                    "what is matched: raw, bandpass:H or bandpass:L,H (sigmas in crop pixels); "
+                    "default: the bank's own")
+        ->check(CLI::Validator(
+            [](std::string& text) {
+              auto parsed = DescriptorSpec::Parse(text);
+              return parsed.ok() ? std::string() : parsed.message();
+            },
+            "DESCRIPTOR"));
   cmd->add_option("--threads", threads, "search threads (0 = all cores)")->capture_default_str();
-  cmd->add_option("--pca-dims", ann.pca_dims, "approximate: reduced dimensions")
-      ->capture_default_str();
+  if (all) {
+    cmd->add_option("--pca-dims", ann.pca_dims, "approximate: reduced dimensions")
+        ->capture_default_str();
+    cmd->add_option("--index-seed", ann.seed, "approximate: seed of the index build")
+        ->capture_default_str();
+  }
   cmd->add_option("--rerank", ann.rerank, "approximate: candidates re-ranked exactly")
-      ->capture_default_str();
-  cmd->add_option("--index-seed", ann.seed, "approximate: seed of the index build")
       ->capture_default_str();
   cmd->add_option("--checks", ann.checks, "flann: leaves checked per query (-1 = every leaf)")
       ->capture_default_str();
-  cmd->add_option("--branching", ann.branching, "flann: k-means tree branching")
-      ->capture_default_str();
-  cmd->add_option("--nlist", ann.nlist, "faiss-ivf/ivfpq: cells (0 = about 4 sqrt(rows))")
-      ->capture_default_str();
+  if (all) {
+    cmd->add_option("--branching", ann.branching, "flann: k-means tree branching")
+        ->capture_default_str();
+    cmd->add_option("--nlist", ann.nlist, "faiss-ivf/ivfpq: cells (0 = about 4 sqrt(rows))")
+        ->capture_default_str();
+  }
   cmd->add_option("--nprobe", ann.nprobe, "faiss-ivf/ivfpq: cells visited per query")
       ->capture_default_str();
-  cmd->add_option("--pq-m", ann.pq_m, "faiss-ivfpq: bytes per row (sub-quantisers)")
-      ->capture_default_str();
-  cmd->add_option("--hnsw-m", ann.hnsw_m, "faiss-hnsw: links per node")->capture_default_str();
+  if (all) {
+    cmd->add_option("--pq-m", ann.pq_m, "faiss-ivfpq: bytes per row (sub-quantisers)")
+        ->capture_default_str();
+    cmd->add_option("--hnsw-m", ann.hnsw_m, "faiss-hnsw: links per node")->capture_default_str();
+  }
   cmd->add_option("--ef-search", ann.ef_search, "faiss-hnsw: candidates kept while searching")
       ->capture_default_str();
   cmd->add_option("--index-file", index_file,
                   "a saved index to load (`gazebank index-build`); default: BANK.<index> when it "
-                  "matches");
-  cmd->add_flag("--no-saved-index", no_saved_index, "build the index even when one is saved");
-  cmd->add_option("--hub-k", hub_k,
-                  "hub correction: re-rank candidates by distance / sqrt(the row's mean distance "
-                  "to its K nearest bank rows); 0 = off (scales cached as BANK.hubs-K)")
-      ->check(CLI::Range(0, 1000))
-      ->capture_default_str();
-  cmd->add_option("--hub-pool", hub_pool, "hub correction: nearest candidates re-ranked")
-      ->check(CLI::Range(1, 10000))
-      ->capture_default_str();
+                  "exists");
+  if (all) AddStudyHubs(cmd);
   cmd->add_option("--domain-hubs", domain_hub_k,
                   "query-domain hub correction: re-rank candidates by distance / sqrt(the row's "
-                  "mean distance to its K nearest --domain-eyes); 0 = off")
+                  "mean distance to its K nearest --domain-eyes); 0 = off "
+                  "(docs/results/domain-hubs.md)")
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
   cmd->add_option("--domain-eyes", domain_eyes,
-                  "--domain-hubs: a folder of unlabelled eyes like the queries (eye crops, e.g. "
-                  "MPIIGaze's normalised eyes, or rendered samples with JSON); never the clip "
-                  "that is measured");
-  cmd->add_option("--domain-crop", domain_crop,
-                  "--domain-hubs: the geometry of the --domain-eyes crops (paper, mpiigaze, or "
-                  "WxH:mx,my,lx,ly)")
-      ->capture_default_str();
+                  "--domain-hubs: a folder of unlabelled eyes like the queries (eye crops in "
+                  "MPIIGaze's geometry, or rendered samples with JSON); never the clip that is "
+                  "measured");
   // Option values that only make sense together (pq_m dividing pca_dims, ...) are checked once
   // parsing is done, as CLI11 checks single values: a usage error before anything is opened.
   cmd->parse_complete_callback([this] {
@@ -83,6 +81,22 @@ void IndexFlags::Add(CLI::App* cmd) {
     if (Status s = Ann().Check(); !s.ok())
       throw CLI::ValidationError("--index " + kind, s.message());
   });
+}
+
+void IndexFlags::AddStudyHubs(CLI::App* cmd) {
+  cmd->add_flag("--no-saved-index", no_saved_index, "build the index even when one is saved");
+  cmd->add_option("--hub-k", hub_k,
+                  "hub correction: re-rank candidates by distance / sqrt(the row's mean distance "
+                  "to its K nearest bank rows); 0 = off (scales cached as BANK.hubs-K)")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  cmd->add_option("--hub-pool", hub_pool, "hub corrections: nearest candidates re-ranked")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  cmd->add_option("--domain-crop", domain_crop,
+                  "--domain-hubs: the geometry of the --domain-eyes crops (paper, mpiigaze, or "
+                  "WxH:mx,my,lx,ly)")
+      ->capture_default_str();
 }
 
 Status IndexFlags::CheckHubs() const {
@@ -144,7 +158,7 @@ StatusOr<std::unique_ptr<tracker::KnnIndex>> IndexFlags::BuildInner(const Bank& 
     auto loaded = tracker::AnnIndex::Load(bank, saved, o);
     if (!loaded.ok())
       GB_LOG_WARN("not using the saved index: {}", loaded.message());
-    else if ((*loaded)->options().BuildKey() != o.BuildKey())
+    else if (!any_saved_build && (*loaded)->options().BuildKey() != o.BuildKey())
       GB_LOG_WARN("not using the saved index {}: built with {}, asked for {}", saved.string(),
                   (*loaded)->options().BuildKey(), o.BuildKey());
     else {

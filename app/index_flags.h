@@ -11,8 +11,8 @@
 
 #include "core/bank.h"
 #include "core/status.h"
-#include "tracker/ann.h"
-#include "tracker/knn.h"
+#include "tracker/search/ann.h"
+#include "tracker/search/knn.h"
 
 namespace gazebank::app {
 
@@ -30,12 +30,14 @@ struct IndexFlags {
   // After a fresh build, save it as BANK.<kind> for the next run (set for the default bank, which
   // lives in the user's cache; other banks are saved only when asked, with `index-build`).
   bool save_built = false;
-  // Hub correction (tracker/hubness.h): 0 = off, else the bank neighbours each row's local scale
-  // averages; `hub_pool` nearest candidates are re-ranked by it.
+  // Set by Add(kTracking): a saved index is loaded whatever build options it records.
+  bool any_saved_build = false;
+  // Hub correction (tracker/search/hubness.h): 0 = off, else the bank neighbours each row's local
+  // scale averages; `hub_pool` nearest candidates are re-ranked by it.
   int hub_k = 0;
   int hub_pool = 50;
-  // Hubs of the query domain (tracker/domain_hubs.h): 0 = off, else the domain eyes (a folder of
-  // unlabelled eyes of the kind the queries are, in `domain_crop` geometry) each row's scale
+  // Hubs of the query domain (tracker/gaze/domain_hubs.h): 0 = off, else the domain eyes (a folder
+  // of unlabelled eyes of the kind the queries are, in `domain_crop` geometry) each row's scale
   // averages; re-ranked as --hub-k, on `hub_pool` candidates.
   int domain_hub_k = 0;
   std::string domain_eyes;
@@ -51,9 +53,16 @@ struct IndexFlags {
     return f;
   }
 
-  void Add(CLI::App* cmd);
-  tracker::AnnOptions Ann() const;  // `ann` with the kind and threads of these flags
-  Status CheckHubs() const;         // --domain-hubs needs --domain-eyes and excludes --hub-k
+  // Which options a command lists. kTracking (`track`, `live`, `calibrate`): the index, its
+  // search-time settings and a saved index; the match descriptor, the index build settings and
+  // the bank-side hub correction are study options (`eval`, `bench`, `index-build`: kAll), since
+  // the tracker matches with the bank's own descriptor and loads a saved index whatever it was
+  // built with (the file records that).
+  enum class Scope { kTracking, kAll };
+  void Add(CLI::App* cmd, Scope scope = Scope::kAll);
+  void AddStudyHubs(CLI::App* cmd);  // --no-saved-index, --hub-k, --hub-pool, --domain-crop
+  tracker::AnnOptions Ann() const;   // `ann` with the kind and threads of these flags
+  Status CheckHubs() const;          // --domain-hubs needs --domain-eyes and excludes --hub-k
   // Opens the bank (OpenBank) as it is matched: with --descriptor, or the bank's own, its rows
   // derived for that descriptor (Bank::WithDescriptor). Logs which descriptor is used.
   StatusOr<std::unique_ptr<Bank>> OpenForMatching(const std::string& path) const;

@@ -4,7 +4,7 @@
 #include <filesystem>
 
 #include "core/log.h"
-#include "tracker/v4l2_source.h"
+#include "tracker/sources/v4l2_source.h"
 
 namespace gazebank::app {
 

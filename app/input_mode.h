@@ -12,8 +12,8 @@
 
 namespace gazebank::app {
 
-// `input`, or when it is empty the first usable camera (tracker/v4l2_source.h FindFirstCamera),
-// saying which; an error says there is none and what to pass instead.
+// `input`, or when it is empty the first usable camera (tracker/sources/v4l2_source.h
+// FindFirstCamera), saying which; an error says there is none and what to pass instead.
 StatusOr<std::string> InputOrFirstCamera(const std::string& input);
 
 // Adds --stills to a command.

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // `gazebank live [--input CAMERA | VIDEO | DIR] [--bank FILE]`: the tracker in a GLFW window
 // (no --input: the first camera; no --bank: the default bank, app/default_bank.h). The frame
-// with its overlay (tracker/overlay.h) fills the window; a Dear ImGui panel shows FPS, per-stage
-// milliseconds and the settings. Keys: Space pause, L landmarks, A arrows, C crops, T text,
-// I exact/approximate search, S save a screenshot, Q or Esc quit.
+// with its overlay (tracker/outputs/overlay.h) fills the window; a Dear ImGui panel shows FPS,
+// per-stage milliseconds and the settings. Keys: Space pause, L landmarks, A arrows, C crops, T
+// text, I exact/approximate search, S save a screenshot, Q or Esc quit.
 // `--screenshot FILE --frames N` saves the window after N frames and exits (for tests, under Xvfb).
 //
 // With `--profile P` (or `--screen`) the window stands for the screen: the screen's rectangle
@@ -34,10 +34,10 @@
 #include "core/angles.h"
 #include "core/exit_code.h"
 #include "core/log.h"
-#include "tracker/frame_source.h"
-#include "tracker/overlay.h"
-#include "tracker/pipeline.h"
-#include "tracker/publisher.h"
+#include "tracker/gaze/pipeline.h"
+#include "tracker/outputs/overlay.h"
+#include "tracker/outputs/publisher.h"
+#include "tracker/sources/frame_source.h"
 
 namespace gazebank::app {
 namespace {
@@ -54,7 +54,6 @@ struct LiveFlags {
   CameraFlags camera;
   ScreenFlags screen;
   PoseMatchFlags pose_match;
-  EyeSizeMatchFlags eye_size_match;
 };
 
 using Clock = std::chrono::steady_clock;
@@ -292,6 +291,64 @@ void DrawPanel(LiveState* st_out, const tracker::Pipeline& pipeline, const Searc
   ImGui::End();
 }
 
+// The wall clock a file is paced against: when the window opened, and the first frame's time.
+struct LiveClock {
+  Clock::time_point start;
+  double first_ts = 0;
+};
+
+// The monitor is not the screen's shape: a full-screen cursor is stretched.
+void WarnIfStretched(const ScreenView& view, const tracker::ScreenGeometry& screen) {
+  const double monitor = static_cast<double>(view.rect.width) / view.rect.height,
+               profile = screen.width_mm / screen.height_mm;
+  if (std::abs(monitor / profile - 1) > 0.02)
+    GB_LOG_WARN(
+        "the monitor's shape ({:.3f}) is not the screen's ({:.3f}): the cursor is "
+        "stretched; calibrate on this monitor",
+        monitor, profile);
+}
+
+// One frame through the pipeline (paced to the file's own rate unless --no-pacing), into the
+// state the window draws, and the next frame read.
+void AdvanceFrame(const LiveFlags& f, const LiveClock& clock, tracker::Frame* frame,
+                  tracker::FrameSource* source, tracker::Pipeline* pipeline,
+                  tracker::GazePublisher* publisher, LiveState* st) {
+  if (!f.no_pacing && f.screenshot.empty()) {
+    const double due = frame->timestamp_s - clock.first_ts;
+    const double now = std::chrono::duration<double>(Clock::now() - clock.start).count();
+    if (due > now) std::this_thread::sleep_for(std::chrono::duration<double>(due - now));
+  }
+  st->result = pipeline->Process(*frame);
+  if (publisher) publisher->Publish(st->result);
+  if (!st->result.faces.empty() && st->result.faces[0].point_of_gaze.combined)
+    st->trail.emplace_back(st->result.timestamp_s, st->result.faces[0].point_of_gaze.combined->px);
+  while (!st->trail.empty() && st->trail.front().first < st->result.timestamp_s - kTrailS)
+    st->trail.pop_front();
+  st->shown_frame = frame->bgr.clone();
+  st->frame_times.push_back(std::chrono::duration<double>(Clock::now() - clock.start).count());
+  while (st->frame_times.size() > 30) st->frame_times.pop_front();
+  ++st->shown;
+  auto next = source->Next(frame);
+  if (!next.ok()) GB_LOG_ERROR("{}", next.message());
+  st->ended = !next.ok() || !*next;
+}
+
+// S, or --screenshot after --frames: saves the window. True when the run should end (the
+// scripted shot was taken); a failed save sets `*rc`.
+bool SaveScreenshot(const LiveFlags& f, LiveWindow* window, LiveState* st, ExitCode* rc) {
+  const bool auto_shot = !f.screenshot.empty() && (st->shown >= f.frames || st->ended);
+  if (!st->want_shot && !auto_shot) return false;
+  const std::string path = f.screenshot.empty() ? "gazebank-live.png" : f.screenshot;
+  if (Status saved = window->gl().Save(path); !saved.ok()) {
+    GB_LOG_ERROR("{}", saved.message());
+    *rc = kExitFailure;
+  } else {
+    GB_LOG_INFO("saved {}", path);
+  }
+  st->want_shot = false;
+  return auto_shot;
+}
+
 StatusOr<ExitCode> RunLive(const LiveFlags& f) {
   auto camera = f.camera.Options();
   if (!camera.ok()) return UsageError(camera.status());
@@ -325,7 +382,6 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
   po.stills = f.stills;
   po.screen = choice->screen;
   po.pose_match = f.pose_match.options;
-  po.eye_size_match = f.eye_size_match.options;
   if (choice->profile) {
     po.calibration = choice->profile->eyes;
     WarnIfProfileOfAnotherBank(*choice->profile, f.profile, *bank);
@@ -356,21 +412,12 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
     view = v;
   };
   lay_out();
-  if (view && f.fullscreen) {
-    const double monitor = static_cast<double>(view->rect.width) / view->rect.height,
-                 profile = po.screen->width_mm / po.screen->height_mm;
-    if (std::abs(monitor / profile - 1) > 0.02)
-      GB_LOG_WARN(
-          "the monitor's shape ({:.3f}) is not the screen's ({:.3f}): the cursor is "
-          "stretched; calibrate on this monitor",
-          monitor, profile);
-  }
+  if (view && f.fullscreen) WarnIfStretched(*view, *po.screen);
 
   LiveState st;
   std::string pending_keys = f.keys;
   ExitCode rc = kExitOk;
-  const auto start = Clock::now();
-  const double first_ts = frame.timestamp_s;
+  const LiveClock clock{Clock::now(), frame.timestamp_s};
   // Dear ImGui's frame loop: poll, new frame, widgets, render, swap.
   while (!window->ShouldClose()) {
     window->gl().PollEvents();
@@ -378,27 +425,8 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
     if (!pending_keys.empty()) scripted = pending_keys[0], pending_keys.erase(0, 1);
     HandleKeys(*window, scripted, st, *pipeline, searches);
     if (st.quit) break;
-    if (!st.paused && !st.ended) {
-      // Files play at their own rate unless --no-pacing.
-      if (!f.no_pacing && f.screenshot.empty()) {
-        const double due = frame.timestamp_s - first_ts;
-        const double now = std::chrono::duration<double>(Clock::now() - start).count();
-        if (due > now) std::this_thread::sleep_for(std::chrono::duration<double>(due - now));
-      }
-      st.result = pipeline->Process(frame);
-      if (publisher) publisher->Publish(st.result);
-      if (!st.result.faces.empty() && st.result.faces[0].point_of_gaze.combined)
-        st.trail.emplace_back(st.result.timestamp_s, st.result.faces[0].point_of_gaze.combined->px);
-      while (!st.trail.empty() && st.trail.front().first < st.result.timestamp_s - kTrailS)
-        st.trail.pop_front();
-      st.shown_frame = frame.bgr.clone();
-      st.frame_times.push_back(std::chrono::duration<double>(Clock::now() - start).count());
-      while (st.frame_times.size() > 30) st.frame_times.pop_front();
-      ++st.shown;
-      auto next = source->Next(&frame);
-      if (!next.ok()) GB_LOG_ERROR("{}", next.message());
-      st.ended = !next.ok() || !*next;
-    }
+    if (!st.paused && !st.ended)
+      AdvanceFrame(f, clock, &frame, source.get(), pipeline.get(), publisher.get(), &st);
     cv::Mat drawn = st.shown_frame.clone();
     tracker::DrawOverlay(&drawn, st.result, st.overlay, "");
 
@@ -419,19 +447,7 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
     DrawPanel(&st, *pipeline, searches, f.k, fb,
               view ? PointOfGazeText(st, choice->profile) : std::string());
     window->gl().Render(0.1f);
-
-    const bool auto_shot = !f.screenshot.empty() && (st.shown >= f.frames || st.ended);
-    if (st.want_shot || auto_shot) {
-      const std::string path = f.screenshot.empty() ? "gazebank-live.png" : f.screenshot;
-      if (Status saved = window->gl().Save(path); !saved.ok()) {
-        GB_LOG_ERROR("{}", saved.message());
-        rc = kExitFailure;
-      } else {
-        GB_LOG_INFO("saved {}", path);
-      }
-      st.want_shot = false;
-      if (auto_shot) break;
-    }
+    if (SaveScreenshot(f, window.get(), &st, &rc)) break;
     window->gl().Swap();
   }
   return rc;
@@ -442,37 +458,48 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
 Runner RegisterLive(CLI::App& app) {
   auto f = std::make_shared<LiveFlags>();
   auto* cmd = app.add_subcommand("live", "track gaze in a window (camera, video file or images)");
-  cmd->add_option("--input", f->input,
-                  "/dev/videoN camera, video file or folder of images (default: the first camera)");
-  cmd->add_option("--bank", f->bank,
-                  "bank file (default: the default bank, rendered once; gazebank bank-default)");
-  AddDefaultBankAssetsFlag(cmd, &f->assets);
-  cmd->add_option("--k", f->k, "neighbours blended per eye")->capture_default_str();
-  cmd->add_option("--landmarks", f->landmarks, "dlib 68-point shape predictor")
-      ->capture_default_str();
-  cmd->add_flag("--no-pacing", f->no_pacing, "process files as fast as possible");
-  AddStillsFlag(cmd, &f->stills);
-  cmd->add_option("--publish", f->publish,
-                  "publish each frame's gaze on a ZeroMQ PUB socket, e.g. tcp://127.0.0.1:5556");
-  cmd->add_option("--profile", f->profile,
-                  "a calibration profile (`gazebank calibrate`): the window stands for its screen "
-                  "and shows the corrected point of gaze as a cursor");
-  cmd->add_flag("--fullscreen", f->fullscreen,
-                "fill the primary monitor (with --profile: the cursor lands where you look)");
-  cmd->add_option("--screenshot", f->screenshot, "save the window as PNG after --frames and exit");
-  cmd->add_option("--frames", f->frames, "frames before --screenshot")->capture_default_str();
-  cmd->add_option("--keys", f->keys, "keys pressed at start, one a frame, e.g. I (for scripts)")
-      ->check([](const std::string& k) {
-        return k.find_first_not_of("LACTSIQ ") == std::string::npos
-                   ? std::string()
-                   : std::string("expected keys among L A C T S I Q and space");
-      });
-  f->index = IndexFlags::ForTracking();
-  f->index.Add(cmd);
-  f->camera.Add(cmd);
-  f->screen.Add(cmd);
-  f->pose_match.Add(cmd);
-  f->eye_size_match.Add(cmd);
+  InGroup(cmd, kInputGroup, [&] {
+    cmd->add_option("--input", f->input,
+                    "/dev/videoN camera, video file or folder of images (default: the first "
+                    "camera)");
+    cmd->add_flag("--no-pacing", f->no_pacing, "process files as fast as possible");
+    AddStillsFlag(cmd, &f->stills);
+    cmd->add_option("--landmarks", f->landmarks, "dlib 68-point shape predictor")
+        ->capture_default_str();
+  });
+  InGroup(cmd, kBankGroup, [&] {
+    cmd->add_option("--bank", f->bank,
+                    "bank file (default: the default bank, rendered once; gazebank bank-default)");
+    AddDefaultBankAssetsFlag(cmd, &f->assets);
+    cmd->add_option("--k", f->k, "neighbours blended per eye")->capture_default_str();
+    f->index = IndexFlags::ForTracking();
+    f->index.Add(cmd, IndexFlags::Scope::kTracking);
+    f->pose_match.Add(cmd);
+  });
+  InGroup(cmd, kCameraGroup, [&] {
+    f->camera.Add(cmd);
+    f->screen.Add(cmd);
+    cmd->add_option("--profile", f->profile,
+                    "a calibration profile (`gazebank calibrate`): the window stands for its "
+                    "screen and shows the corrected point of gaze as a cursor");
+    cmd->add_flag("--fullscreen", f->fullscreen,
+                  "fill the primary monitor (with --profile: the cursor lands where you look)");
+  });
+  InGroup(cmd, kStreamGroup, [&] {
+    cmd->add_option("--publish", f->publish,
+                    "publish each frame's gaze on a ZeroMQ PUB socket, e.g. tcp://127.0.0.1:5556");
+  });
+  InGroup(cmd, kScriptGroup, [&] {
+    cmd->add_option("--screenshot", f->screenshot,
+                    "save the window as PNG after --frames and exit");
+    cmd->add_option("--frames", f->frames, "frames before --screenshot")->capture_default_str();
+    cmd->add_option("--keys", f->keys, "keys pressed at start, one a frame, e.g. I (for scripts)")
+        ->check([](const std::string& k) {
+          return k.find_first_not_of("LACTSIQ ") == std::string::npos
+                     ? std::string()
+                     : std::string("expected keys among L A C T S I Q and space");
+        });
+  });
   return [f] { return ExitCodeOf(RunLive(*f)); };
 }
 

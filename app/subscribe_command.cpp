@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // `gazebank subscribe --from ENDPOINT [--count N] [--timeout-s T]`: prints the gaze messages that
-// `track --publish` / `live --publish` send (tracker/publisher.h), one JSON object a line, to
-// check a stream or to pipe it into another program.
+// `track --publish` / `live --publish` send (tracker/outputs/publisher.h), one JSON object a line,
+// to check a stream or to pipe it into another program.
 #include <cstdio>
 #include <string>
 
@@ -10,7 +10,7 @@
 #include "app/commands.h"
 #include "core/exit_code.h"
 #include "core/log.h"
-#include "tracker/publisher.h"
+#include "tracker/outputs/publisher.h"
 
 namespace gazebank::app {
 namespace {

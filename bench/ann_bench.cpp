@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Google Benchmark of one two-eye search per approximate index (tracker/ann.h) and of exact
+// Google Benchmark of one two-eye search per approximate index (tracker/search/ann.h) and of exact
 // search, on a real bank: GAZEBANK_BENCH_BANK=FILE.bank build/bench/gazebank_ann_bench. The
 // queries are bank rows (every 997th), so this times the search, not its accuracy (`gazebank
 // bench knn` measures that on held-out eyes).
@@ -10,8 +10,8 @@
 #include <memory>
 
 #include "core/bank.h"
-#include "tracker/ann.h"
-#include "tracker/knn.h"
+#include "tracker/search/ann.h"
+#include "tracker/search/knn.h"
 
 namespace gazebank::tracker {
 namespace {

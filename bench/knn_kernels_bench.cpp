@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "core/eye_crop.h"
-#include "tracker/knn.h"
+#include "tracker/search/knn.h"
 
 namespace {
 

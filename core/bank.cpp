@@ -310,6 +310,57 @@ StatusOr<std::unique_ptr<Bank>> Bank::WithDescriptor(const DescriptorSpec& spec)
   return b;
 }
 
+namespace {
+
+// A version-1 header read from a file of `bytes` bytes: its identity, sizes, crop geometry,
+// quantisation and section offsets, each bounded by the file's size. Sets `*crop`.
+Status CheckHeader(const HeaderV1& h, size_t bytes, CropGeometry* crop_out) {
+  if (std::memcmp(h.magic, kMagic, sizeof kMagic) != 0)
+    return Status::Error("not a gazebank bank file (wrong magic bytes)");
+  if (h.version != kBankVersion)
+    return Status::Error(
+        fmt::format("format version {} is not supported (this build reads version {})", h.version,
+                    kBankVersion));
+  if (h.header_hash != HeaderHash(h)) return Status::Error("the header is corrupt (hash mismatch)");
+  if (h.header_bytes != kBankHeaderBytes || h.record_bytes != sizeof(BankRecord))
+    return Status::Error("header sizes do not match version 1");
+  CropGeometry& crop = *crop_out;
+  crop.size = {static_cast<int>(h.crop_width), static_cast<int>(h.crop_height)};
+  crop.medial = {h.medial_x, h.medial_y};
+  crop.lateral = {h.lateral_x, h.lateral_y};
+  if (Status crop_ok = crop.Check(); !crop_ok.ok())
+    return Status::Error("crop geometry: " + crop_ok.message());
+  // The descriptors' bytes mean v = (q - offset) / scale: a bank quantised otherwise would be
+  // compared with queries in another unit, so it is refused, not reinterpreted.
+  if (h.quant_scale != kDescriptorQuantScale || h.quant_offset != kDescriptorQuantOffset)
+    return Status::Error(fmt::format(
+        "descriptors quantised with scale {} and offset {}; this build reads only scale {} and "
+        "offset {}",
+        h.quant_scale, h.quant_offset, kDescriptorQuantScale, kDescriptorQuantOffset));
+  if (h.stride != static_cast<uint32_t>(DescriptorStride(crop)))
+    return Status::Error("descriptor stride does not match the crop size");
+  // Every size from the header is bounded by the file's own size before it is multiplied or
+  // added, so no product can wrap (a count of 2^58 once made the offsets agree at 0).
+  const uint64_t row_bytes = uint64_t{h.stride} + sizeof(BankRecord);
+  if (h.count > (bytes - kBankHeaderBytes) / row_bytes)
+    return Status::Error(
+        fmt::format("the header's count {} does not fit in a file of {} bytes", h.count, bytes));
+  if (h.metadata_bytes > bytes) return Status::Error("the header's metadata size exceeds the file");
+  const uint64_t desc_bytes = h.count * h.stride;
+  if (h.descriptors_offset != kBankHeaderBytes ||
+      h.records_offset != h.descriptors_offset + desc_bytes ||
+      h.metadata_offset != h.records_offset + h.count * sizeof(BankRecord) ||
+      h.file_bytes != h.metadata_offset + h.metadata_bytes)
+    return Status::Error("section offsets are inconsistent");
+  if (bytes != h.file_bytes)
+    return Status::Error(fmt::format("the file is {} bytes but its header says {}: {}", bytes,
+                                     h.file_bytes,
+                                     bytes < h.file_bytes ? "truncated" : "trailing data"));
+  return Status::Ok();
+}
+
+}  // namespace
+
 StatusOr<std::unique_ptr<Bank>> Bank::Open(const fs::path& path, bool verify_payload) {
   auto fail = [&](const std::string& what) {
     return Status::Error(fmt::format("bank {}: {}", path.string(), what));
@@ -340,45 +391,9 @@ StatusOr<std::unique_ptr<Bank>> Bank::Open(const fs::path& path, bool verify_pay
   const auto* base = static_cast<const uint8_t*>(map);
   HeaderV1 h;
   std::memcpy(&h, base, sizeof h);
-  if (std::memcmp(h.magic, kMagic, sizeof kMagic) != 0)
-    return fail("not a gazebank bank file (wrong magic bytes)");
-  if (h.version != kBankVersion)
-    return fail(fmt::format("format version {} is not supported (this build reads version {})",
-                            h.version, kBankVersion));
-  if (h.header_hash != HeaderHash(h)) return fail("the header is corrupt (hash mismatch)");
-  if (h.header_bytes != kBankHeaderBytes || h.record_bytes != sizeof(BankRecord))
-    return fail("header sizes do not match version 1");
   CropGeometry crop;
-  crop.size = {static_cast<int>(h.crop_width), static_cast<int>(h.crop_height)};
-  crop.medial = {h.medial_x, h.medial_y};
-  crop.lateral = {h.lateral_x, h.lateral_y};
-  if (Status crop_ok = crop.Check(); !crop_ok.ok())
-    return fail("crop geometry: " + crop_ok.message());
-  // The descriptors' bytes mean v = (q - offset) / scale: a bank quantised otherwise would be
-  // compared with queries in another unit, so it is refused, not reinterpreted.
-  if (h.quant_scale != kDescriptorQuantScale || h.quant_offset != kDescriptorQuantOffset)
-    return fail(fmt::format(
-        "descriptors quantised with scale {} and offset {}; this build reads only scale {} and "
-        "offset {}",
-        h.quant_scale, h.quant_offset, kDescriptorQuantScale, kDescriptorQuantOffset));
-  if (h.stride != static_cast<uint32_t>(DescriptorStride(crop)))
-    return fail("descriptor stride does not match the crop size");
-  // Every size from the header is bounded by the file's own size before it is multiplied or
-  // added, so no product can wrap (a count of 2^58 once made the offsets agree at 0).
-  const uint64_t row_bytes = uint64_t{h.stride} + sizeof(BankRecord);
-  if (h.count > (bytes - kBankHeaderBytes) / row_bytes)
-    return fail(
-        fmt::format("the header's count {} does not fit in a file of {} bytes", h.count, bytes));
-  if (h.metadata_bytes > bytes) return fail("the header's metadata size exceeds the file");
-  const uint64_t desc_bytes = h.count * h.stride;
-  if (h.descriptors_offset != kBankHeaderBytes ||
-      h.records_offset != h.descriptors_offset + desc_bytes ||
-      h.metadata_offset != h.records_offset + h.count * sizeof(BankRecord) ||
-      h.file_bytes != h.metadata_offset + h.metadata_bytes)
-    return fail("section offsets are inconsistent");
-  if (bytes != h.file_bytes)
-    return fail(fmt::format("the file is {} bytes but its header says {}: {}", bytes, h.file_bytes,
-                            bytes < h.file_bytes ? "truncated" : "trailing data"));
+  if (Status header_ok = CheckHeader(h, bytes, &crop); !header_ok.ok())
+    return fail(header_ok.message());
   if (verify_payload) {
     const uint64_t got = XXH3_64bits(base + kBankHeaderBytes, h.file_bytes - kBankHeaderBytes);
     if (got != h.payload_hash) return fail("the contents are corrupt (payload hash mismatch)");

@@ -15,24 +15,30 @@ if(TARGET gazebank-synth)
   add_test(NAME fixture.test_bank
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_test_bank.sh $<TARGET_FILE:gazebank-synth>
                    ${GAZEBANK_SHARED_DIR} ${GAZEBANK_TEST_BANK})
-  set_tests_properties(fixture.test_bank PROPERTIES FIXTURES_SETUP test_bank)
+  set_tests_properties(fixture.test_bank PROPERTIES FIXTURES_SETUP test_bank LABELS pack,script)
 endif()
 
-# gazebank_test(NAME [NEEDS_BANK] SOURCES... LIBS ...)
+# gazebank_test(NAME [NEEDS_BANK] [PACK] SOURCES... LIBS ...). PACK: its tests load the default eye
+# model pack, so scripts/test runs them a second time with the UnityEyes pack hidden (label
+# "pack,gtest_exe=NAME"; the others are labelled "gtest_exe=NAME"). NEEDS_BANK implies PACK.
 function(gazebank_test name)
-  cmake_parse_arguments(T "NEEDS_BANK" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "NEEDS_BANK;PACK" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main gazebank_warnings)
   set(fixture "")
+  set(label "gtest_exe=${name}")
   if(T_NEEDS_BANK)
     set(fixture FIXTURES_REQUIRED test_bank)
+  endif()
+  if(T_NEEDS_BANK OR T_PACK)
+    set(label "pack,gtest_exe=${name}")
   endif()
   # Where the data is, compiled in (the environment variables of tests/test_paths.h override).
   target_compile_definitions(${name} PRIVATE GB_TEST_SOURCE_DIR="${GAZEBANK_ROOT}"
                              GB_TEST_SHARED_DIR="${GAZEBANK_SHARED_DIR}"
                              GB_TEST_BANK_PATH="${GAZEBANK_TEST_BANK}")
   gtest_discover_tests(${name}
-    PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS gtest_exe=${name} ${fixture}
+    PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS ${label} ${fixture}
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -42,7 +48,7 @@ gazebank_test(core_test
           core/eye_crop_test.cpp core/bank_test.cpp core/descriptor_test.cpp
   LIBS gazebank_core xxhash)
 
-gazebank_test(synth_geometry_test
+gazebank_test(synth_geometry_test PACK
   SOURCES synth/model_pack_test.cpp synth/eye_geometry_test.cpp synth/scene_test.cpp
           synth/mesh_test.cpp synth/environment_test.cpp
   LIBS gazebank_synth)
@@ -60,11 +66,11 @@ add_dependencies(fuzz_corpus_test builtin_pack)
 target_compile_definitions(fuzz_corpus_test PRIVATE
                            GB_TEST_BUILTIN_PACK_DIR="${CMAKE_BINARY_DIR}/packs/builtin")
 
-gazebank_test(synth_render_test
+gazebank_test(synth_render_test PACK
   SOURCES synth/render_test.cpp
   LIBS gazebank_synth)
 
-gazebank_test(synth_bank_test
+gazebank_test(synth_bank_test PACK
   SOURCES synth/bank_job_test.cpp
   LIBS gazebank_synth)
 
@@ -101,15 +107,17 @@ gazebank_cli_failure(bank_missing 1 "no such file.*gazebank-synth bank" $<TARGET
 gazebank_cli_failure(bank_foreign 1 "too short|magic" $<TARGET_FILE:gazebank> bank-info ${tmp}/not_a_bank.bank)
 gazebank_cli_failure(eval_images_missing 1 "no such (file|folder)" $<TARGET_FILE:gazebank> eval realism --bank ${tmp}/missing.bank --images ${tmp}/none)
 gazebank_cli_failure(eval_bad_index 105 "index" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --index annoy)
-gazebank_cli_failure(index_bad_pq 105 "pq_m 7 must divide" $<TARGET_FILE:gazebank> track --input x --bank ${tmp}/missing.bank --index faiss-ivfpq --pq-m 7)
+gazebank_cli_failure(index_bad_pq 105 "pq_m 7 must divide" $<TARGET_FILE:gazebank> eval gaze --dataset x --bank ${tmp}/missing.bank --index faiss-ivfpq --pq-m 7)
 gazebank_cli_failure(index_bad_nprobe 105 "nprobe must be" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --index faiss-ivf --nprobe 0)
 gazebank_cli_failure(corner_noise_bad 2 "corner noise must be" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --corner-noise 2)
 gazebank_cli_failure(sensor_eye_bad 2 "sensor eye size" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --corner-noise 0.01 --sensor-eye-px 2)
 gazebank_cli_failure(index_bad_hub_k 105 "hub-k" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --hub-k -1)
-gazebank_cli_failure(eye_size_bad 105 "ratio above 1" $<TARGET_FILE:gazebank> track --input x --bank y --eye-size-match 0.5)
+gazebank_cli_failure(eye_size_bad 105 "ratio above 1" $<TARGET_FILE:gazebank> eval video --input x --bank y --eye-size-match 0.5)
 gazebank_cli_failure(eye_size_with_corner_noise 2 "not part of the --corner-noise" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --corner-noise 0.01 --eye-size-match 1.5)
 gazebank_cli_failure(domain_hubs_without_eyes 105 "needs --domain-eyes" $<TARGET_FILE:gazebank> eval video --input x --bank y --domain-hubs 10)
 gazebank_cli_failure(domain_hubs_with_hub_k 105 "another hub correction" $<TARGET_FILE:gazebank> eval gaze --bank x --dataset y --domain-hubs 10 --domain-eyes z --hub-k 5)
+# The tracking commands leave out the study options (#28): an unknown flag there, CLI11's 109.
+gazebank_cli_failure(track_no_study_options 109 "eye-size-match" $<TARGET_FILE:gazebank> track --input x --bank y --eye-size-match 2)
 gazebank_cli_failure(track_screen_flag_alone 2 "need --screen" $<TARGET_FILE:gazebank> track --input x --bank y --screen-tilt 10)
 gazebank_cli_failure(track_bad_screen_size 2 "screen-mm" $<TARGET_FILE:gazebank> track --input x --bank y --screen --screen-mm 300)
 gazebank_cli_failure(index_build_exact 2 "exact search needs none" $<TARGET_FILE:gazebank> index-build --bank ${tmp}/missing.bank --index exact)
@@ -172,12 +180,14 @@ function(gazebank_clip_test name script)
                    ${GAZEBANK_TEST_BANK} ${GAZEBANK_SHARED_DIR}
                    ${GAZEBANK_ROOT}/.cache/recordings/cap12.mp4
                    ${CMAKE_CURRENT_BINARY_DIR}/${name}_test)
-  set_tests_properties(cli.${name} PROPERTIES SKIP_RETURN_CODE 77 FIXTURES_REQUIRED test_bank)
+  set_tests_properties(cli.${name} PROPERTIES SKIP_RETURN_CODE 77 FIXTURES_REQUIRED test_bank
+                       LABELS pack,script)
 endfunction()
 if(TARGET gazebank-synth)
   add_test(NAME cli.synth_seed
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/seed_test.sh $<TARGET_FILE:gazebank-synth>
                    ${CMAKE_CURRENT_BINARY_DIR}/seed_test)
+  set_tests_properties(cli.synth_seed PROPERTIES LABELS pack,script)
   # The recordings manifest is checked line by line before anything is fetched (#14).
   add_test(NAME cli.recordings_manifest
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/manifest_test.sh ${GAZEBANK_ROOT}
@@ -206,13 +216,13 @@ if(TARGET gazebank AND TARGET gazebank-synth)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/default_bank_test.sh $<TARGET_FILE:gazebank>
                    $<TARGET_FILE:gazebank-synth> ${GAZEBANK_ROOT}/.cache/recordings/cap12.mp4
                    ${CMAKE_CURRENT_BINARY_DIR}/default_bank_test)
-  set_tests_properties(cli.default_bank PROPERTIES SKIP_RETURN_CODE 77)
+  set_tests_properties(cli.default_bank PROPERTIES SKIP_RETURN_CODE 77 LABELS pack,script)
   # cmake --install, find_package(gazebank) from examples/, and the .deb (#16, items 2 and 3).
   add_test(NAME install.tree_and_deb
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/install_test.sh ${CMAKE_BINARY_DIR}
                    ${GAZEBANK_ROOT} ${GAZEBANK_ROOT}/.cache/recordings/cap12.mp4
                    ${CMAKE_CURRENT_BINARY_DIR}/install_test)
-  set_tests_properties(install.tree_and_deb PROPERTIES SKIP_RETURN_CODE 77)
+  set_tests_properties(install.tree_and_deb PROPERTIES SKIP_RETURN_CODE 77 LABELS pack,script)
 endif()
 
 # Window tests in a real X server (Xvfb) on cap12 with the test bank, screenshots checked:
@@ -223,7 +233,8 @@ function(gazebank_window_test name script)
                    ${GAZEBANK_TEST_BANK} ${GAZEBANK_SHARED_DIR}
                    ${GAZEBANK_ROOT}/.cache/recordings/cap12.mp4
                    ${CMAKE_CURRENT_BINARY_DIR}/window_${name}_test)
-  set_tests_properties(window.${name} PROPERTIES SKIP_RETURN_CODE 77 FIXTURES_REQUIRED test_bank)
+  set_tests_properties(window.${name} PROPERTIES SKIP_RETURN_CODE 77 FIXTURES_REQUIRED test_bank
+                       LABELS pack,script)
 endfunction()
 if(TARGET gazebank AND GAZEBANK_HAVE_WINDOW)
   # The live window: the clip and the panel, I switching the search.
@@ -239,17 +250,17 @@ gazebank_test(tracker_v4l2_test
   LIBS gazebank_tracker)
 
 if(TARGET gazebank-synth AND GAZEBANK_HAVE_INTERACTIVE_BUILT)
-gazebank_test(synth_interactive_test
+gazebank_test(synth_interactive_test PACK
   SOURCES synth/interactive_test.cpp
   LIBS gazebank_synth)
 add_test(NAME window.synth_interactive
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/interactive_test.sh
                  $<TARGET_FILE:gazebank-synth> $<TARGET_FILE:gazebank> ${GAZEBANK_SHARED_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/interactive_test)
-set_tests_properties(window.synth_interactive PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(window.synth_interactive PROPERTIES SKIP_RETURN_CODE 77 LABELS pack,script)
 endif()
 
-gazebank_test(synth_golden_test
+gazebank_test(synth_golden_test PACK
   SOURCES synth/golden_test.cpp
   LIBS gazebank_synth)
 
@@ -257,6 +268,26 @@ gazebank_test(tracker_live_source_test
   SOURCES tracker/live_source_test.cpp
   LIBS gazebank_tracker)
 
-gazebank_test(synth_landmark_test
+gazebank_test(synth_landmark_test PACK
   SOURCES synth/landmark_test.cpp
   LIBS gazebank_synth)
+
+# The house's rules (#28): every relative link of the docs resolves, the include rule of
+# CONTRIBUTING.md holds, no function is over 100 lines, and the tracking commands' help lists at
+# most 35 options, none twice, in groups; docs/cli.md is the tools' help as built.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME docs.links COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/docs/links.py
+                                 ${GAZEBANK_ROOT})
+add_test(NAME docs.include_rules
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/docs/include_rules.py
+                 ${GAZEBANK_ROOT})
+add_test(NAME docs.function_lengths
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/function_lengths.sh ${GAZEBANK_ROOT} 100)
+set_tests_properties(docs.function_lengths PROPERTIES SKIP_RETURN_CODE 77)
+if(TARGET gazebank AND TARGET gazebank-synth)
+  add_test(NAME docs.tracking_help
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/help_test.sh $<TARGET_FILE:gazebank> 35)
+  add_test(NAME docs.cli_reference
+           COMMAND ${GAZEBANK_ROOT}/scripts/cli-docs --check $<TARGET_FILE:gazebank>
+                   $<TARGET_FILE:gazebank-synth> ${GAZEBANK_ROOT}/docs/cli.md)
+endif()

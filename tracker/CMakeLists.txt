@@ -8,39 +8,41 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # HMAC-SHA256 of saved indexes
 find_package(cppzmq REQUIRED)  # Debian's cppzmq-dev (header-only) over libzmq3-dev
 find_package(faiss REQUIRED)  # Debian's libfaiss-dev: a static CPU build with its CMake config
 
+# One library, in folders by capability (each folder's README.md says what it holds and which
+# folders it may include; tests/docs/include_rules.py checks it against CONTRIBUTING.md).
 add_library(gazebank_tracker
-  ann.cpp
-  ann_faiss.cpp
-  ann_flann.cpp
-  bank_build.cpp
-  calibration.cpp
-  calibration_session.cpp
-  camera.cpp
-  corner_noise_study.cpp
-  dataset.cpp
-  eval.cpp
-  frame_source.cpp
-  heatmap.cpp
-  landmarks.cpp
-  one_euro.cpp
-  overlay.cpp
-  pipeline.cpp
-  pose_match.cpp
-  eye_size_match.cpp
-  neighbor_preferences.cpp
-  domain_hubs.cpp
-  publisher.cpp
-  screen.cpp
-  track_outputs.cpp
-  v4l2_source.cpp
-  video_eval.cpp
-  gaze.cpp
-  head_pose.cpp
-  hubness.cpp
-  index_key.cpp
-  knn.cpp
-  knn_study.cpp
-  reduction.cpp
+  face/camera.cpp
+  face/head_pose.cpp
+  face/landmarks.cpp
+  search/ann.cpp
+  search/ann_faiss.cpp
+  search/ann_flann.cpp
+  search/hubness.cpp
+  search/index_key.cpp
+  search/knn.cpp
+  search/reduction.cpp
+  sources/dataset.cpp
+  sources/frame_source.cpp
+  sources/v4l2_source.cpp
+  screen/calibration.cpp
+  screen/heatmap.cpp
+  screen/screen.cpp
+  gaze/bank_build.cpp
+  gaze/domain_hubs.cpp
+  gaze/eye_size_match.cpp
+  gaze/gaze.cpp
+  gaze/neighbor_preferences.cpp
+  gaze/one_euro.cpp
+  gaze/pipeline.cpp
+  gaze/pose_match.cpp
+  outputs/calibration_session.cpp
+  outputs/overlay.cpp
+  outputs/publisher.cpp
+  outputs/track_outputs.cpp
+  studies/corner_noise_study.cpp
+  studies/eval.cpp
+  studies/knn_study.cpp
+  studies/video_eval.cpp
 )
 target_include_directories(gazebank_tracker PUBLIC $<BUILD_INTERFACE:${GAZEBANK_ROOT}>
                            $<INSTALL_INTERFACE:${GAZEBANK_INSTALL_INCLUDEDIR}>)

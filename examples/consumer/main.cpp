@@ -8,7 +8,7 @@
 #include "core/angles.h"
 #include "core/bank.h"
 #include "synth/bank_job.h"
-#include "tracker/knn.h"
+#include "tracker/search/knn.h"
 
 int main(int argc, char** argv) {
   if (argc != 2) {

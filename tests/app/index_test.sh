@@ -4,7 +4,7 @@
 # the test bank. The same input, bank and flags give byte-identical outputs on every run and
 # thread count (the default FAISS IVF index and FLANN); `index-build` saves an index that `track`
 # then loads, with the output of a fresh build; a saved index for another descriptor is refused;
-# hub correction (--hub-k) caches its local scales beside the bank, gives the same output from
+# hub correction (--hub-k, a study option: `eval video` here) caches its local scales beside the bank, gives the same output from
 # the cache and on one thread, and changes the matches. The index a seed gives does not follow a
 # threaded OpenBLAS's own thread count (OPENBLAS_NUM_THREADS), which gazebank pins to one.
 # Exit 77 (skipped) when the bank or the clip is missing.
@@ -21,6 +21,12 @@ track() {  # NAME FLAGS...
   shift
   "$gazebank" track --input "$clip" --bank "$out/b.bank" --max-frames 120 --csv "$out/$name.csv" \
     "$@" >"$out/$name.log" 2>&1 || { echo "track $* failed:"; cat "$out/$name.log"; exit 1; }
+}
+evalv() {  # NAME FLAGS...: `eval video`, which takes the study options (--descriptor, --hub-k)
+  local name=$1
+  shift
+  "$gazebank" eval video --input "$clip" --bank "$out/b.bank" --max-frames 120 --csv "$out/$name.csv" \
+    "$@" >"$out/$name.log" 2>&1 || { echo "eval video $* failed:"; cat "$out/$name.log"; exit 1; }
 }
 same() {  # A B WHAT
   cmp -s "$out/$1.csv" "$out/$2.csv" || { echo "$3: $1.csv and $2.csv differ"; exit 1; }
@@ -59,24 +65,25 @@ grep -q "loaded faiss ivf" "$out/ivf_saved.log" || { echo "the saved index was n
 same ivf1 ivf_saved "the saved index and a fresh build"
 # Built for the bank's own descriptor: refused for raw matching (a fresh build instead), and an
 # error when named explicitly.
-track ivf_raw --index faiss-ivf --descriptor raw
+evalv ivf_raw --index faiss-ivf --descriptor raw
 grep -q "built for another bank" "$out/ivf_raw.log" || { echo "a mismatching index was not refused:"; cat "$out/ivf_raw.log"; exit 1; }
-if "$gazebank" track --input "$clip" --bank "$out/b.bank" --max-frames 5 --csv "$out/x.csv" \
+if "$gazebank" eval video --input "$clip" --bank "$out/b.bank" --max-frames 5 --csv "$out/x.csv" \
   --index faiss-ivf --descriptor raw --index-file "$out/b.bank.faiss-ivf" >"$out/explicit.log" 2>&1; then
   echo "an explicit mismatching --index-file was accepted"; exit 1
 fi
 grep -q "built for another bank" "$out/explicit.log" || { cat "$out/explicit.log"; exit 1; }
 # Hub correction: the first run computes BANK.hubs-5, the second loads it.
-track hub1 --hub-k 5
+evalv ivf_eval --index faiss-ivf
+evalv hub1 --index faiss-ivf --hub-k 5
 [ -s "$out/b.bank.hubs-5" ] || { echo "no cached local scales"; cat "$out/hub1.log"; exit 1; }
 grep -q "computing each of" "$out/hub1.log" || { echo "scales not computed:"; cat "$out/hub1.log"; exit 1; }
-track hub2 --hub-k 5 --threads 1
+evalv hub2 --index faiss-ivf --hub-k 5 --threads 1
 grep -q "loaded from" "$out/hub2.log" || { echo "cached scales not loaded:"; cat "$out/hub2.log"; exit 1; }
 same hub1 hub2 "hub correction computed and cached, on all threads and on 1"
-cmp -s "$out/ivf1.csv" "$out/hub1.csv" && { echo "hub correction changed no match"; exit 1; }
+cmp -s "$out/ivf_eval.csv" "$out/hub1.csv" && { echo "hub correction changed no match"; exit 1; }
 # A damaged cache is refused and recomputed, not trusted.
 printf 'x' | dd of="$out/b.bank.hubs-5" bs=1 seek=100 conv=notrunc status=none
-track hub3 --hub-k 5
+evalv hub3 --index faiss-ivf --hub-k 5
 grep -q "recomputing the local scales" "$out/hub3.log" || { echo "a damaged cache was used:"; cat "$out/hub3.log"; exit 1; }
 same hub1 hub3 "hub correction after recomputing a damaged cache"
 echo "ok"

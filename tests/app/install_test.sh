@@ -52,7 +52,7 @@ cmake --install "$build" --prefix "$out/prefix" --strip >"$out/install.log" 2>&1
   fail "cmake --install" "$out/install.log"
 for f in bin/gazebank bin/gazebank-synth bin/gazebank-make-pack share/gazebank/packs/builtin/pack.json \
   share/doc/gazebank/README.md share/doc/gazebank/copyright include/gazebank/core/bank.h \
-  include/gazebank/synth/renderer.h include/gazebank/tracker/knn.h lib/cmake/gazebank/gazebankConfig.cmake; do
+  include/gazebank/synth/renderer.h include/gazebank/tracker/search/knn.h lib/cmake/gazebank/gazebankConfig.cmake; do
   [ -e "$out/prefix/$f" ] || fail "cmake --install did not install $f"
 done
 [ ! -e "$out/prefix/include/gazebank/synth/cli" ] || fail "the CLI's private headers were installed"

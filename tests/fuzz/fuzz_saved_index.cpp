@@ -1,15 +1,15 @@
 // SPDX-License-Identifier: MIT
-// libFuzzer target: the saved-index reader (tracker/ann.h, AnnIndex::Load): its framing, header
-// JSON, payload hash and signature check, and for the seeds (signed with the harness's fixed key)
-// the FAISS and FLANN loads behind them. The harness makes one small bank, always the same bytes
-// (seeded rows), since an index loads only for the bank it was built for. Whatever loads must
+// libFuzzer target: the saved-index reader (tracker/search/ann.h, AnnIndex::Load): its framing,
+// header JSON, payload hash and signature check, and for the seeds (signed with the harness's fixed
+// key) the FAISS and FLANN loads behind them. The harness makes one small bank, always the same
+// bytes (seeded rows), since an index loads only for the bank it was built for. Whatever loads must
 // search without reading outside the bank: every neighbour a row of it, at most k of them;
 // anything else aborts as a finding.
 // The backends' own deserialisers are not fuzzed past the signature: they trust what they read
 // (with the hash recomputed by the harness, a crafted FAISS HNSW file crashed a search within 10
 // inputs), which is why the loader hands them only files signed with the user's key
-// (tracker/index_key.h). regression-crafted-hnsw-format1 is that input (its hash as mutated).
-// GAZEBANK_FUZZ_WRITE_SEEDS=DIR writes one saved index per kind into DIR (the seeds in
+// (tracker/search/index_key.h). regression-crafted-hnsw-format1 is that input (its hash as
+// mutated). GAZEBANK_FUZZ_WRITE_SEEDS=DIR writes one saved index per kind into DIR (the seeds in
 // tests/fuzz/corpus/saved_index/) and exits.
 #include <algorithm>
 #include <cstddef>
@@ -28,7 +28,7 @@
 #include "core/bank.h"
 #include "core/eye_crop.h"
 #include "tests/fuzz/scratch.h"
-#include "tracker/ann.h"
+#include "tracker/search/ann.h"
 
 namespace fs = std::filesystem;
 namespace {

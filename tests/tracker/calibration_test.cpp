@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "tracker/calibration.h"
+#include "tracker/screen/calibration.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -11,8 +11,8 @@
 #include <random>
 
 #include "core/angles.h"
-#include "tracker/calibration_session.h"
-#include "tracker/head_pose.h"
+#include "tracker/face/head_pose.h"
+#include "tracker/outputs/calibration_session.h"
 
 namespace gazebank::tracker {
 namespace {

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Perspective (tracker/camera.h): the ray through a pixel, and the rotation that carries a gaze
-// from an eye's viewing frame into the camera frame, checked on eyes at the image's corner.
-#include "tracker/camera.h"
+// Perspective (tracker/face/camera.h): the ray through a pixel, and the rotation that carries a
+// gaze from an eye's viewing frame into the camera frame, checked on eyes at the image's corner.
+#include "tracker/face/camera.h"
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>

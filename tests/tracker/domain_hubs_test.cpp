@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "tracker/domain_hubs.h"
+#include "tracker/gaze/domain_hubs.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

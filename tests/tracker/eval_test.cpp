@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // End to end on rendered data: a bank rendered by synth, a held-out set rendered with another
 // seed (both eyes), bank-build from images, and the two evaluations.
-#include "tracker/eval.h"
+#include "tracker/studies/eval.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -17,10 +17,10 @@
 #include "synth/render_job.h"
 #include "tests/synth/shared_pack.h"
 #include "tests/test_paths.h"
-#include "tracker/bank_build.h"
-#include "tracker/corner_noise_study.h"
-#include "tracker/dataset.h"
-#include "tracker/domain_hubs.h"
+#include "tracker/gaze/bank_build.h"
+#include "tracker/gaze/domain_hubs.h"
+#include "tracker/sources/dataset.h"
+#include "tracker/studies/corner_noise_study.h"
 
 namespace gazebank::tracker {
 namespace {
@@ -134,11 +134,11 @@ TEST_F(RenderedEval, AOneSidedLampGivesNoCommonYawOffset) {
   EXPECT_LT(std::abs(with_descriptor), 2.0);
 }
 
-// Head pose in the match (tracker/pose_match.h) with each eye's own pose: it must lower the error
-// of left and right eyes alike (a wrong mirror convention for the camera's yaw would send right
-// eyes to the wrong side of the bank and raise theirs). The webcam set of 160 both-eye samples,
-// the whole test bank, exact, k = 5. Measured with the UnityEyes test bank: median 7.69 -> 5.92
-// deg (left eyes 7.72 -> 5.53, right 7.66 -> 6.11); with the built-in one 8.01 -> 7.19.
+// Head pose in the match (tracker/gaze/pose_match.h) with each eye's own pose: it must lower the
+// error of left and right eyes alike (a wrong mirror convention for the camera's yaw would send
+// right eyes to the wrong side of the bank and raise theirs). The webcam set of 160 both-eye
+// samples, the whole test bank, exact, k = 5. Measured with the UnityEyes test bank: median 7.69
+// -> 5.92 deg (left eyes 7.72 -> 5.53, right 7.66 -> 6.11); with the built-in one 8.01 -> 7.19.
 TEST_F(RenderedEval, AnExactHeadPoseInTheMatchLowersTheErrorOfBothEyes) {
   ExactIndex index(*full_bank_);
   GazeEvalOptions o;
@@ -168,8 +168,8 @@ TEST_F(RenderedEval, AnExactHeadPoseInTheMatchLowersTheErrorOfBothEyes) {
   EXPECT_LT(b[1], a[1]);
 }
 
-// Hubs of the query domain (tracker/domain_hubs.h): scales from an unlabelled sample of eyes of
-// the queries' kind (the side-lit webcam set, another seed) must lower the mean error of the
+// Hubs of the query domain (tracker/gaze/domain_hubs.h): scales from an unlabelled sample of eyes
+// of the queries' kind (the side-lit webcam set, another seed) must lower the mean error of the
 // side-lit set. Measured (k = 5, K = 10, the whole test bank, exact): UnityEyes test bank mean
 // 8.66 -> 8.43 deg, built-in 9.55 -> 9.22; across packs (bank of one, eyes and sample of the
 // other) 11.31 -> 10.54 and 11.13 -> 10.48. A sign error (promoting the rows the domain crowds)

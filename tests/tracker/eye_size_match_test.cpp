@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "tracker/eye_size_match.h"
+#include "tracker/gaze/eye_size_match.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
-#include "tracker/neighbor_preferences.h"
+#include "tracker/gaze/neighbor_preferences.h"
 
 namespace gazebank::tracker {
 namespace {

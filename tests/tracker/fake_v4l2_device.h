@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "tracker/v4l2_device.h"
+#include "tracker/sources/v4l2_device.h"
 
 namespace gazebank::tracker::testing {
 

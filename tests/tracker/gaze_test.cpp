@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// From neighbours to a gaze (tracker/gaze.h): the distance-weighted blend, the crop-to-camera
+// From neighbours to a gaze (tracker/gaze/gaze.h): the distance-weighted blend, the crop-to-camera
 // carry for both eyes, and the crop preparation's refusals and mirror.
-#include "tracker/gaze.h"
+#include "tracker/gaze/gaze.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

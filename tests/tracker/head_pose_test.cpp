@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Head pose (tracker/head_pose.h): landmarks projected from the generic face at known poses,
+// Head pose (tracker/face/head_pose.h): landmarks projected from the generic face at known poses,
 // with dlib-sized noise, are recovered; degenerate and non-finite sets are refused.
-#include "tracker/head_pose.h"
+#include "tracker/face/head_pose.h"
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
@@ -10,8 +10,8 @@
 #include <random>
 
 #include "core/angles.h"
-#include "tracker/camera.h"
-#include "tracker/screen.h"
+#include "tracker/face/camera.h"
+#include "tracker/screen/screen.h"
 
 namespace gazebank::tracker {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "tracker/heatmap.h"
+#include "tracker/screen/heatmap.h"
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
@@ -12,8 +12,8 @@
 
 #include "core/angles.h"
 #include "core/file_io.h"
-#include "tracker/head_pose.h"
-#include "tracker/track_outputs.h"
+#include "tracker/face/head_pose.h"
+#include "tracker/outputs/track_outputs.h"
 
 namespace gazebank::tracker {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "tracker/hubness.h"
+#include "tracker/search/hubness.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The jittered bank that `gazebank bench knn` studies search at scale on (#15, item 5).
-#include "tracker/knn_study.h"
+#include "tracker/studies/knn_study.h"
 
 #include <gtest/gtest.h>
 #include <omp.h>

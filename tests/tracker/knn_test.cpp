@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-#include "tracker/knn.h"
+#include "tracker/search/knn.h"
 
-#include "tracker/ann.h"
-#include "tracker/index_key.h"
+#include "tracker/search/ann.h"
+#include "tracker/search/index_key.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -2,7 +2,7 @@
 // The landmark tracker's points against dlib's own shape predictor on a recorded clip: in
 // whole-pixel mode they are exactly dlib::shape_predictor's, and in the default sub-pixel mode they
 // are the same cascade's output before its rounding.
-#include "tracker/landmarks.h"
+#include "tracker/face/landmarks.h"
 
 #include <dlib/image_processing.h>
 #include <dlib/opencv/cv_image.h>
@@ -15,7 +15,7 @@
 #include <filesystem>
 
 #include "tests/test_paths.h"
-#include "tracker/frame_source.h"
+#include "tracker/sources/frame_source.h"
 
 namespace gazebank::tracker {
 namespace {

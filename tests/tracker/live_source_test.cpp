@@ -14,7 +14,7 @@
 #include <thread>
 
 #include "tests/test_paths.h"
-#include "tracker/frame_source.h"
+#include "tracker/sources/frame_source.h"
 
 namespace gazebank::tracker {
 namespace {

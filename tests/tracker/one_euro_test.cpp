@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "tracker/one_euro.h"
+#include "tracker/gaze/one_euro.h"
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The pipeline's parts that need no recording: the eye aspect ratio, bad input to the pipeline,
 // the result files, and ProcessFaces on a tiny bank (measure, hold, closed eye, confidence).
-#include "tracker/pipeline.h"
+#include "tracker/gaze/pipeline.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -16,8 +16,8 @@
 #include "core/angles.h"
 #include "core/file_io.h"
 #include "core/version.h"
-#include "tracker/gaze.h"
-#include "tracker/track_outputs.h"
+#include "tracker/gaze/gaze.h"
+#include "tracker/outputs/track_outputs.h"
 
 namespace gazebank::tracker {
 namespace {

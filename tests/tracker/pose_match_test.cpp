@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "tracker/pose_match.h"
+#include "tracker/gaze/pose_match.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
 #include "core/angles.h"
-#include "tracker/neighbor_preferences.h"
+#include "tracker/gaze/neighbor_preferences.h"
 
 namespace gazebank::tracker {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "tracker/publisher.h"
+#include "tracker/outputs/publisher.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -21,9 +21,9 @@
 #include "core/angles.h"
 #include "core/file_io.h"
 #include "tests/test_paths.h"
-#include "tracker/eval.h"
-#include "tracker/frame_source.h"
-#include "tracker/pipeline.h"
+#include "tracker/gaze/pipeline.h"
+#include "tracker/sources/frame_source.h"
+#include "tracker/studies/eval.h"
 
 namespace gazebank::tracker {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "tracker/screen.h"
+#include "tracker/screen/screen.h"
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>

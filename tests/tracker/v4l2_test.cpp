@@ -2,7 +2,7 @@
 // The V4L2 camera source against a fake device with the kernel's ioctl semantics. These machines
 // have no V4L2 devices (no media support in the kernel), so the real device path is exercised
 // only on hardware; everything above the five system calls is tested here.
-#include "tracker/v4l2_source.h"
+#include "tracker/sources/v4l2_source.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>

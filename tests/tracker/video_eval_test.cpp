@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// The label-free video measures (tracker/video_eval.h) on hand-made frames with known answers.
-#include "tracker/video_eval.h"
+// The label-free video measures (tracker/studies/video_eval.h) on hand-made frames with known
+// answers.
+#include "tracker/studies/video_eval.h"
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
