@@ -12,10 +12,13 @@ add_executable(gazebank
   input_mode.cpp
   inspect_command.cpp
   track_command.cpp
+  tracking_flags.cpp
   subscribe_command.cpp
   heatmap_command.cpp
 )
 target_link_libraries(gazebank PRIVATE gazebank_tracker gazebank_core CLI11::CLI11 gazebank_warnings)
+# CLI11 is header-only and heavy: parsed once for the CLI's files instead of once per file (#28).
+target_precompile_headers(gazebank PRIVATE <CLI/CLI.hpp>)
 
 # The live window: GLFW + OpenGL + Dear ImGui. Debian's libimgui-dev ships the library without its
 # platform backends, whose sources it installs as examples; they are compiled from there.

@@ -268,6 +268,7 @@ struct VideoFlags {
   int k = tracker::kDefaultNeighbours, sheet_pairs = 24;
   int64_t max_frames = 0;
   double medial_offset = 0;
+  double ipd_mm = tracker::VideoEvalOptions().ipd_mm;
   bool json = false, no_smooth = false, no_landmark_filter = false;
   bool whole_pixel_landmarks = false;
   IndexFlags index;
@@ -320,15 +321,17 @@ Status WriteVideoCsv(const std::string& path, const tracker::VideoEvaluator& eva
   std::string text =
       "frame,face,eye0_measured,eye1_measured,eye0_pitch_deg,eye0_yaw_deg,eye1_pitch_deg,"
       "eye1_yaw_deg,eye0_pixel_error,eye1_pixel_error,disagreement_deg,jitter_deg,"
-      "camera_angle_deg,yaw_offset_deg,pitch_offset_deg,eye0_neighbor_row,eye1_neighbor_row\n";
+      "camera_angle_deg,yaw_offset_deg,pitch_offset_deg,eye0_neighbor_row,eye1_neighbor_row,"
+      "vergence_deg,expected_vergence_deg,head_distance_mm\n";
   for (const auto& m : evaluator.frames())
-    text +=
-        fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", m.frame, int(m.face),
-                    int(m.measured[0]), int(m.measured[1]), Num(m.pitch_deg[0], 3),
-                    Num(m.yaw_deg[0], 3), Num(m.pitch_deg[1], 3), Num(m.yaw_deg[1], 3),
-                    Num(m.pixel_error[0], 4), Num(m.pixel_error[1], 4), Num(m.disagreement_deg, 3),
-                    Num(m.jitter_deg, 3), Num(m.camera_angle_deg, 3), Num(m.yaw_offset_deg, 3),
-                    Num(m.pitch_offset_deg, 3), m.neighbor_row[0], m.neighbor_row[1]);
+    text += fmt::format(
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", m.frame, int(m.face),
+        int(m.measured[0]), int(m.measured[1]), Num(m.pitch_deg[0], 3), Num(m.yaw_deg[0], 3),
+        Num(m.pitch_deg[1], 3), Num(m.yaw_deg[1], 3), Num(m.pixel_error[0], 4),
+        Num(m.pixel_error[1], 4), Num(m.disagreement_deg, 3), Num(m.jitter_deg, 3),
+        Num(m.camera_angle_deg, 3), Num(m.yaw_offset_deg, 3), Num(m.pitch_offset_deg, 3),
+        m.neighbor_row[0], m.neighbor_row[1], Num(m.vergence_deg, 3),
+        Num(m.expected_vergence_deg, 3), Num(m.head_distance_mm, 1));
   GB_RETURN_IF_ERROR(WriteFileAtomic(path, text));
   GB_LOG_INFO("wrote {}", path);
   return Status::Ok();
@@ -356,6 +359,11 @@ nlohmann::json VideoJson(const VideoFlags& f, const tracker::VideoEvalSummary& s
       {"frames_with_face", s.frames_with_face},
       {"both_eyes_share", s.both_eyes_share},
       {"median_disagreement_deg", JsonNum(s.median_disagreement_deg)},
+      {"median_vergence_deg", JsonNum(s.median_vergence_deg)},
+      {"median_expected_vergence_deg", JsonNum(s.median_expected_vergence_deg)},
+      {"median_vergence_error_deg", JsonNum(s.median_vergence_error_deg)},
+      {"median_head_distance_mm", JsonNum(s.median_head_distance_mm)},
+      {"ipd_mm", s.ipd_mm},
       {"median_pixel_error", JsonNum(s.median_pixel_error)},
       {"median_jitter_deg", JsonNum(s.median_jitter_deg)},
       {"median_yaw_deg", {JsonNum(s.median_yaw_deg[0]), JsonNum(s.median_yaw_deg[1])}},
@@ -393,11 +401,20 @@ void PrintVideoSummary(const tracker::VideoEvalSummary& s, double secs) {
       "{} distinct, {}%\n",
       s.distinct_neighbors[0], Num(100 * s.top_neighbor_share[0], 0), s.distinct_neighbors[1],
       Num(100 * s.top_neighbor_share[1], 0));
+  fmt::print(
+      "  signed vergence {} deg (+ = converging), expected {} deg for an IPD of {:.1f} mm at the "
+      "head's {} mm: off by {} deg (median per frame); the two gazes {} deg apart\n",
+      Num(s.median_vergence_deg, 2), Num(s.median_expected_vergence_deg, 2), s.ipd_mm,
+      Num(s.median_head_distance_mm, 0), Num(s.median_vergence_error_deg, 2),
+      Num(s.median_disagreement_deg, 2));
   std::string line = fmt::format(
       "median_disagreement_deg={} median_pixel_error={} median_jitter_deg={} "
-      "both_eyes_share={:.3f} top_neighbor_share={},{}",
+      "both_eyes_share={:.3f} top_neighbor_share={},{} median_vergence_deg={} "
+      "median_expected_vergence_deg={} median_vergence_error_deg={} median_head_distance_mm={}",
       Num(s.median_disagreement_deg, 2), Num(s.median_pixel_error, 4), Num(s.median_jitter_deg, 2),
-      s.both_eyes_share, Num(s.top_neighbor_share[0], 3), Num(s.top_neighbor_share[1], 3));
+      s.both_eyes_share, Num(s.top_neighbor_share[0], 3), Num(s.top_neighbor_share[1], 3),
+      Num(s.median_vergence_deg, 2), Num(s.median_expected_vergence_deg, 2),
+      Num(s.median_vergence_error_deg, 2), Num(s.median_head_distance_mm, 1));
   if (s.looks_at_camera)
     line += fmt::format(
         " median_camera_angle_deg={} median_yaw_offset_deg={} median_pitch_offset_deg={} "
@@ -413,6 +430,10 @@ StatusOr<ExitCode> RunVideo(const VideoFlags& f) {
         Status::Error("--looks-at: expected 'camera' (the camera or the screen "
                       "around it)"));
   if (f.k < 1) return UsageError(Status::Error("--k must be at least 1"));
+  tracker::VideoEvalOptions vo;
+  vo.looks_at_camera = f.looks_at == "camera";
+  vo.ipd_mm = f.ipd_mm;
+  if (Status st = vo.Check(); !st.ok()) return UsageError(st.WithContext("--ipd-mm"));
   auto camera = f.camera.Options();
   if (!camera.ok()) return UsageError(camera.status());
   GB_ASSIGN_OR_RETURN(auto bank, f.index.OpenForMatching(f.bank));
@@ -436,8 +457,6 @@ StatusOr<ExitCode> RunVideo(const VideoFlags& f) {
   GB_ASSIGN_OR_RETURN(auto pipeline, tracker::Pipeline::Create(*bank, std::move(index), po));
   GB_LOG_INFO("input: {}; bank: {} samples, {}; k={}", source->Describe(), bank->size(),
               pipeline->index().Describe(), f.k);
-  tracker::VideoEvalOptions vo;
-  vo.looks_at_camera = f.looks_at == "camera";
   tracker::VideoEvaluator evaluator(vo);
   std::vector<tracker::CropPair> pairs;
   const auto count = source->frame_count();
@@ -585,6 +604,11 @@ CLI::App* AddVideoCommand(CLI::App* eval, const std::shared_ptr<VideoFlags>& vf)
       ->add_option("--medial-offset", vf->medial_offset,
                    "move dlib's medial corners this many crop pixels towards the lateral ones "
                    "(for measuring the corner convention)")
+      ->capture_default_str();
+  video
+      ->add_option("--ipd-mm", vf->ipd_mm,
+                   "interpupillary distance of the expected vergence 2 atan(IPD / 2d), d the "
+                   "head's distance (adult mean)")
       ->capture_default_str();
   vf->index = IndexFlags::ForTracking();  // what track runs; every index is seeded: reproducible
   vf->index.Add(video);

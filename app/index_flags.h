@@ -44,7 +44,7 @@ struct IndexFlags {
   std::string domain_crop = "mpiigaze";
 
   // The tracking commands' default (`track`, `live`, `bench track`), chosen by `bench knn`
-  // (README, "gazebank bench knn"): FAISS IVF, nprobe 32 - at the cost of FLANN's k-means tree
+  // (docs/results/search-speed.md): FAISS IVF, nprobe 32 - at the cost of FLANN's k-means tree
   // with 256 checks it finds the exact nearest row for 0.96 of held-out eyes against 0.74 (100k
   // bank).
   static IndexFlags ForTracking() {

@@ -31,6 +31,7 @@
 #include "app/gl_window.h"
 #include "app/index_flags.h"
 #include "app/input_mode.h"
+#include "app/tracking_flags.h"
 #include "core/angles.h"
 #include "core/exit_code.h"
 #include "core/log.h"
@@ -43,17 +44,15 @@ namespace gazebank::app {
 namespace {
 
 struct LiveFlags {
-  std::string input, bank, assets, screenshot, landmarks = tracker::kDefaultShapePredictor;
-  int frames = 0;  // with --screenshot: frames before the shot
-  int k = tracker::kDefaultNeighbours;
-  std::string keys;  // pressed at start, one a frame (for scripts and tests)
+  std::string input, screenshot, landmarks = tracker::kDefaultShapePredictor;
+  int frames = 0;            // with --screenshot: frames before the shot
+  TrackingBankFlags search;  // --bank, --assets, --k, the index, --pose-match
+  std::string keys;          // pressed at start, one a frame (for scripts and tests)
   bool no_pacing = false, stills = false;
   std::string publish, profile;
   bool fullscreen = false;
-  IndexFlags index;
   CameraFlags camera;
   ScreenFlags screen;
-  PoseMatchFlags pose_match;
 };
 
 using Clock = std::chrono::steady_clock;
@@ -349,6 +348,23 @@ bool SaveScreenshot(const LiveFlags& f, LiveWindow* window, LiveState* st, ExitC
   return auto_shot;
 }
 
+// The pipeline the window runs: the flags' k, landmarks and pose match, its crops kept for the
+// panel, and the screen and correction of --screen or --profile.
+tracker::PipelineOptions LivePipelineOptions(const LiveFlags& f,
+                                             const tracker::CameraOptions& camera,
+                                             const ScreenChoice& choice) {
+  tracker::PipelineOptions po;
+  po.camera = camera;
+  po.k = f.search.k;
+  po.keep_crops = true;
+  po.landmarks.model_path = f.landmarks;
+  po.stills = f.stills;
+  po.screen = choice.screen;
+  po.pose_match = f.search.pose_match.options;
+  if (choice.profile) po.calibration = choice.profile->eyes;
+  return po;
+}
+
 StatusOr<ExitCode> RunLive(const LiveFlags& f) {
   auto camera = f.camera.Options();
   if (!camera.ok()) return UsageError(camera.status());
@@ -359,14 +375,15 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
     return choice.status();
   }
   GB_ASSIGN_OR_RETURN(const std::string input, InputOrFirstCamera(f.input));
-  GB_ASSIGN_OR_RETURN(const std::string bank_path, BankOrDefault(f.bank, f.assets));
-  IndexFlags index_flags = f.index;
-  index_flags.save_built = f.bank.empty();  // the default bank: keep its index in the cache too
+  GB_ASSIGN_OR_RETURN(const std::string bank_path, BankOrDefault(f.search.bank, f.search.assets));
+  IndexFlags index_flags = f.search.index;
+  index_flags.save_built =
+      f.search.bank.empty();  // the default bank: keep its index in the cache too
   GB_ASSIGN_OR_RETURN(auto bank, index_flags.OpenForMatching(bank_path));
   GB_ASSIGN_OR_RETURN(auto source, tracker::OpenSource(input));
   // The asked-for search goes into the pipeline, the other waits for I.
-  IndexFlags other_flags = f.index;
-  other_flags.kind = f.index.kind != "exact" ? "exact" : IndexFlags::ForTracking().kind;
+  IndexFlags other_flags = f.search.index;
+  other_flags.kind = f.search.index.kind != "exact" ? "exact" : IndexFlags::ForTracking().kind;
   other_flags.index_file.clear();
   GB_ASSIGN_OR_RETURN(auto index, index_flags.Build(*bank));
   Searches searches;
@@ -374,18 +391,8 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
     searches.standby = std::move(other).value();
   else
     searches.standby_error = other.message();
-  tracker::PipelineOptions po;
-  po.camera = *camera;
-  po.k = f.k;
-  po.keep_crops = true;
-  po.landmarks.model_path = f.landmarks;
-  po.stills = f.stills;
-  po.screen = choice->screen;
-  po.pose_match = f.pose_match.options;
-  if (choice->profile) {
-    po.calibration = choice->profile->eyes;
-    WarnIfProfileOfAnotherBank(*choice->profile, f.profile, *bank);
-  }
+  const tracker::PipelineOptions po = LivePipelineOptions(f, *camera, *choice);
+  if (choice->profile) WarnIfProfileOfAnotherBank(*choice->profile, f.profile, *bank);
   GB_ASSIGN_OR_RETURN(auto pipeline, tracker::Pipeline::Create(*bank, std::move(index), po));
   LogInputMode(input, f.stills);
   std::unique_ptr<tracker::GazePublisher> publisher;
@@ -444,7 +451,7 @@ StatusOr<ExitCode> RunLive(const LiveFlags& f) {
           {0, 0, static_cast<float>(fb.width - kPanelWidthPx), static_cast<float>(fb.height)},
           false);
     }
-    DrawPanel(&st, *pipeline, searches, f.k, fb,
+    DrawPanel(&st, *pipeline, searches, f.search.k, fb,
               view ? PointOfGazeText(st, choice->profile) : std::string());
     window->gl().Render(0.1f);
     if (SaveScreenshot(f, window.get(), &st, &rc)) break;
@@ -467,15 +474,7 @@ Runner RegisterLive(CLI::App& app) {
     cmd->add_option("--landmarks", f->landmarks, "dlib 68-point shape predictor")
         ->capture_default_str();
   });
-  InGroup(cmd, kBankGroup, [&] {
-    cmd->add_option("--bank", f->bank,
-                    "bank file (default: the default bank, rendered once; gazebank bank-default)");
-    AddDefaultBankAssetsFlag(cmd, &f->assets);
-    cmd->add_option("--k", f->k, "neighbours blended per eye")->capture_default_str();
-    f->index = IndexFlags::ForTracking();
-    f->index.Add(cmd, IndexFlags::Scope::kTracking);
-    f->pose_match.Add(cmd);
-  });
+  f->search.Add(cmd);
   InGroup(cmd, kCameraGroup, [&] {
     f->camera.Add(cmd);
     f->screen.Add(cmd);

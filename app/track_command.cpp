@@ -14,6 +14,7 @@
 #include "app/default_bank.h"
 #include "app/index_flags.h"
 #include "app/input_mode.h"
+#include "app/tracking_flags.h"
 #include "core/exit_code.h"
 #include "core/log.h"
 #include "core/progress.h"
@@ -33,17 +34,15 @@ std::atomic<bool> g_stop{false};
 void OnSignal(int) { g_stop = true; }
 
 struct TrackFlags {
-  std::string input, bank, assets, csv, jsonl, video, landmarks = tracker::kDefaultShapePredictor;
-  int k = tracker::kDefaultNeighbours;
+  std::string input, csv, jsonl, video, landmarks = tracker::kDefaultShapePredictor;
+  TrackingBankFlags search;  // --bank, --assets, --k, the index, --pose-match
   int64_t max_frames = 0;
   std::string camera_size = "640x480";
   double camera_fps = 30;
   int reconnect = 0;
   bool no_smooth = false, live = false, stills = false;
-  IndexFlags index;
   CameraFlags camera;
   ScreenFlags screen;
-  PoseMatchFlags pose_match;
   std::string profile, publish;
 };
 
@@ -136,9 +135,10 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
   }
   const std::optional<tracker::CalibrationProfile>& profile = choice->profile;
   GB_ASSIGN_OR_RETURN(const std::string input, InputOrFirstCamera(f.input));
-  GB_ASSIGN_OR_RETURN(const std::string bank_path, BankOrDefault(f.bank, f.assets));
-  IndexFlags index_flags = f.index;
-  index_flags.save_built = f.bank.empty();  // the default bank: keep its index in the cache too
+  GB_ASSIGN_OR_RETURN(const std::string bank_path, BankOrDefault(f.search.bank, f.search.assets));
+  IndexFlags index_flags = f.search.index;
+  index_flags.save_built =
+      f.search.bank.empty();  // the default bank: keep its index in the cache too
   GB_ASSIGN_OR_RETURN(auto bank, index_flags.OpenForMatching(bank_path));
   so.camera_size = **cs;
   so.camera_fps = f.camera_fps;
@@ -150,8 +150,8 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
   po.camera = *camera;
   po.screen = choice->screen;
   if (profile) po.calibration = profile->eyes;
-  po.pose_match = f.pose_match.options;
-  po.k = f.k;
+  po.pose_match = f.search.pose_match.options;
+  po.k = f.search.k;
   po.smooth = !f.no_smooth;
   po.smooth_landmarks = !f.no_smooth;
   po.stills = f.stills;
@@ -166,7 +166,7 @@ StatusOr<ExitCode> RunTrack(const TrackFlags& f) {
   GB_LOG_INFO("input: {}", source->Describe());
   LogInputMode(input, f.stills);
   GB_LOG_INFO("bank: {} samples, crop {}; {}; k={}", bank->size(), bank->crop().ToString(),
-              pipeline->index().Describe(), f.k);
+              pipeline->index().Describe(), f.search.k);
 
   tracker::Frame frame;
   GB_ASSIGN_OR_RETURN(auto first, source->Next(&frame));
@@ -212,15 +212,7 @@ Runner RegisterTrack(CLI::App& app) {
     cmd->add_option("--landmarks", f->landmarks, "dlib 68-point shape predictor")
         ->capture_default_str();
   });
-  InGroup(cmd, kBankGroup, [&] {
-    cmd->add_option("--bank", f->bank,
-                    "bank file (default: the default bank, rendered once; gazebank bank-default)");
-    AddDefaultBankAssetsFlag(cmd, &f->assets);
-    cmd->add_option("--k", f->k, "neighbours blended per eye")->capture_default_str();
-    f->index = IndexFlags::ForTracking();
-    f->index.Add(cmd, IndexFlags::Scope::kTracking);
-    f->pose_match.Add(cmd);
-  });
+  f->search.Add(cmd);
   InGroup(cmd, kCameraGroup, [&] {
     f->camera.Add(cmd);
     f->screen.Add(cmd);

@@ -15,7 +15,7 @@
 namespace gazebank {
 
 // The corner placements were derived by a grid search that minimised the realism error of
-// MPIIGaze's eyes against rendered banks (README, "Crop geometry"); the paper's 60x38 crop uses
+// MPIIGaze's eyes against rendered banks (docs/formats.md, "Eye crops"); the paper's 60x38 crop uses
 // the same placement, with its two extra rows split above and below.
 CropGeometry CropGeometry::MpiiGaze() {
   CropGeometry g;

@@ -31,7 +31,7 @@ struct CropGeometry {
   cv::Size size{60, 38};
   cv::Point2d medial{6.0, 19.0}, lateral{53.0, 19.0};
 
-  // The paper's 60x38 crop with the corner placement derived for MPIIGaze's eyes (README).
+  // The paper's 60x38 crop with the corner placement derived for MPIIGaze's eyes (docs/formats.md).
   static CropGeometry Paper();
   // MPIIGaze's normalised 60x36 eye images, corners where they fall on average there.
   static CropGeometry MpiiGaze();

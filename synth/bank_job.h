@@ -24,7 +24,7 @@
 namespace gazebank::synth {
 
 // The descriptor new banks name for matching (core/descriptor.h; chosen by held-out gaze error on
-// renders through the webcam capture model, README "Matching descriptor").
+// renders through the webcam capture model, docs/results/real-video.md).
 inline constexpr const char* kDefaultBankDescriptor = "bandpass:1.5,4";
 
 struct BankJobOptions {

@@ -63,7 +63,7 @@ std::vector<V2> Layout(const Anatomy& a) {
   std::vector<V2> p(kRegionVertices);
   // Not DegToRad: x * pi / 180 and DegToRad's x * (pi / 180) differ in the last bit, and this
   // rounding is part of the pack's bytes (content hash 3a83b2ec7731c613, which every built-in
-  // figure in the README was measured on).
+  // figure in docs/results/builtin-pack.md was measured on).
   const double tilt = a[kCanthalTilt] * M_PI / 180.0, pfl = a[kFissureLength];
   // The canthal line runs below the visual axis: the iris centre sits above the corners, as in
   // MPIIGaze's crops (calibrated with 5k banks: realism 0.582 at -0.8 mm, 0.569 at -2.8 mm).

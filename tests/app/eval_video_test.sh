@@ -19,14 +19,21 @@ j = json.loads(sys.argv[1])
 out = sys.argv[2]
 keys = ["frames", "both_eyes_share", "median_disagreement_deg", "median_pixel_error",
         "median_jitter_deg", "median_camera_angle_deg", "median_yaw_offset_deg",
-        "median_pitch_offset_deg", "share_within", "descriptor", "perspective"]
+        "median_pitch_offset_deg", "share_within", "median_vergence_deg",
+        "median_expected_vergence_deg", "median_vergence_error_deg", "median_head_distance_mm",
+        "descriptor", "perspective"]
 missing = [k for k in keys if k not in j]
 assert not missing, f"missing keys {missing} in {j}"
 assert j["frames"] == 150, j
 # A face looking into a webcam: both eyes are measured nearly always, every measure is finite.
 assert j["both_eyes_share"] > 0.9, j
-for k in keys[2:9]:
+for k in keys[2:13]:
     assert isinstance(j[k], float) and math.isfinite(j[k]), (k, j[k])
+# The subject sits 35-70 cm from a laptop's camera: a vergence of 5-10 deg is expected there, for
+# the default 63 mm, and the per-frame error is the median of vergence minus expectation.
+assert j["ipd_mm"] == 63, j
+assert 350 < j["median_head_distance_mm"] < 700, j
+assert 5 < j["median_expected_vergence_deg"] < 10, j
 assert 0 < j["median_pixel_error"] < 1, j
 assert 0 <= j["share_within"] <= 1, j
 # Hubs: per eye, the share of its frames matched to its most frequent bank crop, and how many.
@@ -36,6 +43,11 @@ for e in (0, 1):
 rows = list(csv.DictReader(open(f"{out}/frames.csv")))
 assert len(rows) == 150, len(rows)
 assert rows[0]["frame"] == "0" and "camera_angle_deg" in rows[0], rows[0]
+for r in rows:  # per frame: signed vergence and its expectation where both eyes and a pose are
+    if r["eye0_measured"] == "1" and r["eye1_measured"] == "1" and r["head_distance_mm"] != "nan":
+        d, e = float(r["head_distance_mm"]), float(r["expected_vergence_deg"])
+        assert abs(e - math.degrees(2 * math.atan(31.5 / d))) < 2e-3, r
+        assert math.isfinite(float(r["vergence_deg"])), r
 assert all(int(r["eye0_neighbor_row"]) >= 0 for r in rows if r["eye0_measured"] == "1"), rows[0]
 with open(f"{out}/sheet.png", "rb") as f:
     assert f.read(8) == b"\x89PNG\r\n\x1a\n", "the sheet is not a PNG"
@@ -64,4 +76,8 @@ PY
 "$gazebank" eval video --input "$clip" --bank "$bank" --looks-at screen2 >/dev/null 2>&1
 rc=$?
 [ $rc = 2 ] || { echo "--looks-at screen2 exited $rc, expected 2 (usage)"; exit 1; }
+"$gazebank" eval video --input "$clip" --bank "$bank" --ipd-mm 6.3 >"$out/ipd.log" 2>&1
+rc=$?
+[ $rc = 2 ] && grep -q "interpupillary" "$out/ipd.log" ||
+  { echo "--ipd-mm 6.3 exited $rc, expected 2 (usage):"; cat "$out/ipd.log"; exit 1; }
 echo "ok"

@@ -90,6 +90,62 @@ TEST(VideoEvalTest, WithoutLooksAtThereIsNoCameraMeasure) {
   EXPECT_NEAR(s.median_disagreement_deg, 1, 1e-9);
 }
 
+// Issue 29: the signed vergence is eye 1's yaw minus eye 0's, + when the eyes turn towards each
+// other (eye 0, the image's left eye, looks towards the image's right: a negative yaw), and its
+// expectation is 2 atan(IPD / 2d) at the head pose's distance.
+TEST(VideoEvalTest, SignedVergenceTellsConvergingFromDiverging) {
+  EXPECT_NEAR(SignedVergenceDeg(VectorFromPitchYaw({0, DegToRad(-4)}),
+                                VectorFromPitchYaw({0, DegToRad(3)})),
+              7, 1e-9);
+  EXPECT_NEAR(SignedVergenceDeg(VectorFromPitchYaw({0, DegToRad(4)}),
+                                VectorFromPitchYaw({0, DegToRad(-3)})),
+              -7, 1e-9);
+  // A common lean moves both yaws alike and leaves the vergence.
+  EXPECT_NEAR(SignedVergenceDeg(VectorFromPitchYaw({DegToRad(10), DegToRad(-24)}),
+                                VectorFromPitchYaw({DegToRad(10), DegToRad(-17)})),
+              7, 1e-9);
+  // Across the yaw wrap-around at 180 deg.
+  EXPECT_NEAR(SignedVergenceDeg(VectorFromPitchYaw({0, DegToRad(179)}),
+                                VectorFromPitchYaw({0, DegToRad(-179)})),
+              2, 1e-9);
+  // 63 mm at 450 mm: 2 atan(31.5 / 450) = 8.007 deg; at 1 m 3.608 deg.
+  EXPECT_NEAR(ExpectedVergenceDeg(63, 450), 8.0071, 1e-3);
+  EXPECT_NEAR(ExpectedVergenceDeg(63, 1000), 3.6079, 1e-3);
+}
+
+TEST(VideoEvalTest, ExpectedVergenceFollowsTheHeadDistanceAndTheIpd) {
+  for (double ipd : {63.0, 70.0}) {
+    VideoEvaluator ev({.ipd_mm = ipd});
+    GazeResult near = Frame(0, -4, 4), far = Frame(1, -2, 2), no_pose = Frame(2, -1, 1);
+    near.faces[0].has_head_pose = far.faces[0].has_head_pose = true;
+    near.faces[0].head_pose.translation_mm = {0, 0, 450};
+    far.faces[0].head_pose.translation_mm = {0, 0, 900};
+    ev.Add(near, {0.4, 0.4});
+    ev.Add(far, {0.4, 0.4});
+    ev.Add(no_pose, {0.4, 0.4});
+    const auto& f = ev.frames();
+    for (int i = 0; i < 2; ++i) {
+      // The eyeball centres sit a little in front of the head's origin (tracker/face/head_pose.h).
+      EXPECT_NEAR(f[i].head_distance_mm, i == 0 ? 450 : 900, 30) << i;
+      EXPECT_NEAR(f[i].expected_vergence_deg, ExpectedVergenceDeg(ipd, f[i].head_distance_mm),
+                  1e-9);
+    }
+    EXPECT_NEAR(f[0].vergence_deg, 8, 1e-9);
+    EXPECT_TRUE(std::isnan(f[2].head_distance_mm));
+    EXPECT_TRUE(std::isnan(f[2].expected_vergence_deg));
+    EXPECT_NEAR(f[2].vergence_deg, 2, 1e-9);  // measured without a pose, not expected
+    const VideoEvalSummary s = ev.Summary();
+    EXPECT_EQ(s.ipd_mm, ipd);
+    EXPECT_NEAR(s.median_vergence_deg, 4, 1e-9);  // of 8, 4, 2
+    // The per-frame error, over the two frames with a pose.
+    EXPECT_NEAR(s.median_vergence_error_deg,
+                0.5 * ((8 - f[0].expected_vergence_deg) + (4 - f[1].expected_vergence_deg)),
+                1e-9);
+  }
+  EXPECT_FALSE(VideoEvalOptions{.ipd_mm = 6.3}.Check().ok());  // cm for mm
+  EXPECT_TRUE(VideoEvalOptions{}.Check().ok());
+}
+
 TEST(VideoEvalTest, FiniteMedianSkipsNaN) {
   EXPECT_TRUE(std::isnan(FiniteMedian({})));
   EXPECT_TRUE(std::isnan(FiniteMedian({VideoFrameMetrics::kNone})));

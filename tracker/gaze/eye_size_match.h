@@ -8,7 +8,7 @@
 // between its eye corners in the frame. With `max_ratio` R the rows whose sensor eye is within a
 // factor R of the query's (either way) are kept in order of distance, and when fewer than k are,
 // the rest fill up in order: a bank level chosen per eye, without a bank per level. Measured on
-// rendered truth and the clips in the README ("The eye's pixel size in the match").
+// rendered truth and the clips in docs/results/eye-size-match.md.
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -37,7 +37,7 @@
 
 namespace gazebank::tracker {
 
-// Neighbours blended per eye by default. Chosen on rendered eyes whose gaze is known (README,
+// Neighbours blended per eye by default. Chosen on rendered eyes whose gaze is known (docs/results/landmarks-and-neighbours.md,
 // "Landmarks and neighbours"): against k = 5, k = 10 lowers the mean held-out error with 20k and
 // 100k banks of both packs, on eyes of the bank's own pack and of the other (a domain gap with
 // known truth); k = 20 is no better there on average.
@@ -63,7 +63,7 @@ struct PipelineOptions {
   CameraOptions camera;
   // Where dlib's medial corner is taken to be, moved along the eye towards the lateral corner by
   // this many crop pixels before the crop is cut (iBUG's medial point vs the bank's rendered
-  // lid-margin corner; README "Corner convention"). The reported corners are dlib's.
+  // lid-margin corner; docs/results/corner-convention.md). The reported corners are dlib's.
   double medial_offset_crop_px = 0.0;
   // Where the screen is (tracker/screen/screen.h): when set, each face with a head pose gets its
   // point of gaze on it, from each eye's eyeball centre along its filtered gaze.

@@ -9,7 +9,7 @@
 // eyes: the direction from the eyeball's centre to the lens, in the face's frame. Neighbours
 // whose camera lies within `window_deg` of that on each axis compared (both, or one alone) are
 // kept in order of distance; when fewer than k are, the rest fill up in order. With known truth
-// (`eval gaze --pose-window`, README "Head pose in the match") this lowers the rendered error;
+// (`eval gaze --pose-window`, docs/results/head-pose-match.md) this lowers the rendered error;
 // on real faces it is only as good as the pose estimate.
 #pragma once
 

@@ -112,7 +112,7 @@ StatusOr<CalibrationResult> FitCalibration(const ScreenGeometry& screen,
 nlohmann::json ScreenToJson(const ScreenGeometry& screen);
 StatusOr<ScreenGeometry> ScreenFromJson(const nlohmann::json& json);
 
-// The profile file (versioned JSON, README "Calibration profiles").
+// The profile file (versioned JSON, docs/formats.md).
 inline constexpr int kProfileVersion = 1;
 struct CalibrationProfile {
   ScreenGeometry screen;

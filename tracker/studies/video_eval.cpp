@@ -10,6 +10,7 @@
 #include <map>
 
 #include "core/angles.h"
+#include "tracker/face/head_pose.h"
 
 namespace gazebank::tracker {
 
@@ -21,6 +22,24 @@ double FiniteMedian(const std::vector<double>& values) {
   std::sort(v.begin(), v.end());
   const size_t m = v.size() / 2;
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+Status VideoEvalOptions::Check() const {
+  // Human IPDs span about 40-80 mm (Dodgson 2004); the bounds only catch a unit slip.
+  if (!(ipd_mm >= 30 && ipd_mm <= 100))
+    return Status::Error("the interpupillary distance must be 30-100 mm");
+  if (!(within_deg > 0 && within_deg < 180))
+    return Status::Error("the camera-ray threshold must be within (0, 180) deg");
+  return Status::Ok();
+}
+
+double SignedVergenceDeg(const glm::dvec3& gaze0, const glm::dvec3& gaze1) {
+  return RadToDeg(
+      WrapAngleRad(PitchYawFromVector(gaze1).yaw_rad - PitchYawFromVector(gaze0).yaw_rad));
+}
+
+double ExpectedVergenceDeg(double ipd_mm, double distance_mm) {
+  return RadToDeg(2 * std::atan(0.5 * ipd_mm / distance_mm));
 }
 
 const VideoFrameMetrics& VideoEvaluator::Add(const GazeResult& r,
@@ -43,6 +62,12 @@ const VideoFrameMetrics& VideoEvaluator::Add(const GazeResult& r,
     }
     if (m.measured[0] && m.measured[1]) {
       m.disagreement_deg = RadToDeg(AngularDistanceRad(f.eyes[0].gaze, f.eyes[1].gaze));
+      m.vergence_deg = SignedVergenceDeg(f.eyes[0].gaze, f.eyes[1].gaze);
+      if (f.has_head_pose) {
+        const std::array<glm::dvec3, 2> centres = EyeballCentresInCamera(f.head_pose);
+        m.head_distance_mm = glm::length(0.5 * (centres[0] + centres[1]));
+        m.expected_vergence_deg = ExpectedVergenceDeg(options_.ipd_mm, m.head_distance_mm);
+      }
       face_gaze = true;
       face_gaze_dir = f.gaze;
       if (options_.looks_at_camera) {
@@ -68,13 +93,19 @@ VideoEvalSummary VideoEvaluator::Summary() const {
   s.frames = static_cast<int64_t>(frames_.size());
   s.looks_at_camera = options_.looks_at_camera;
   s.within_deg = options_.within_deg;
+  s.ipd_mm = options_.ipd_mm;
   std::vector<double> disagree, pixel, jitter, angle, yaw_off, pitch_off;
+  std::vector<double> vergence, distance, expected, vergence_error;
   std::array<std::vector<double>, 2> yaw, pitch;
   int64_t within = 0, with_angle = 0;
   for (const VideoFrameMetrics& m : frames_) {
     s.frames_with_face += m.face;
     s.frames_both_eyes += m.measured[0] && m.measured[1];
     disagree.push_back(m.disagreement_deg);
+    vergence.push_back(m.vergence_deg);
+    distance.push_back(m.head_distance_mm);
+    expected.push_back(m.expected_vergence_deg);
+    vergence_error.push_back(m.vergence_deg - m.expected_vergence_deg);  // NaN unless both
     jitter.push_back(m.jitter_deg);
     for (int e = 0; e < 2; ++e) {
       pixel.push_back(m.pixel_error[e]);
@@ -99,6 +130,10 @@ VideoEvalSummary VideoEvaluator::Summary() const {
   }
   s.both_eyes_share = s.frames ? double(s.frames_both_eyes) / s.frames : 0.0;
   s.median_disagreement_deg = FiniteMedian(disagree);
+  s.median_vergence_deg = FiniteMedian(vergence);
+  s.median_head_distance_mm = FiniteMedian(distance);
+  s.median_expected_vergence_deg = FiniteMedian(expected);
+  s.median_vergence_error_deg = FiniteMedian(vergence_error);
   s.median_pixel_error = FiniteMedian(pixel);
   s.median_jitter_deg = FiniteMedian(jitter);
   for (int e = 0; e < 2; ++e) {

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
 // Label-free measures of gaze on real video (`gazebank eval video`). No gaze labels exist for a
 // webcam clip, but some things are known without them:
-//   - the two eyes of a face look at nearly the same point: at a screen 50 cm away their gaze
-//     directions differ by the vergence angle, under about 7 deg, so more disagreement is error;
+//   - the two eyes of a face look at one point, so they converge: for a point at distance d the
+//     signed horizontal vergence (the eyes' yaw difference, + = turned towards each other) is
+//     2 atan(IPD / 2d), about 7-8 deg at a screen 45-50 cm away. Its expectation comes from the
+//     head pose's distance; the unsigned angle between the two gazes is kept as information;
 //   - a steady gaze changes little from frame to frame (jitter);
 //   - when the user says the subject looks at the camera (or the screen around it), the gaze
 //     should point from the eyes back at the camera;
@@ -21,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "core/status.h"
 #include "tracker/gaze/pipeline.h"
 
 namespace gazebank::tracker {
@@ -34,6 +37,12 @@ struct VideoFrameMetrics {
   std::array<double, 2> pixel_error{kNone, kNone};  // to the nearest bank crop, raw pixels
   std::array<int64_t, 2> neighbor_row{-1, -1};      // the nearest bank row (-1: not measured)
   double disagreement_deg = kNone;                  // both eyes measured
+  // Signed horizontal vergence: eye 1's yaw minus eye 0's (eye 0 is the left one in the image,
+  // the subject's right), + = the eyes turn towards each other. Both eyes measured.
+  double vergence_deg = kNone;
+  // With a head pose: the distance from the eyeball centres' midpoint to the camera, and the
+  // vergence of two eyes `ipd_mm` apart fixating a point that far away (2 atan(IPD / 2d)).
+  double head_distance_mm = kNone, expected_vergence_deg = kNone;
   double jitter_deg = kNone;  // face gaze against the previous frame's (both measured)
   // Against the eyes-to-camera direction (looks_at_camera only).
   double camera_angle_deg = kNone, yaw_offset_deg = kNone, pitch_offset_deg = kNone;
@@ -42,12 +51,24 @@ struct VideoFrameMetrics {
 struct VideoEvalOptions {
   bool looks_at_camera = false;  // the subject looks at the camera or the screen around it
   double within_deg = 15.0;      // "near the camera ray" threshold
+  // The interpupillary distance the expected vergence assumes: 63 mm, the adult mean (Dodgson,
+  // "Variation and extrema of human interpupillary distance", SPIE 5291, 2004: 63.4 mm for men,
+  // 61.7 mm for women), as the generic face's eyeball centres (tracker/face/head_pose.h).
+  double ipd_mm = 63.0;
+  Status Check() const;
 };
 
 struct VideoEvalSummary {
   int64_t frames = 0, frames_with_face = 0, frames_both_eyes = 0;
   double both_eyes_share = 0;  // of all frames
   double median_disagreement_deg = VideoFrameMetrics::kNone;
+  // Medians over the frames with both eyes (and a head pose for the last three): the signed
+  // vergence, the head distance, its expected vergence, and the per-frame difference of the two.
+  double median_vergence_deg = VideoFrameMetrics::kNone;
+  double median_head_distance_mm = VideoFrameMetrics::kNone;
+  double median_expected_vergence_deg = VideoFrameMetrics::kNone;
+  double median_vergence_error_deg = VideoFrameMetrics::kNone;
+  double ipd_mm = 63.0;
   double median_pixel_error = VideoFrameMetrics::kNone;
   double median_jitter_deg = VideoFrameMetrics::kNone;  // per frame
   std::array<double, 2> median_yaw_deg{VideoFrameMetrics::kNone, VideoFrameMetrics::kNone};
@@ -78,6 +99,12 @@ class VideoEvaluator {
   bool have_previous_ = false;
   glm::dvec3 previous_{0, 0, -1};
 };
+
+// Eye 1's yaw minus eye 0's, deg, wrapped to (-180, 180]: + = converging (eye 0 is the left eye
+// in the image). Yaw as core/angles.h: positive towards the camera's left.
+double SignedVergenceDeg(const glm::dvec3& gaze0, const glm::dvec3& gaze1);
+// 2 atan(IPD / 2d): the vergence of two eyes `ipd_mm` apart fixating a point `distance_mm` away.
+double ExpectedVergenceDeg(double ipd_mm, double distance_mm);
 
 // Median of the finite values (NaN when there are none).
 double FiniteMedian(const std::vector<double>& values);
