@@ -95,8 +95,9 @@ StatusOr<ExitCode> RunKnnBench(const KnnBenchFlags& f) {
   if (!size.ok()) return UsageError(size.status());
   go.image_size = *size;
   GB_ASSIGN_OR_RETURN(auto bank, f.matching.OpenForMatching(f.bank));
-  GB_ASSIGN_OR_RETURN(
-      auto queries, tracker::LoadGazeQueries(f.dataset, bank->crop(), bank->descriptor_spec(), go));
+  GB_ASSIGN_OR_RETURN(const CornerConvention corners, bank->corner_convention());
+  GB_ASSIGN_OR_RETURN(auto queries, tracker::LoadGazeQueries(f.dataset, bank->crop(),
+                                                             bank->descriptor_spec(), corners, go));
   if (queries.eyes.empty())
     return Status::Error(fmt::format("{}: no usable held-out sample", f.dataset));
   const std::string machine = fmt::format("{} threads, {} SAD", std::thread::hardware_concurrency(),

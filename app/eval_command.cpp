@@ -325,7 +325,7 @@ Status WriteVideoCsv(const std::string& path, const tracker::VideoEvaluator& eva
       "vergence_deg,expected_vergence_deg,head_distance_mm\n";
   for (const auto& m : evaluator.frames())
     text += fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", m.frame, int(m.face),
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", m.frame, int(m.face),
         int(m.measured[0]), int(m.measured[1]), Num(m.pitch_deg[0], 3), Num(m.yaw_deg[0], 3),
         Num(m.pitch_deg[1], 3), Num(m.yaw_deg[1], 3), Num(m.pixel_error[0], 4),
         Num(m.pixel_error[1], 4), Num(m.disagreement_deg, 3), Num(m.jitter_deg, 3),

@@ -361,6 +361,14 @@ Status CheckHeader(const HeaderV1& h, size_t bytes, CropGeometry* crop_out) {
 
 }  // namespace
 
+StatusOr<CornerConvention> Bank::corner_convention() const {
+  const json& m = info_.metadata;
+  const auto it = m.find("corners");
+  if (it == m.end()) return CornerConvention::kLidMargin;
+  if (!it->is_string()) return Status::Error("bank " + path_.string() + ": corners is not a name");
+  return BankCornerConvention(it->get<std::string>()).WithContext("bank " + path_.string());
+}
+
 StatusOr<std::unique_ptr<Bank>> Bank::Open(const fs::path& path, bool verify_payload) {
   auto fail = [&](const std::string& what) {
     return Status::Error(fmt::format("bank {}: {}", path.string(), what));

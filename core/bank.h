@@ -129,6 +129,9 @@ class Bank {
   StatusOr<std::unique_ptr<Bank>> WithOwnDescriptor() const;
 
   const BankInfo& info() const { return info_; }
+  // Which points of the eye its crops' corners are (core/eye_crop.h), from the metadata's
+  // "corners"; queries must be aligned by the same. An unknown name is an error.
+  StatusOr<CornerConvention> corner_convention() const;
   uint64_t size() const { return info_.count; }
   uint32_t stride() const { return info_.stride; }
   const CropGeometry& crop() const { return info_.crop; }

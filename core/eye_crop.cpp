@@ -15,8 +15,8 @@
 namespace gazebank {
 
 // The corner placements were derived by a grid search that minimised the realism error of
-// MPIIGaze's eyes against rendered banks (docs/formats.md, "Eye crops"); the paper's 60x38 crop uses
-// the same placement, with its two extra rows split above and below.
+// MPIIGaze's eyes against rendered banks (docs/formats.md, "Eye crops"); the paper's 60x38 crop
+// uses the same placement, with its two extra rows split above and below.
 CropGeometry CropGeometry::MpiiGaze() {
   CropGeometry g;
   g.size = {60, 36};
@@ -270,18 +270,40 @@ cv::Mat1f DequantiseDescriptor(const uint8_t* q, cv::Size size) {
   return f;
 }
 
-StatusOr<SampleCorners> AlignmentCorners(const EyeSample& sample) {
+const char* CornerConventionName(CornerConvention convention) {
+  return convention == CornerConvention::kCanthi ? "canthi" : "lid-margin";
+}
+
+StatusOr<CornerConvention> BankCornerConvention(const std::string& corners) {
+  if (corners == "canthi") return CornerConvention::kCanthi;
+  if (corners.empty() || corners == "rendered-surface") return CornerConvention::kLidMargin;
+  return Status::Error(fmt::format(
+      "corners '{}' is no convention this build knows (canthi, rendered-surface)", corners));
+}
+
+StatusOr<SampleCorners> AlignmentCorners(const EyeSample& sample, CornerConvention convention) {
   if (sample.interior_margin.size() <= kLateralCornerMarginIndex)
     return Status::Error("the sample has no interior-margin landmarks to align by");
+  const bool canthi = convention == CornerConvention::kCanthi;
+  if (canthi && sample.caruncle.size() <= kMedialCanthusCaruncleIndex &&
+      !(sample.extras && sample.extras->medial_canthus_px))
+    return Status::Error("the sample has no caruncle landmarks to find the medial canthus by");
   SampleCorners c;
   if (sample.extras) {
     // Ours: the corners on the rendered (subdivided) surface.
-    c.medial = {sample.extras->medial_corner_px.x, sample.extras->medial_corner_px.y};
-    c.lateral = {sample.extras->lateral_corner_px.x, sample.extras->lateral_corner_px.y};
-    c.eye = sample.extras->eye_side;
+    const SampleExtras& e = *sample.extras;
+    const glm::dvec2 medial = !canthi ? e.medial_corner_px
+                              : e.medial_canthus_px
+                                  ? *e.medial_canthus_px
+                                  : sample.caruncle[kMedialCanthusCaruncleIndex].px;
+    c.medial = {medial.x, medial.y};
+    c.lateral = {e.lateral_corner_px.x, e.lateral_corner_px.y};
+    c.eye = e.eye_side;
     return c;
   }
-  c.medial = {sample.interior_margin[0].px.x, sample.interior_margin[0].px.y};
+  const glm::dvec2& m =
+      (canthi ? sample.caruncle[kMedialCanthusCaruncleIndex] : sample.interior_margin[0]).px;
+  c.medial = {m.x, m.y};
   const auto& l = sample.interior_margin[kLateralCornerMarginIndex].px;
   c.lateral = {l.x, l.y};
   return c;

@@ -115,13 +115,40 @@ int DescriptorStride(const CropGeometry& geometry);
 void QuantiseDescriptor(const cv::Mat1f& normalised, uint8_t* out, int stride);
 cv::Mat1f DequantiseDescriptor(const uint8_t* q, cv::Size size);
 
-// The corners a rendered sample is aligned by, and the eye it shows: for our files the corners
-// in the extras (on the rendered, subdivided surface); for the original tool's files
-// interior_margin[0] (medial) and [8] (lateral), its control-mesh vertices, and a left eye.
+// Which points of the eye the crop's two corners are (issue 29). A bank names its convention in
+// its metadata ("corners"); queries are aligned by the same one.
+//   kCanthi: the ends of the palpebral fissure as iBUG's 68-point annotation marks them, and so
+//     dlib's points 39/42 (medial) and 36/45 (lateral): the medial canthus, where the upper and
+//     lower lid margins meet medial of the caruncle, and the lateral canthus. In the eye-region
+//     mesh the medial canthus is the lid-margin ring's column 0 (where its upper half, columns
+//     0-10, and lower half, columns 10-19 and 0, meet; SPEC.md section 3), the caruncle's most
+//     medial vertex; the lateral canthus is column 10, interior_margin[8]. `gazebank-synth bank
+//     --corners canthi`; measured in docs/results/corner-convention.md.
+//   kLidMargin: the medial end of the lid margin proper, interior_margin[0], lateral of the
+//     caruncle (5.4 mm from the canthus in the UnityEyes mesh, 4.7 in the built-in one), and the
+//     same lateral canthus. The default: every bank so far.
+enum class CornerConvention { kCanthi, kLidMargin };
+const char* CornerConventionName(CornerConvention convention);  // "canthi", "lid-margin"
+// A bank's convention from its metadata's "corners": "canthi"; "rendered-surface" (lid margin on
+// the rendered surface) or none (lid margin on the control mesh, the oldest banks) are
+// kLidMargin; anything else is an error naming the value.
+StatusOr<CornerConvention> BankCornerConvention(const std::string& corners_metadata);
+
+// The caruncle landmark (EyeSample::caruncle, UnityEyes' caruncle_2d order 28 27 25 32 31 30 33)
+// that is the medial canthus: vertex 33, the lid-margin ring's column 0.
+inline constexpr int kMedialCanthusCaruncleIndex = 6;
+
+// The corners a rendered sample is aligned by in `convention`, and the eye it shows. Ours: the
+// points on the rendered (subdivided) surface from the extras (the medial canthus from
+// `medial_canthus_px`, the lid-margin corner from `medial_corner_px`); files written before the
+// canthus was recorded, and the original tool's files, give the control-mesh vertex
+// caruncle[6] for the canthus and interior_margin[0] for the lid-margin corner (the original's
+// files are left eyes).
 struct SampleCorners {
   cv::Point2d medial, lateral;
   Eye eye = Eye::kLeft;
 };
-StatusOr<SampleCorners> AlignmentCorners(const EyeSample& sample);
+StatusOr<SampleCorners> AlignmentCorners(
+    const EyeSample& sample, CornerConvention convention = CornerConvention::kLidMargin);
 
 }  // namespace gazebank

@@ -171,6 +171,9 @@ StatusOr<SampleExtras> ParseExtras(const json& g) {
   if (auto it = g.find("model_pack"); it != g.end() && it->is_string()) e.model_pack = *it;
   GB_ASSIGN_OR_RETURN(e.medial_corner_px, ReadVec2(g, "medial_corner_px"));
   GB_ASSIGN_OR_RETURN(e.lateral_corner_px, ReadVec2(g, "lateral_corner_px"));
+  if (g.contains("medial_canthus_px")) {
+    GB_ASSIGN_OR_RETURN(e.medial_canthus_px, ReadVec2(g, "medial_canthus_px"));
+  }
   GB_ASSIGN_OR_RETURN(e.medial_corner_in_camera_mm, ReadVec3(g, "medial_corner_in_camera_mm"));
   GB_ASSIGN_OR_RETURN(e.lateral_corner_in_camera_mm, ReadVec3(g, "lateral_corner_in_camera_mm"));
   GB_ASSIGN_OR_RETURN(e.eyeball_center_px, ReadVec2(g, "eyeball_center_px"));
@@ -447,6 +450,7 @@ std::string EyeSampleToJson(const EyeSample& s) {
     g2["camera_yaw_deg"] = RadToDeg(s.camera_yaw_rad);
     g2["medial_corner_px"] = Vec(e.medial_corner_px);
     g2["lateral_corner_px"] = Vec(e.lateral_corner_px);
+    if (e.medial_canthus_px) g2["medial_canthus_px"] = Vec(*e.medial_canthus_px);
     g2["medial_corner_in_camera_mm"] = Vec(e.medial_corner_in_camera_mm);
     g2["lateral_corner_in_camera_mm"] = Vec(e.lateral_corner_in_camera_mm);
     g2["eyeball_center_px"] = Vec(e.eyeball_center_px);

@@ -60,8 +60,13 @@ struct SampleExtras {
   uint64_t index = 0;
   Eye eye_side = Eye::kLeft;  // the subject's; "left" or "right" in the file
   std::string model_pack;     // which eye model pack rendered it
+  // The lid margin's medial end (interior_margin[0]) and the lateral canthus ([8]), on the
+  // rendered (subdivided) surface.
   glm::dvec2 medial_corner_px{0.0};
   glm::dvec2 lateral_corner_px{0.0};
+  // The medial canthus on the rendered surface, where the lids meet medial of the caruncle
+  // (core/eye_crop.h, CornerConvention::kCanthi); none in files written before issue 29.
+  std::optional<glm::dvec2> medial_canthus_px;
   glm::dvec3 medial_corner_in_camera_mm{0.0};
   glm::dvec3 lateral_corner_in_camera_mm{0.0};
   glm::dvec2 eyeball_center_px{0.0};

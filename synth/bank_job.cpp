@@ -47,9 +47,11 @@ json BankJobMetadata(const BankJobOptions& o, const std::string& pack_name,
   m["preset"] = PresetName(o.preset);
   m["crop"] = o.crop.ToString();
   m["supersample"] = o.supersample;
-  // Crops are aligned by the corners on the rendered (subdivided) surface; banks made before
-  // this key existed used the control-mesh corners and must not be merged with these.
-  m["corners"] = "rendered-surface";
+  // Crops are aligned by corners on the rendered (subdivided) surface: "rendered-surface" is the
+  // lid margin's medial end (banks made before this key existed used the control mesh's and must
+  // not be merged with these), "canthi" the medial canthus (core/eye_crop.h).
+  m["corners"] =
+      o.corners == CornerConvention::kCanthi ? "canthi" : "rendered-surface";
   m["environments"] = environment_names;
   m["indices"] = o.indices.ToJson();
   return m;
@@ -65,7 +67,7 @@ StatusOr<BankSample> RenderBankSample(Renderer& renderer, const EyeModelPack& pa
   EyeCamera cam = MakeCamera(scene.camera_pitch_deg, scene.camera_yaw_deg, o.reference_size);
   BankSample out;
   out.sample = DescribeScene(pack, scene, geo, cam);
-  GB_ASSIGN_OR_RETURN(auto corners, AlignmentCorners(out.sample));
+  GB_ASSIGN_OR_RETURN(auto corners, AlignmentCorners(out.sample, o.corners));
   auto t = CropTransformFromCorners(corners.medial, corners.lateral, Eye::kLeft, o.crop);
   if (!t.ok()) return t.status().WithContext(fmt::format("sample {}", index));
   out.transform = *t;

@@ -33,6 +33,8 @@ struct BankJobOptions {
   uint64_t seed = 1;
   SceneOptions scene;  // scene.eye is ignored: banks hold left eyes
   CropGeometry crop = CropGeometry::Paper();
+  // Which points of the eye the crop's corners are (core/eye_crop.h), recorded in the metadata.
+  CornerConvention corners = CornerConvention::kLidMargin;
   // What the tracker matches this bank with (core/descriptor.h), recorded in its metadata.
   DescriptorSpec descriptor = DescriptorSpec::Raw();
   int supersample = 3;                // canvas = crop size x this, area-averaged down

@@ -211,6 +211,9 @@ EyeSample DescribeScene(const EyeModelPack& pack, const SceneParams& scene, cons
   const Subdivision& sub = pack.eye_region_subdivision;
   e.medial_corner_px = camera.Project(sub.PositionOf(geo.region, medial)).px;
   e.lateral_corner_px = camera.Project(sub.PositionOf(geo.region, lateral)).px;
+  // The medial canthus (core/eye_crop.h): the lid-margin ring's column 0, where its upper and
+  // lower halves meet, medial of the caruncle; on the rendered surface too.
+  e.medial_canthus_px = camera.Project(sub.PositionOf(geo.region, topo.loops[0][0])).px;
   nlohmann::json rendered = nlohmann::json::array();
   for (int v : topo.interior_margin) {
     const glm::dvec2 p = camera.Project(sub.PositionOf(geo.region, v)).px;
@@ -261,6 +264,7 @@ void MirrorSample(EyeSample* s) {
     e.eye_side = OtherEye(e.eye_side);
     e.medial_corner_px = flip(e.medial_corner_px);
     e.lateral_corner_px = flip(e.lateral_corner_px);
+    if (e.medial_canthus_px) e.medial_canthus_px = flip(*e.medial_canthus_px);
     e.eyeball_center_px = flip(e.eyeball_center_px);
     for (auto* p : {&e.medial_corner_in_camera_mm, &e.lateral_corner_in_camera_mm,
                     &e.eyeball_center_in_camera_mm})

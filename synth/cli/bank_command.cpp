@@ -21,7 +21,7 @@ namespace gazebank::synth::cli {
 namespace {
 
 struct BankFlags {
-  std::string out, crop = "paper", descriptor = kDefaultBankDescriptor;
+  std::string out, crop = "paper", descriptor = kDefaultBankDescriptor, corners = "lid-margin";
   DistributionFlags distribution;
   BankJobOptions job;
 };
@@ -37,6 +37,8 @@ Status ParseFlags(const BankFlags& f, BankJobOptions* job) {
   GB_ASSIGN_OR_RETURN(job->crop, CropGeometry::Parse(f.crop).WithContext("--crop"));
   GB_ASSIGN_OR_RETURN(job->descriptor,
                       DescriptorSpec::Parse(f.descriptor).WithContext("--descriptor"));
+  job->corners =
+      f.corners == "canthi" ? CornerConvention::kCanthi : CornerConvention::kLidMargin;
   return Status::Ok();
 }
 
@@ -149,6 +151,12 @@ Runner RegisterBank(CLI::App& app) {
   cmd->add_option("--descriptor", f->descriptor,
                   "what the tracker matches this bank with, recorded in its metadata: raw (the "
                   "paper's pixels), bandpass:H or bandpass:L,H")
+      ->capture_default_str();
+  cmd->add_option("--corners", f->corners,
+                  "which points of the eye the crop's corners are: lid-margin (the lid margin's "
+                  "medial end) or canthi (the medial canthus, medial of the caruncle; "
+                  "docs/results/corner-convention.md)")
+      ->check(CLI::IsMember({"lid-margin", "canthi"}))
       ->capture_default_str();
   cmd->add_option("--supersample", f->job.supersample, "canvas = crop size x this")
       ->capture_default_str();

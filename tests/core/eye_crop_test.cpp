@@ -224,5 +224,16 @@ TEST(Descriptor, QuantisesWithinHalfAStepAndPadsWithZeros) {
   }
 }
 
+// Issue 29: a bank names its corner convention; the earlier names read as the lid margin.
+TEST(EyeCropTest, BankCornerConventionsAreReadByName) {
+  EXPECT_EQ(BankCornerConvention("canthi").value(), CornerConvention::kCanthi);
+  EXPECT_EQ(BankCornerConvention("rendered-surface").value(), CornerConvention::kLidMargin);
+  EXPECT_EQ(BankCornerConvention("").value(), CornerConvention::kLidMargin);
+  auto bad = BankCornerConvention("ibug-2");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("ibug-2"), std::string::npos) << bad.message();
+  EXPECT_STREQ(CornerConventionName(CornerConvention::kCanthi), "canthi");
+}
+
 }  // namespace
 }  // namespace gazebank

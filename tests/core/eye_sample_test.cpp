@@ -46,6 +46,7 @@ EyeSample MakeSample(bool with_extras) {
     e.eye_side = Eye::kRight;
     e.model_pack = "unityeyes";
     e.medial_corner_px = {120, 151};
+    e.medial_canthus_px = glm::dvec2(112.5, 150);
     e.lateral_corner_px = {280, 149};
     e.eyeball_radius_mm = 12.0;
     e.pixels_per_mm = 3.75;
@@ -85,12 +86,19 @@ TEST(EyeSampleTest, ReadsTheRealUnityEyesSampleAsGazeMLWould) {
   for (int i = 0; i < kIrisCount; ++i)
     if (sample->iris[i].px.y < min_y) min_y = sample->iris[i].px.y, top = i;
   EXPECT_EQ(top, 8);
-  // Without extras a sample is aligned by its control-mesh corners, margin[0] and margin[8].
-  auto corners = AlignmentCorners(*sample);
+  // Without extras a sample is aligned by its control-mesh vertices: margin[0] and margin[8] by
+  // default (the lid margin), the medial canthus caruncle[6] (vertex 33, "(346.2976, 282.7485,
+  // 8.8394)") and margin[8] for canthi (issue 29).
+  auto corners = AlignmentCorners(*sample, CornerConvention::kCanthi);
   ASSERT_TRUE(corners.ok());
   EXPECT_NEAR(corners->lateral.x, 489.8072 - 0.5, 1e-9);
-  EXPECT_NEAR(corners->medial.x, 371.4855 - 0.5, 1e-9);
+  EXPECT_NEAR(corners->medial.x, 346.2976 - 0.5, 1e-9);
+  EXPECT_NEAR(corners->medial.y, 600 - 282.7485 - 0.5, 1e-9);
   EXPECT_EQ(corners->eye, Eye::kLeft);
+  auto lid_margin = AlignmentCorners(*sample);
+  ASSERT_TRUE(lid_margin.ok());
+  EXPECT_NEAR(lid_margin->medial.x, 371.4855 - 0.5, 1e-9);
+  EXPECT_NEAR(lid_margin->lateral.x, 489.8072 - 0.5, 1e-9);
 }
 
 TEST(EyeSampleTest, RealSampleRoundTripsByteForByteInTheUnityEyesPart) {
@@ -126,10 +134,20 @@ TEST(EyeSampleTest, RoundTripWithExtras) {
   EXPECT_EQ(back->extras->index, (1ull << 40) + 7);
   EXPECT_EQ(back->extras->eye_side, Eye::kRight);
   EXPECT_EQ(back->extras->details["preset"], "balanced");
-  auto corners = AlignmentCorners(*back);
+  auto corners = AlignmentCorners(*back, CornerConvention::kCanthi);
   ASSERT_TRUE(corners.ok());
-  EXPECT_EQ(corners->medial, cv::Point2d(120, 151));
+  ASSERT_TRUE(back->extras->medial_canthus_px.has_value());
+  EXPECT_EQ(corners->medial, cv::Point2d(112.5, 150));  // the canthus, as written
   EXPECT_EQ(corners->eye, Eye::kRight);
+  auto lid_margin = AlignmentCorners(*back);
+  ASSERT_TRUE(lid_margin.ok());
+  EXPECT_EQ(lid_margin->medial, cv::Point2d(120, 151));
+  // A file written before the canthus was recorded: the control-mesh caruncle[6] stands in.
+  EyeSample older = *back;
+  older.extras->medial_canthus_px.reset();
+  auto fallback = AlignmentCorners(older, CornerConvention::kCanthi);
+  ASSERT_TRUE(fallback.ok());
+  EXPECT_EQ(fallback->medial, cv::Point2d(96, 149));
   // Writing what was read gives the same text: the format is a fixed point.
   EXPECT_EQ(EyeSampleToJson(*back),
             EyeSampleToJson(ParseEyeSampleJson(EyeSampleToJson(*back)).value()));

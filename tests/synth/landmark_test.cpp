@@ -10,7 +10,11 @@
 
 #include <fmt/format.h>
 
+#include <glm/geometric.hpp>
+
+#include "core/eye_crop.h"
 #include "synth/renderer.h"
+#include "synth/scene.h"
 #include "tests/synth/shared_pack.h"
 
 namespace gazebank::synth {
@@ -111,6 +115,66 @@ TEST(Landmarks, MarginAndCornersLieOnTheRenderedLidEdge) {
       "median %.2f px), worst corner %.2f px from the visible eyeball; control-mesh "
       "interior_margin_2d up to %.2f px\n",
       pack.name.c_str(), cases, worst_margin, worst_median, worst_corner, worst_control);
+}
+
+// Issue 29: the medial corner of `--corners canthi` banks is the medial canthus as iBUG (and so
+// dlib) defines it: where the upper and lower lid margins meet, medial of the caruncle. In the mesh that is the
+// lid-margin ring's column 0; on the rendered (subdivided) surface, across gaze and head poses:
+// it is the most medial point of the whole ring and of the caruncle, the ring's upper half
+// (columns 1-9) and lower half (11-19) meet there from above and below the eye's axis, and it lies
+// medial of the lid margin's own medial end (interior_margin[0], the earlier convention).
+TEST(Landmarks, TheMedialCanthusIsWhereTheLidsMeetMedialOfTheCaruncle) {
+  GB_REQUIRE_TEST_PACK();
+  const EyeModelPack& pack = *testing_support::TestPack();
+  const EyeTopology& topo = pack.topology;
+  const Subdivision& sub = pack.eye_region_subdivision;
+  int cases = 0;
+  double least_margin_gap_px = 1e9;
+  for (double cam_pitch : {-10.0, 15.0})
+    for (double cam_yaw : {0.0, -30.0, 25.0})
+      for (double pitch : {-25.0, 0.0, 25.0})
+        for (double yaw : {-30.0, 0.0, 30.0}) {
+          SceneParams s = SampleScene({}, pack, 5, static_cast<uint64_t>(++cases), {"sky"});
+          s.camera_pitch_deg = cam_pitch;
+          s.camera_yaw_deg = cam_yaw;
+          s.eye_euler_x_deg = -pitch;
+          s.eye_euler_y_deg = yaw;
+          const EyeGeometry g = BuildSceneGeometry(pack, s, false);
+          const EyeCamera cam = MakeCamera(cam_pitch, cam_yaw, {400, 300});
+          auto px = [&](int v) { return cam.Project(sub.PositionOf(g.region, v)).px; };
+          const std::string where =
+              fmt::format("camera ({}, {}) gaze ({}, {})", cam_pitch, cam_yaw, pitch, yaw);
+          const glm::dvec2 canthus = px(topo.loops[0][0]);
+          const glm::dvec2 lateral = px(topo.interior_margin[kLateralCornerMarginIndex]);
+          const glm::dvec2 medial_dir = glm::normalize(canthus - lateral);
+          // Perpendicular to the eye's axis, towards the top of the image (its y runs down).
+          glm::dvec2 up(-medial_dir.y, medial_dir.x);
+          if (up.y > 0) up = -up;
+          auto medial_of = [&](const glm::dvec2& p) { return glm::dot(p - canthus, medial_dir); };
+          for (int v : topo.caruncle)
+            EXPECT_LE(medial_of(px(v)), 1e-9) << where << ": caruncle vertex " << v;
+          for (int j = 1; j < 20; ++j)
+            EXPECT_LT(medial_of(px(topo.loops[0][j])), 0) << where << ": margin column " << j;
+          // The upper half's first column lies above the lower half's last: the two lids close in
+          // on the canthus from either side.
+          EXPECT_GT(glm::dot(px(topo.loops[0][1]) - px(topo.loops[0][19]), up), 0)
+              << where << ": the lids do not meet from above and below";
+          const double gap = medial_of(canthus) - medial_of(px(topo.interior_margin[0]));
+          least_margin_gap_px = std::min(least_margin_gap_px, gap);
+          EXPECT_GT(gap, 0) << where << ": the lid margin's end is not lateral of the canthus";
+          // What the sample JSON records and what banks align by.
+          const EyeSample sample = DescribeScene(pack, s, g, cam);
+          ASSERT_TRUE(sample.extras && sample.extras->medial_canthus_px);
+          EXPECT_NEAR(glm::length(*sample.extras->medial_canthus_px - canthus), 0, 1e-9) << where;
+          auto corners = AlignmentCorners(sample, CornerConvention::kCanthi);
+          ASSERT_TRUE(corners.ok()) << corners.message();
+          EXPECT_NEAR(corners->medial.x, canthus.x, 1e-9);
+          auto old = AlignmentCorners(sample);  // the default: the lid margin
+          ASSERT_TRUE(old.ok());
+          EXPECT_NEAR(old->medial.x, sample.extras->medial_corner_px.x, 1e-9);
+        }
+  fmt::print("the canthus lies at least {:.2f} px (400x300) medial of the lid margin's end\n",
+             least_margin_gap_px);
 }
 
 }  // namespace

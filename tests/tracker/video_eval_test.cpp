@@ -108,9 +108,9 @@ TEST(VideoEvalTest, SignedVergenceTellsConvergingFromDiverging) {
   EXPECT_NEAR(SignedVergenceDeg(VectorFromPitchYaw({0, DegToRad(179)}),
                                 VectorFromPitchYaw({0, DegToRad(-179)})),
               2, 1e-9);
-  // 63 mm at 450 mm: 2 atan(31.5 / 450) = 8.007 deg; at 1 m 3.608 deg.
-  EXPECT_NEAR(ExpectedVergenceDeg(63, 450), 8.0071, 1e-3);
-  EXPECT_NEAR(ExpectedVergenceDeg(63, 1000), 3.6079, 1e-3);
+  // 63 mm at 450 mm: 2 atan(31.5 / 450) = 8.008 deg; at 1 m 3.609 deg.
+  EXPECT_NEAR(ExpectedVergenceDeg(63, 450), 8.0083, 1e-3);
+  EXPECT_NEAR(ExpectedVergenceDeg(63, 1000), 3.6085, 1e-3);
 }
 
 TEST(VideoEvalTest, ExpectedVergenceFollowsTheHeadDistanceAndTheIpd) {
@@ -139,8 +139,7 @@ TEST(VideoEvalTest, ExpectedVergenceFollowsTheHeadDistanceAndTheIpd) {
     EXPECT_NEAR(s.median_vergence_deg, 4, 1e-9);  // of 8, 4, 2
     // The per-frame error, over the two frames with a pose.
     EXPECT_NEAR(s.median_vergence_error_deg,
-                0.5 * ((8 - f[0].expected_vergence_deg) + (4 - f[1].expected_vergence_deg)),
-                1e-9);
+                0.5 * ((8 - f[0].expected_vergence_deg) + (4 - f[1].expected_vergence_deg)), 1e-9);
   }
   EXPECT_FALSE(VideoEvalOptions{.ipd_mm = 6.3}.Check().ok());  // cm for mm
   EXPECT_TRUE(VideoEvalOptions{}.Check().ok());

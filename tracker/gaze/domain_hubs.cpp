@@ -23,8 +23,9 @@ StatusOr<std::vector<PreparedEye>> LoadDomainEyes(const fs::path& dir, const Ban
   std::vector<PreparedEye> eyes;
   GB_ASSIGN_OR_RETURN(auto samples, ListSamples(dir));
   if (!samples.empty()) {
+    GB_ASSIGN_OR_RETURN(const CornerConvention corners, bank.corner_convention());
     for (const SampleFiles& f : samples) {
-      auto eye = LoadLabelledEye(f.json, f.image, bank.crop());
+      auto eye = LoadLabelledEye(f.json, f.image, bank.crop(), std::nullopt, corners);
       if (!eye.ok()) {
         ++bad;
         continue;

@@ -4,12 +4,13 @@
 //
 // `--hub-k` (tracker/search/hubness.h) scales each row by its distance to its own bank neighbours;
 // on real webcam eyes that promotes the rendered cloud's outliers, which are what real eyes are
-// already near (docs/results/landmarks-and-neighbours.md, "Hub correction, tried"). Here a row's scale is instead its mean distance
-// to its K nearest eyes of a sample of the query domain (e.g. MPIIGaze's real eyes, never the
-// clips measured): a row that many domain eyes sit close to has a small scale and is pushed
-// back, as the cross-domain similarity local scaling of word-translation retrieval does (Conneau
-// et al., ICLR 2018). The same re-ranking as --hub-k then applies (HubCorrectedIndex): distance
-// over the square root of the row's scale, on the `pool` nearest candidates.
+// already near (docs/results/landmarks-and-neighbours.md, "Hub correction, tried"). Here a row's
+// scale is instead its mean distance to its K nearest eyes of a sample of the query domain (e.g.
+// MPIIGaze's real eyes, never the clips measured): a row that many domain eyes sit close to has a
+// small scale and is pushed back, as the cross-domain similarity local scaling of word-translation
+// retrieval does (Conneau et al., ICLR 2018). The same re-ranking as --hub-k then applies
+// (HubCorrectedIndex): distance over the square root of the row's scale, on the `pool` nearest
+// candidates.
 #pragma once
 
 #include <filesystem>

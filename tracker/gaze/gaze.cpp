@@ -66,12 +66,13 @@ StatusOr<PreparedEye> PrepareCrop(const cv::Mat& crop, const CropGeometry& geome
 StatusOr<LabelledEye> LoadLabelledEye(const std::filesystem::path& json,
                                       const std::filesystem::path& image,
                                       const CropGeometry& geometry,
-                                      std::optional<cv::Size> image_size) {
+                                      std::optional<cv::Size> image_size,
+                                      CornerConvention convention) {
   if (image.empty()) return Status::Error("no image beside the JSON");
   GB_ASSIGN_OR_RETURN(auto sample, ReadEyeSampleFile(json, image_size));
   cv::Mat img = cv::imread(image.string(), cv::IMREAD_COLOR);
   if (img.empty()) return Status::Error("cannot read " + image.string());
-  GB_ASSIGN_OR_RETURN(auto corners, AlignmentCorners(sample));
+  GB_ASSIGN_OR_RETURN(auto corners, AlignmentCorners(sample, convention));
   GB_ASSIGN_OR_RETURN(auto eye,
                       PrepareEye(img, corners.medial, corners.lateral, corners.eye, geometry));
   return LabelledEye{std::move(sample), corners.eye, std::move(eye)};

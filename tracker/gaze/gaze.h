@@ -50,7 +50,8 @@ StatusOr<PreparedEye> PrepareEye(const cv::Mat& image, const cv::Point2d& medial
 StatusOr<PreparedEye> PrepareCrop(const cv::Mat& crop, const CropGeometry& geometry,
                                   const NormaliseOptions& normalise_options = {});
 
-// A rendered sample (image + UnityEyes JSON) aligned by its own corner landmarks.
+// A rendered sample (image + UnityEyes JSON) aligned by its own corner landmarks, taken in
+// `corners` (the convention of the bank it will be matched against: Bank::corner_convention).
 struct LabelledEye {
   EyeSample sample;
   Eye eye = Eye::kLeft;
@@ -59,7 +60,8 @@ struct LabelledEye {
 StatusOr<LabelledEye> LoadLabelledEye(const std::filesystem::path& json,
                                       const std::filesystem::path& image,
                                       const CropGeometry& geometry,
-                                      std::optional<cv::Size> image_size = std::nullopt);
+                                      std::optional<cv::Size> image_size = std::nullopt,
+                                      CornerConvention corners = CornerConvention::kLidMargin);
 
 // The same crop mirrored left-right (a right eye seen as a left one), descriptors recomputed.
 PreparedEye MirrorPrepared(const PreparedEye& eye, const CropGeometry& geometry);

@@ -54,10 +54,10 @@ class GazeFilter {
 // its source. Each coordinate has its own One Euro filter; speeds are measured in face sizes per
 // second (the distance between the outer eye corners, points 36 and 45), so one setting fits a
 // near and a far face.
-// Defaults chosen on rendered eyes with known gaze (`gazebank eval gaze --corner-noise`, docs/results/landmarks-and-neighbours.md
-// "Landmarks and neighbours"): 4 Hz takes about 40% of the corner error and of the gaze jitter
-// out for a still head while costing under 0.1 deg of median error; lower cutoffs steady more and
-// cost more.
+// Defaults chosen on rendered eyes with known gaze (`gazebank eval gaze --corner-noise`,
+// docs/results/landmarks-and-neighbours.md "Landmarks and neighbours"): 4 Hz takes about 40% of the
+// corner error and of the gaze jitter out for a still head while costing under 0.1 deg of median
+// error; lower cutoffs steady more and cost more.
 struct LandmarkFilterOptions {
   double min_cutoff_hz = 4.0;  // a still face; lower = steadier points, more lag
   double beta = 40.0;          // per face size per second: a moving head passes with little lag

@@ -37,10 +37,10 @@
 
 namespace gazebank::tracker {
 
-// Neighbours blended per eye by default. Chosen on rendered eyes whose gaze is known (docs/results/landmarks-and-neighbours.md,
-// "Landmarks and neighbours"): against k = 5, k = 10 lowers the mean held-out error with 20k and
-// 100k banks of both packs, on eyes of the bank's own pack and of the other (a domain gap with
-// known truth); k = 20 is no better there on average.
+// Neighbours blended per eye by default. Chosen on rendered eyes whose gaze is known
+// (docs/results/landmarks-and-neighbours.md, "Landmarks and neighbours"): against k = 5, k = 10
+// lowers the mean held-out error with 20k and 100k banks of both packs, on eyes of the bank's own
+// pack and of the other (a domain gap with known truth); k = 20 is no better there on average.
 inline constexpr int kDefaultNeighbours = 10;
 
 struct PipelineOptions {

@@ -37,6 +37,7 @@ StatusOr<CornerNoiseResult> EvaluateGazeUnderCornerNoise(const Bank& bank, const
                                                          const CornerNoiseOptions& o) {
   GB_RETURN_IF_ERROR(o.Check());
   if (bank.size() == 0) return Status::Error("the bank is empty");
+  GB_ASSIGN_OR_RETURN(const CornerConvention convention, bank.corner_convention());
   GB_ASSIGN_OR_RETURN(auto files, ListSamples(dataset));
   if (files.empty())
     return Status::Error(fmt::format("{}: no UnityEyes .json samples in it", dataset.string()));
@@ -54,7 +55,7 @@ StatusOr<CornerNoiseResult> EvaluateGazeUnderCornerNoise(const Bank& bank, const
       continue;
     }
     const cv::Mat image = f.image.empty() ? cv::Mat() : cv::imread(f.image.string());
-    auto corners = AlignmentCorners(*sample);
+    auto corners = AlignmentCorners(*sample, convention);
     if (image.empty() || !corners.ok()) {
       result.invalid.push_back(
           {f.json, image.empty() ? "no readable image beside it" : corners.message()});

@@ -147,7 +147,8 @@ double CaptureEyePx(const EyeSample& s) {
 }  // namespace
 
 StatusOr<GazeQueries> LoadGazeQueries(const fs::path& dataset, const CropGeometry& crop,
-                                      const DescriptorSpec& spec, const GazeEvalOptions& o) {
+                                      const DescriptorSpec& spec, CornerConvention corners,
+                                      const GazeEvalOptions& o) {
   GB_ASSIGN_OR_RETURN(auto files, ListSamples(dataset));
   if (files.empty())
     return Status::Error(fmt::format("{}: no UnityEyes .json samples in it", dataset.string()));
@@ -155,7 +156,7 @@ StatusOr<GazeQueries> LoadGazeQueries(const fs::path& dataset, const CropGeometr
   ProgressReporter progress(files.size(), {.label = "align", .enabled = o.progress});
   for (const SampleFiles& f : files) {
     progress.Add();
-    auto eye = LoadLabelledEye(f.json, f.image, crop, o.image_size);
+    auto eye = LoadLabelledEye(f.json, f.image, crop, o.image_size, corners);
     if (!eye.ok()) {
       q.invalid.push_back({f.json, eye.message()});
       continue;
@@ -238,7 +239,9 @@ GazeEvalResult ScoreGaze(const Bank& bank, const KnnIndex& index, const GazeQuer
 StatusOr<GazeEvalResult> EvaluateGaze(const Bank& bank, const KnnIndex& index,
                                       const fs::path& dataset, const GazeEvalOptions& o) {
   if (bank.size() == 0) return Status::Error("the bank is empty");
-  GB_ASSIGN_OR_RETURN(auto q, LoadGazeQueries(dataset, bank.crop(), bank.descriptor_spec(), o));
+  GB_ASSIGN_OR_RETURN(const CornerConvention corners, bank.corner_convention());
+  GB_ASSIGN_OR_RETURN(auto q,
+                      LoadGazeQueries(dataset, bank.crop(), bank.descriptor_spec(), corners, o));
   if (o.eye_size.enabled()) GB_RETURN_IF_ERROR(CheckEyeSizeStudy(bank, q));
   return ScoreGaze(bank, index, q, o);
 }

@@ -108,10 +108,11 @@ struct GazeQueries {
   std::vector<std::filesystem::path> json;
   std::vector<std::pair<std::filesystem::path, std::string>> invalid;
 };
-// `spec`: the descriptor of the bank the queries will be scored against.
+// `spec` and `corners`: the descriptor and corner convention of the bank the queries will be
+// scored against (Bank::descriptor_spec, Bank::corner_convention).
 StatusOr<GazeQueries> LoadGazeQueries(const std::filesystem::path& dataset,
                                       const CropGeometry& crop, const DescriptorSpec& spec,
-                                      const GazeEvalOptions& options);
+                                      CornerConvention corners, const GazeEvalOptions& options);
 // The eye-size study needs a bank whose rows record their size and queries that record theirs.
 Status CheckEyeSizeStudy(const Bank& bank, const GazeQueries& queries);
 GazeEvalResult ScoreGaze(const Bank& bank, const KnnIndex& index, const GazeQueries& queries,
