@@ -192,13 +192,8 @@ StatusOr<std::unique_ptr<Bank>> IndexFlags::ForMatching(const Bank& bank) const 
     GB_ASSIGN_OR_RETURN(matched, bank.WithDescriptor(spec));
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  GB_ASSIGN_OR_RETURN(const CornerConvention corners, matched->corner_convention());
-  if (corners != CornerConvention::kCanthi)
-    GB_LOG_WARN(
-        "{}: its crops are aligned by the lid margin's medial end, about 2 mm lateral of the "
-        "medial canthus that dlib marks (docs/results/corner-convention.md); a bank rendered now "
-        "(gazebank-synth bank, bank-default) is aligned by the canthi",
-        bank.path().string());
+  // A bank whose corner convention this build does not know cannot be matched: refused here.
+  GB_RETURN_IF_ERROR(matched->corner_convention().status());
   const DescriptorSpec& spec = matched->descriptor_spec();
   const char* whose = descriptor.empty() ? " (the bank's)" : "";
   if (spec.is_raw())

@@ -184,6 +184,13 @@ function(gazebank_clip_test name script)
                        LABELS pack,script)
 endfunction()
 if(TARGET gazebank-synth)
+  # eval gaze's defaults are track's (#28, item 5).
+  add_test(NAME cli.eval_defaults
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/eval_defaults_test.sh $<TARGET_FILE:gazebank>
+                   $<TARGET_FILE:gazebank-synth> ${GAZEBANK_TEST_BANK} ${GAZEBANK_SHARED_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/eval_defaults_test)
+  set_tests_properties(cli.eval_defaults PROPERTIES SKIP_RETURN_CODE 77 FIXTURES_REQUIRED test_bank
+                       LABELS pack,script)
   add_test(NAME cli.synth_seed
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/seed_test.sh $<TARGET_FILE:gazebank-synth>
                    ${CMAKE_CURRENT_BINARY_DIR}/seed_test)
