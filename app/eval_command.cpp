@@ -25,13 +25,14 @@
 #include "tracker/sources/frame_source.h"
 #include "tracker/studies/corner_noise_study.h"
 #include "tracker/studies/eval.h"
+#include "tracker/studies/gaze_prior.h"
 #include "tracker/studies/video_eval.h"
 
 namespace gazebank::app {
 namespace {
 
 struct RealismFlags {
-  std::string bank, images, sheet, csv;
+  std::string bank, images, sheet, csv, group_by;
   uint64_t limit = 0;
   bool json = false, no_mirror = false;
   IndexFlags index;
@@ -66,6 +67,12 @@ StatusOr<std::unique_ptr<Bank>> OpenLimited(const std::string& path, uint64_t li
 }
 
 StatusOr<ExitCode> RunRealism(const RealismFlags& f) {
+  tracker::ImageGroups groups;
+  if (!f.group_by.empty()) {
+    auto parsed = tracker::ParseImageGroups(f.group_by);
+    if (!parsed.ok()) return UsageError(parsed.status().WithContext("--group-by"));
+    groups = std::move(parsed).value();
+  }
   GB_ASSIGN_OR_RETURN(auto bank, OpenLimited(f.bank, f.limit, f.index));
   GB_ASSIGN_OR_RETURN(auto images, tracker::ListImages(f.images));
   if (images.empty())
@@ -104,6 +111,7 @@ StatusOr<ExitCode> RunRealism(const RealismFlags& f) {
   if (s.n == 0)
     return Status::Error(fmt::format("no image could be matched (first reason: {})",
                                      r.invalid.empty() ? "none" : r.invalid.front().second));
+  const auto gaze = tracker::SummariseNearestGaze(*bank, r, groups);
   if (f.json) {
     nlohmann::json j = {{"mean_pixel_error", s.mean},
                         {"median_pixel_error", s.median},
@@ -115,12 +123,20 @@ StatusOr<ExitCode> RunRealism(const RealismFlags& f) {
                         {"index", index->Describe()},
                         {"mirrored_matches", o.match_mirrored},
                         {"seconds", secs}};
+    for (const auto& g : gaze) j["nearest_gaze"].push_back(tracker::NearestGazeJson(g));
     fmt::print("{}\n", j.dump());
     return kExitOk;
   }
   fmt::print("pixel error of {} real eyes against {} bank crops ({}; {:.1f} s):\n", s.n,
              bank->size(), index->Describe(), secs);
   PrintHistogram(r);
+  fmt::print(
+      "the nearest crops' gaze (crop frame, deg): group: n, pixel error, pitch mean / median, "
+      "yaw mean / median\n");
+  for (const auto& g : gaze)
+    fmt::print("  {}: {}, {:.4f}, {:.1f} / {:.1f}, {:.1f} / {:.1f}\n", g.group, g.n,
+               g.mean_pixel_error, g.mean_pitch_deg, g.median_pitch_deg, g.mean_yaw_deg,
+               g.median_yaw_deg);
   fmt::print("mean_pixel_error={:.4f} median_pixel_error={:.4f} n={}\n", s.mean, s.median, s.n);
   return kExitOk;
 }
@@ -511,6 +527,9 @@ CLI::App* AddRealismCommand(CLI::App* eval, const std::shared_ptr<RealismFlags>&
   realism->add_flag("--json", rf->json, "print one JSON object instead of text");
   realism->add_flag("--no-mirror", rf->no_mirror,
                     "do not also match each image mirrored (only for known left eyes)");
+  realism->add_option("--group-by", rf->group_by,
+                      "summarise the nearest crops' gaze per group of images too: LO-HI,... "
+                      "ranges of numeric file names, or @FILE of 'STEM GROUP' lines");
   realism->add_option("--limit", rf->limit, "use only the bank's first N samples")
       ->capture_default_str();
   rf->index.descriptor = "raw";  // the paper's measure; another descriptor picks other neighbours

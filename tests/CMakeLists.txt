@@ -169,7 +169,7 @@ gazebank_test(tracker_pipeline_test
           tracker/camera_test.cpp tracker/video_eval_test.cpp tracker/head_pose_test.cpp
           tracker/landmarks_test.cpp tracker/screen_test.cpp tracker/calibration_test.cpp
           tracker/publisher_test.cpp tracker/heatmap_test.cpp tracker/pose_match_test.cpp
-          tracker/eye_size_match_test.cpp
+          tracker/eye_size_match_test.cpp tracker/gaze_prior_test.cpp
   LIBS gazebank_tracker dlib::dlib)
 
 # Shell tests of `gazebank` on a real clip with the test bank: SCRIPT GAZEBANK BANK_STEM SHARED
@@ -184,6 +184,12 @@ function(gazebank_clip_test name script)
                        LABELS pack,script)
 endfunction()
 if(TARGET gazebank-synth)
+  # The nearest crops' gaze per group of real eyes (#30, item 4).
+  add_test(NAME cli.realism_groups
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/realism_groups_test.sh $<TARGET_FILE:gazebank>
+                   $<TARGET_FILE:gazebank-synth> ${GAZEBANK_SHARED_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/realism_groups_test)
+  set_tests_properties(cli.realism_groups PROPERTIES SKIP_RETURN_CODE 77 LABELS pack,script)
   # eval gaze's defaults are track's (#28, item 5).
   add_test(NAME cli.eval_defaults
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/eval_defaults_test.sh $<TARGET_FILE:gazebank>

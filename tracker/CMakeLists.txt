@@ -41,6 +41,7 @@ add_library(gazebank_tracker
   outputs/track_outputs.cpp
   studies/corner_noise_study.cpp
   studies/eval.cpp
+  studies/gaze_prior.cpp
   studies/knn_study.cpp
   studies/video_eval.cpp
 )
