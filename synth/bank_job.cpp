@@ -50,8 +50,7 @@ json BankJobMetadata(const BankJobOptions& o, const std::string& pack_name,
   // Crops are aligned by corners on the rendered (subdivided) surface: "rendered-surface" is the
   // lid margin's medial end (banks made before this key existed used the control mesh's and must
   // not be merged with these), "canthi" the medial canthus (core/eye_crop.h).
-  m["corners"] =
-      o.corners == CornerConvention::kCanthi ? "canthi" : "rendered-surface";
+  m["corners"] = o.corners == CornerConvention::kCanthi ? "canthi" : "rendered-surface";
   m["environments"] = environment_names;
   m["indices"] = o.indices.ToJson();
   return m;

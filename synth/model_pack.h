@@ -150,8 +150,8 @@ std::filesystem::path BuiltinPackDir();
 std::optional<std::filesystem::path> InstalledPackDir();
 
 // Which pack a command uses, from its --assets value:
-//   "" or "auto": the UnityEyes pack when it is found (it is the more realistic, docs/results/builtin-pack.md),
-//                 else the built-in pack;
+//   "" or "auto": the UnityEyes pack when it is found (the more realistic one:
+//                 docs/results/builtin-pack.md), else the built-in pack;
 //   "builtin", "unityeyes": that pack (an error when it is missing);
 //   anything else: a pack folder.
 // `why` says in words why this pack was chosen; every command prints it.

@@ -37,8 +37,7 @@ Status ParseFlags(const BankFlags& f, BankJobOptions* job) {
   GB_ASSIGN_OR_RETURN(job->crop, CropGeometry::Parse(f.crop).WithContext("--crop"));
   GB_ASSIGN_OR_RETURN(job->descriptor,
                       DescriptorSpec::Parse(f.descriptor).WithContext("--descriptor"));
-  job->corners =
-      f.corners == "canthi" ? CornerConvention::kCanthi : CornerConvention::kLidMargin;
+  job->corners = f.corners == "canthi" ? CornerConvention::kCanthi : CornerConvention::kLidMargin;
   return Status::Ok();
 }
 

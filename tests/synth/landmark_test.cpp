@@ -118,11 +118,11 @@ TEST(Landmarks, MarginAndCornersLieOnTheRenderedLidEdge) {
 }
 
 // Issue 29: the medial corner of `--corners canthi` banks is the medial canthus as iBUG (and so
-// dlib) defines it: where the upper and lower lid margins meet, medial of the caruncle. In the mesh that is the
-// lid-margin ring's column 0; on the rendered (subdivided) surface, across gaze and head poses:
-// it is the most medial point of the whole ring and of the caruncle, the ring's upper half
-// (columns 1-9) and lower half (11-19) meet there from above and below the eye's axis, and it lies
-// medial of the lid margin's own medial end (interior_margin[0], the earlier convention).
+// dlib) defines it: where the upper and lower lid margins meet, medial of the caruncle. In the mesh
+// that is the lid-margin ring's column 0; on the rendered (subdivided) surface, across gaze and
+// head poses: it is the most medial point of the whole ring and of the caruncle, the ring's upper
+// half (columns 1-9) and lower half (11-19) meet there, one from above and one from below, and it
+// lies medial of the lid margin's own medial end (interior_margin[0], the earlier convention).
 TEST(Landmarks, TheMedialCanthusIsWhereTheLidsMeetMedialOfTheCaruncle) {
   GB_REQUIRE_TEST_PACK();
   const EyeModelPack& pack = *testing_support::TestPack();
