@@ -92,9 +92,7 @@ StatusOr<ExitCode> RunRealism(const RealismFlags& f) {
     // matched as a right eye), for reading the gaze distribution of real eyes.
     std::string text = "image,pixel_error,row,mirrored,neighbour_pitch_deg,neighbour_yaw_deg\n";
     for (const auto& p : r.pairs) {
-      const BankRecord& rec = bank->record(p.row);
-      const PitchYaw py = PitchYawFromVector(
-          glm::dvec3(rec.gaze_in_crop[0], rec.gaze_in_crop[1], rec.gaze_in_crop[2]));
+      const PitchYaw py = tracker::CropGaze(bank->record(p.row));
       text +=
           fmt::format("{},{:.4f},{},{},{:.3f},{:.3f}\n", p.image.filename().string(), p.pixel_error,
                       p.row, p.mirrored ? 1 : 0, RadToDeg(py.pitch_rad), RadToDeg(py.yaw_rad));

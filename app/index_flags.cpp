@@ -62,7 +62,7 @@ void IndexFlags::Add(CLI::App* cmd, Scope scope) {
   cmd->add_option("--index-file", index_file,
                   "a saved index to load (`gazebank index-build`); default: BANK.<index> when it "
                   "exists");
-  if (all) AddStudyHubs(cmd);
+  if (all) AddStudyOptions(cmd);
   cmd->add_option("--domain-hubs", domain_hub_k,
                   "query-domain hub correction: re-rank candidates by distance / sqrt(the row's "
                   "mean distance to its K nearest --domain-eyes); 0 = off "
@@ -83,7 +83,7 @@ void IndexFlags::Add(CLI::App* cmd, Scope scope) {
   });
 }
 
-void IndexFlags::AddStudyHubs(CLI::App* cmd) {
+void IndexFlags::AddStudyOptions(CLI::App* cmd) {
   cmd->add_flag("--no-saved-index", no_saved_index, "build the index even when one is saved");
   cmd->add_option("--hub-k", hub_k,
                   "hub correction: re-rank candidates by distance / sqrt(the row's mean distance "

@@ -60,9 +60,9 @@ struct IndexFlags {
   // built with (the file records that).
   enum class Scope { kTracking, kAll };
   void Add(CLI::App* cmd, Scope scope = Scope::kAll);
-  void AddStudyHubs(CLI::App* cmd);  // --no-saved-index, --hub-k, --hub-pool, --domain-crop
-  tracker::AnnOptions Ann() const;   // `ann` with the kind and threads of these flags
-  Status CheckHubs() const;          // --domain-hubs needs --domain-eyes and excludes --hub-k
+  void AddStudyOptions(CLI::App* cmd);  // --no-saved-index, --hub-k, --hub-pool, --domain-crop
+  tracker::AnnOptions Ann() const;      // `ann` with the kind and threads of these flags
+  Status CheckHubs() const;             // --domain-hubs needs --domain-eyes and excludes --hub-k
   // Opens the bank (OpenBank) as it is matched: with --descriptor, or the bank's own, its rows
   // derived for that descriptor (Bank::WithDescriptor). Logs which descriptor is used.
   StatusOr<std::unique_ptr<Bank>> OpenForMatching(const std::string& path) const;

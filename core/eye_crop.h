@@ -123,7 +123,7 @@ cv::Mat1f DequantiseDescriptor(const uint8_t* q, cv::Size size);
 //     mesh the medial canthus is the lid-margin ring's column 0 (where its upper half, columns
 //     0-10, and lower half, columns 10-19 and 0, meet; SPEC.md section 3), the caruncle's most
 //     medial vertex; the lateral canthus is column 10, interior_margin[8]. `gazebank-synth bank
-//     --corners canthi`; measured in docs/results/corner-convention.md.
+//     --corners canthi`; measured in docs/results/vergence.md.
 //   kLidMargin: the medial end of the lid margin proper, interior_margin[0], lateral of the
 //     caruncle (5.4 mm from the canthus in the UnityEyes mesh, 4.7 in the built-in one), and the
 //     same lateral canthus. The default: every bank so far.

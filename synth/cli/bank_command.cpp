@@ -154,7 +154,7 @@ Runner RegisterBank(CLI::App& app) {
   cmd->add_option("--corners", f->corners,
                   "which points of the eye the crop's corners are: lid-margin (the lid margin's "
                   "medial end) or canthi (the medial canthus, medial of the caruncle; "
-                  "docs/results/corner-convention.md)")
+                  "docs/results/vergence.md)")
       ->check(CLI::IsMember({"lid-margin", "canthi"}))
       ->capture_default_str();
   cmd->add_option("--supersample", f->job.supersample, "canvas = crop size x this")

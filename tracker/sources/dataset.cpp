@@ -21,15 +21,10 @@ Status CheckDir(const fs::path& dir) {
 
 // Numeric stems first, in numeric order; the rest by name.
 bool StemLess(const fs::path& a, const fs::path& b) {
-  const std::string sa = a.stem().string(), sb = b.stem().string();
-  uint64_t na = 0, nb = 0;
-  const bool ia = !sa.empty() && std::from_chars(sa.data(), sa.data() + sa.size(), na).ptr ==
-                                     sa.data() + sa.size();
-  const bool ib = !sb.empty() && std::from_chars(sb.data(), sb.data() + sb.size(), nb).ptr ==
-                                     sb.data() + sb.size();
-  if (ia != ib) return ia;
-  if (ia && na != nb) return na < nb;
-  return sa < sb;
+  const std::optional<uint64_t> na = NumericStem(a), nb = NumericStem(b);
+  if (na.has_value() != nb.has_value()) return na.has_value();
+  if (na && *na != *nb) return *na < *nb;
+  return a.stem().string() < b.stem().string();
 }
 
 bool IsImage(const fs::path& p) {
@@ -39,6 +34,14 @@ bool IsImage(const fs::path& p) {
 }
 
 }  // namespace
+
+std::optional<uint64_t> NumericStem(const fs::path& file) {
+  const std::string s = file.stem().string();
+  uint64_t n = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), n);
+  if (s.empty() || ec != std::errc() || end != s.data() + s.size()) return std::nullopt;
+  return n;
+}
 
 StatusOr<std::vector<SampleFiles>> ListSamples(const fs::path& dir) {
   GB_RETURN_IF_ERROR(CheckDir(dir));

@@ -4,7 +4,9 @@
 // (1, 2, ..., 10), then other stems alphabetically.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "core/status.h"
@@ -16,6 +18,10 @@ struct SampleFiles {
 };
 
 StatusOr<std::vector<SampleFiles>> ListSamples(const std::filesystem::path& dir);
+
+// A file name's stem as a number ("0042.jpg" -> 42), or none when the stem is not all digits
+// (or does not fit in 64 bits). The listings below put numeric stems first, in numeric order.
+std::optional<uint64_t> NumericStem(const std::filesystem::path& file);
 
 // Image files (.jpg, .jpeg, .png) of a folder, sorted by name.
 StatusOr<std::vector<std::filesystem::path>> ListImages(const std::filesystem::path& dir);

@@ -13,24 +13,11 @@
 #include "core/angles.h"
 #include "core/file_io.h"
 #include "core/index_set.h"
+#include "tracker/sources/dataset.h"
 
 namespace gazebank::tracker {
 
 namespace {
-
-// The stem as a number ("0042" -> 42), or none when it is not all digits.
-std::optional<uint64_t> NumericStem(const std::string& stem) {
-  if (stem.empty() || stem.size() > 18 ||
-      !std::all_of(stem.begin(), stem.end(), [](char c) { return c >= '0' && c <= '9'; }))
-    return std::nullopt;
-  return std::stoull(stem);
-}
-
-double Mean(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v) s += x;
-  return v.empty() ? NAN : s / static_cast<double>(v.size());
-}
 
 StatusOr<ImageGroups> ParseRanges(const std::string& spec) {
   ImageGroups g;
@@ -69,11 +56,16 @@ StatusOr<ImageGroups> ParseList(const std::filesystem::path& path) {
 
 }  // namespace
 
+PitchYaw CropGaze(const BankRecord& record) {
+  return PitchYawFromVector(
+      glm::dvec3(record.gaze_in_crop[0], record.gaze_in_crop[1], record.gaze_in_crop[2]));
+}
+
 std::vector<std::string> ImageGroups::Of(const std::filesystem::path& image) const {
   std::vector<std::string> out;
-  const std::string stem = image.stem().string();
-  if (const auto it = listed.find(stem); it != listed.end()) out.push_back(it->second);
-  if (const auto number = NumericStem(stem))
+  if (const auto it = listed.find(image.stem().string()); it != listed.end())
+    out.push_back(it->second);
+  if (const auto number = NumericStem(image))
     for (const Range& r : ranges)
       if (*number >= r.lo && *number <= r.hi) out.push_back(r.name);
   return out;
@@ -102,9 +94,7 @@ std::vector<NearestGazeSummary> SummariseNearestGaze(const Bank& bank, const Rea
   };
   std::map<std::string, Values> by_group;
   for (const RealismPair& p : result.pairs) {
-    const BankRecord& rec = bank.record(p.row);
-    const PitchYaw py = PitchYawFromVector(
-        glm::dvec3(rec.gaze_in_crop[0], rec.gaze_in_crop[1], rec.gaze_in_crop[2]));
+    const PitchYaw py = CropGaze(bank.record(p.row));
     std::vector<std::string> names = groups.Of(p.image);
     names.push_back("all");
     for (const std::string& name : names) {
@@ -122,12 +112,14 @@ std::vector<NearestGazeSummary> SummariseNearestGaze(const Bank& bank, const Rea
     s.group = name;
     const Values& v = by_group[name];
     s.n = v.error.size();
-    s.mean_pixel_error = Mean(v.error);
-    s.mean_pitch_deg = Mean(v.pitch);
-    s.median_pitch_deg = Summarise(v.pitch).median;
-    s.mean_yaw_deg = Mean(v.yaw);
-    s.median_yaw_deg = Summarise(v.yaw).median;
-    if (s.n == 0) s.median_pitch_deg = s.median_yaw_deg = NAN;
+    if (s.n > 0) {
+      const ErrorSummary pitch = Summarise(v.pitch), yaw = Summarise(v.yaw);
+      s.mean_pixel_error = Summarise(v.error).mean;
+      s.mean_pitch_deg = pitch.mean;
+      s.median_pitch_deg = pitch.median;
+      s.mean_yaw_deg = yaw.mean;
+      s.median_yaw_deg = yaw.median;
+    }
     out.push_back(s);
   }
   return out;

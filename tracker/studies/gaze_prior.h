@@ -8,12 +8,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "core/angles.h"
 #include "core/bank.h"
 #include "core/status.h"
 #include "tracker/studies/eval.h"
@@ -38,13 +40,16 @@ struct ImageGroups {
 // An error names what is wrong (an empty range, lo > hi, a line without a group, a missing file).
 StatusOr<ImageGroups> ParseImageGroups(const std::string& spec);
 
+// A bank row's gaze in the crop frame (a left eye's), as `eval realism --csv` lists the nearest
+// crop's.
+PitchYaw CropGaze(const BankRecord& record);
+
 struct NearestGazeSummary {
   std::string group;
-  uint64_t n = 0;
-  double mean_pixel_error = 0;
-  // The nearest crop's gaze in the crop frame (a left eye's, as `eval realism --csv` lists it),
-  // deg: positive pitch = up.
-  double mean_pitch_deg = 0, median_pitch_deg = 0, mean_yaw_deg = 0, median_yaw_deg = 0;
+  uint64_t n = 0;  // 0: every figure below is NaN
+  double mean_pixel_error = NAN;
+  // The nearest crops' gaze (CropGaze), deg: positive pitch = up.
+  double mean_pitch_deg = NAN, median_pitch_deg = NAN, mean_yaw_deg = NAN, median_yaw_deg = NAN;
 };
 
 // "all" first, then each group in `groups`' order (a group no matched image falls in has n = 0).
