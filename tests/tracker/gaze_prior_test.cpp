@@ -2,6 +2,8 @@
 // Groups of real-eye images for the prior check (tracker/studies/gaze_prior.h, issue 30).
 #include "tracker/studies/gaze_prior.h"
 
+#include "tracker/sources/dataset.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -22,6 +24,16 @@ TEST(GazePrior, RangesGroupNumericStems) {
   auto both = ParseImageGroups("0-10,5-20");
   ASSERT_TRUE(both.ok());
   EXPECT_EQ(both->Of("7.jpg").size(), 2u);
+}
+
+TEST(GazePrior, NumericStemsAreWholeNumbersOnly) {
+  EXPECT_EQ(NumericStem("dir/0042.jpg"), 42u);
+  EXPECT_EQ(NumericStem("7"), 7u);
+  EXPECT_FALSE(NumericStem("x1.jpg"));
+  EXPECT_FALSE(NumericStem("-3.jpg"));
+  EXPECT_FALSE(NumericStem("12a.png"));
+  EXPECT_FALSE(NumericStem(".jpg"));                         // a dot file: its stem is ".jpg"
+  EXPECT_FALSE(NumericStem("99999999999999999999999.jpg"));  // past 64 bits
 }
 
 TEST(GazePrior, BadRangesAreRefusedWithWhatIsWrong) {
