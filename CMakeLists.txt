@@ -6,6 +6,13 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The static libraries also go into the Python module (python/), a shared object: position-
+# independent code everywhere. Without semantic interposition GCC inlines and optimises as it does
+# for Debian's default PIE executables, so the tools' code (and their outputs) stay as they were.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-fno-semantic-interposition)
+endif()
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
@@ -13,6 +20,7 @@ endif()
 option(GAZEBANK_NATIVE "Compile for the host CPU (-march=native); dlib's templates and the kNN scan gain most" ON)
 option(GAZEBANK_WERROR "Treat warnings as errors" OFF)
 option(GAZEBANK_BUILD_TESTS "Build the tests" ON)
+option(GAZEBANK_BUILD_PYTHON "Build the Python module (python/; needs pybind11-dev and python3-dev)" ON)
 option(GAZEBANK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(GAZEBANK_FUZZ "Build the libFuzzer targets (tests/fuzz), everything with ASan+UBSan; needs clang (scripts/fuzz)" OFF)
 if(GAZEBANK_FUZZ)
@@ -77,6 +85,10 @@ endif()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt AND TARGET gazebank_tracker)
   add_subdirectory(bench)
+endif()
+
+if(GAZEBANK_BUILD_PYTHON AND NOT GAZEBANK_FUZZ AND TARGET gazebank_tracker AND TARGET gazebank_synth)
+  add_subdirectory(python)
 endif()
 
 if(TARGET gazebank AND TARGET gazebank-synth)

@@ -10,6 +10,7 @@
 #include "core/log.h"
 #include "tracker/gaze/domain_hubs.h"
 #include "tracker/search/hubness.h"
+#include "tracker/search/index_open.h"
 
 namespace gazebank::app {
 
@@ -137,48 +138,16 @@ StatusOr<std::unique_ptr<tracker::KnnIndex>> IndexFlags::Build(const Bank& bank)
 }
 
 StatusOr<std::unique_ptr<tracker::KnnIndex>> IndexFlags::BuildInner(const Bank& bank) const {
-  if (kind == "exact") {
-    if (!index_file.empty()) return Status::Error("--index-file needs an approximate --index");
-    return std::unique_ptr<tracker::KnnIndex>(new tracker::ExactIndex(bank, threads));
-  }
-  const tracker::AnnOptions o = Ann();
-  GB_RETURN_IF_ERROR(o.Check().WithContext("--index " + kind));
-  const auto t0 = std::chrono::steady_clock::now();
-  auto since = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
-  if (!index_file.empty()) {
-    GB_ASSIGN_OR_RETURN(auto index, tracker::AnnIndex::Load(bank, index_file, o));
-    GB_LOG_INFO("loaded {} from {} in {:.2f} s", index->Describe(), index_file, since());
-    return std::unique_ptr<tracker::KnnIndex>(std::move(index));
-  }
-  const std::filesystem::path saved = tracker::DefaultIndexPath(bank.path(), kind);
-  std::error_code ec;
-  if (!no_saved_index && std::filesystem::exists(saved, ec)) {
-    auto loaded = tracker::AnnIndex::Load(bank, saved, o);
-    if (!loaded.ok())
-      GB_LOG_WARN("not using the saved index: {}", loaded.message());
-    else if (!any_saved_build && (*loaded)->options().BuildKey() != o.BuildKey())
-      GB_LOG_WARN("not using the saved index {}: built with {}, asked for {}", saved.string(),
-                  (*loaded)->options().BuildKey(), o.BuildKey());
-    else {
-      GB_LOG_INFO("loaded {} from {} in {:.2f} s", (*loaded)->Describe(), saved.string(), since());
-      return std::unique_ptr<tracker::KnnIndex>(std::move(loaded).value());
-    }
-  }
-  GB_ASSIGN_OR_RETURN(auto index, tracker::AnnIndex::Build(bank, o));
-  if (save_built) {
-    GB_LOG_INFO("built {} over {} samples in {:.1f} s", index->Describe(), bank.size(),
-                index->build_seconds());
-    if (Status st = index->Save(saved); st.ok())
-      GB_LOG_INFO("saved it as {} for the next run", saved.string());
-    else
-      GB_LOG_WARN("could not save the index for the next run: {}", st.message());
-  } else {
-    GB_LOG_INFO("built {} over {} samples in {:.1f} s (save it with `gazebank index-build`)",
-                index->Describe(), bank.size(), index->build_seconds());
-  }
-  return std::unique_ptr<tracker::KnnIndex>(std::move(index));
+  tracker::IndexChoice c{.kind = kind,
+                         .ann = ann,
+                         .threads = threads,
+                         .index_file = index_file,
+                         .use_saved = !no_saved_index,
+                         .any_saved_build = any_saved_build,
+                         .save_built = save_built};
+  if (kind == "exact" && !index_file.empty())
+    return Status::Error("--index-file needs an approximate --index");
+  return tracker::OpenIndex(bank, c);
 }
 
 StatusOr<std::unique_ptr<Bank>> IndexFlags::ForMatching(const Bank& bank) const {

@@ -26,6 +26,12 @@ set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME gazebank)
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS "libdlib-data, blender-data, libegl-mesa0, libgl1-mesa-dri")
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_RECOMMENDS "ffmpeg")
+if(GAZEBANK_PYTHON_BUILT)
+  # The Python module (python/): its interpreter's minor version (the module's ABI tag) and NumPy;
+  # read_frames and the examples use OpenCV's binding.
+  string(APPEND CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS ", ${GAZEBANK_PYTHON_DEB_DEPENDS}")
+  set(CPACK_DEBIAN_RUNTIME_PACKAGE_RECOMMENDS "ffmpeg, python3-opencv")
+endif()
 set(CPACK_DEBIAN_DEV_PACKAGE_NAME gazebank-dev)
 set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
 set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS

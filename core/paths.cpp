@@ -10,7 +10,18 @@
 namespace gazebank {
 namespace fs = std::filesystem;
 
+namespace {
+// Set once, when a host program loads the library (before any thread looks it up).
+fs::path& ExecutableDirOverride() {
+  static fs::path dir;
+  return dir;
+}
+}  // namespace
+
+void SetExecutableDir(const fs::path& dir) { ExecutableDirOverride() = dir; }
+
 fs::path ExecutableDir() {
+  if (!ExecutableDirOverride().empty()) return ExecutableDirOverride();
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (ec) return {};

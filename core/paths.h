@@ -16,8 +16,15 @@
 
 namespace gazebank {
 
-// The folder of the running executable; empty when /proc/self/exe cannot be read.
+// The folder of the running executable; empty when /proc/self/exe cannot be read. In a library
+// loaded into another program (the Python module, whose executable is python3), the folder set by
+// SetExecutableDir instead.
 std::filesystem::path ExecutableDir();
+
+// Makes ExecutableDir() return `dir` from now on: the folder the tools would be in (an install's
+// bin folder, or a folder one below the build root), so that the data and the tools are found
+// from there. Call it before anything looks for them (the Python module does, when imported).
+void SetExecutableDir(const std::filesystem::path& dir);
 
 // `<exe>/<relative>/` when it holds `marker` (a file that proves it is the data folder); nullopt
 // otherwise. `relative` is the path from the installed bin folder to the data folder

@@ -10,8 +10,10 @@
 #include "core/angles.h"
 #include "core/file_io.h"
 #include "core/log.h"
+#include "core/paths.h"
 #include "core/progress.h"
 #include "core/version.h"
+#include "synth/model_pack.h"
 #include "synth/render_job.h"
 
 namespace gazebank::synth {
@@ -209,6 +211,30 @@ StatusOr<BankJobResult> RunBankJob(const BankJobOptions& o) {
   result.complete = true;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
+}
+
+StatusOr<BankJobOptions> RecipeJob(const BankRecipe& r, const std::string& assets,
+                                   const fs::path& out) {
+  BankJobOptions job;
+  job.out = out;
+  job.indices = IndexSet{.start = 1, .count = r.count};
+  job.seed = r.seed;
+  if (r.scene != "webcam" && r.scene != "unityeyes")
+    return Status::Error("unknown scene " + r.scene);
+  job.scene = r.scene == "webcam" ? SceneOptions::Webcam() : SceneOptions();
+  GB_ASSIGN_OR_RETURN(job.preset, ParsePreset(r.preset));
+  GB_ASSIGN_OR_RETURN(job.crop, CropGeometry::Parse(r.crop));
+  GB_ASSIGN_OR_RETURN(job.descriptor, DescriptorSpec::Parse(kDefaultBankDescriptor));
+  job.assets_dir = assets;
+  job.chunk = r.chunk;
+  return job;
+}
+
+StatusOr<fs::path> RecipeBankPath(const BankRecipe& recipe, const std::string& assets) {
+  GB_ASSIGN_OR_RETURN(const PackChoice choice, FindEyeModelPack(assets));
+  GB_ASSIGN_OR_RETURN(const std::string pack, ReadEyeModelPackName(choice.dir));
+  GB_ASSIGN_OR_RETURN(const fs::path cache, UserCacheDir());
+  return cache / "banks" / BankRecipeFileName(recipe, pack);
 }
 
 }  // namespace gazebank::synth

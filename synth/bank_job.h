@@ -15,6 +15,7 @@
 #include <string>
 
 #include "core/bank.h"
+#include "core/default_bank.h"
 #include "core/eye_sample.h"
 #include "core/index_set.h"
 #include "core/status.h"
@@ -71,6 +72,16 @@ struct BankSample {
 StatusOr<BankSample> RenderBankSample(Renderer& renderer, const EyeModelPack& pack,
                                       const BankJobOptions& options, uint64_t index,
                                       const std::vector<std::string>& environment_names);
+
+// The default bank (core/default_bank.h) as a bank job: the options `bank` parses from the
+// recipe's flags (`--count N --seed S --preset P --crop C --scene S`, every other flag at its
+// default), so a bank rendered either way is the same bank.
+StatusOr<BankJobOptions> RecipeJob(const BankRecipe& recipe, const std::string& assets,
+                                   const std::filesystem::path& out);
+
+// Where `recipe`'s bank for `assets` (auto, builtin, unityeyes or a pack folder) lives in the
+// user's cache: UserCacheDir()/banks/<BankRecipeFileName(recipe, the pack's name)>.
+StatusOr<std::filesystem::path> RecipeBankPath(const BankRecipe& recipe, const std::string& assets);
 
 // What a bank job records as its metadata (everything bank-merge compares, plus "indices").
 nlohmann::json BankJobMetadata(const BankJobOptions& options, const std::string& pack_name,

@@ -76,6 +76,30 @@ StatusOr<RenderSetup> OpenRenderSetup(const std::string& assets_dir, const fs::p
   return s;
 }
 
+StatusOr<RenderedSample> RenderSample(const SceneOptions& scene_options, uint64_t seed,
+                                      uint64_t index, cv::Size size, Preset preset,
+                                      const EyeModelPack& pack, Renderer& r,
+                                      const std::vector<std::string>& env_names) {
+  const SceneParams scene = SampleScene(scene_options, pack, seed, index, env_names);
+  const EyeGeometry geo = BuildSceneGeometry(pack, scene, r.options().lashes);
+  const EyeCamera cam = MakeCamera(scene.camera_pitch_deg, scene.camera_yaw_deg, size);
+  RenderedSample out;
+  GB_ASSIGN_OR_RETURN(out.image,
+                      r.Render(scene, geo, cam).WithContext(fmt::format("sample {}", index)));
+  out.sample = DescribeScene(pack, scene, geo, cam);
+  out.sample.extras->details["preset"] = PresetName(preset);
+  out.sample.extras->details["gazebank_version"] = GazebankVersion();
+  if (scene_options.capture.enabled()) {
+    // Through the webcam: the eye's width and centre from its own alignment corners.
+    GB_ASSIGN_OR_RETURN(const auto corners, AlignmentCorners(out.sample));
+    const CaptureParams cp = SampleCapture(scene_options.capture, seed, index);
+    out.image = ApplyCapture(out.image, cv::norm(corners.lateral - corners.medial),
+                             0.5 * (corners.medial + corners.lateral), cp);
+    out.sample.extras->details["capture"] = cp.ToJson();
+  }
+  return out;
+}
+
 namespace {
 
 // dataset.json: how the folder was made.
@@ -163,24 +187,10 @@ Status RenderSampledScenes(const RenderJobOptions& o, const EyeModelPack& pack, 
       progress.Add();
       continue;
     }
-    const SceneParams scene = SampleScene(o.scene, pack, o.seed, i, env_names);
-    const EyeGeometry geo = BuildSceneGeometry(pack, scene, r.options().lashes);
-    const EyeCamera cam = MakeCamera(scene.camera_pitch_deg, scene.camera_yaw_deg, o.size);
-    GB_ASSIGN_OR_RETURN(cv::Mat image,
-                        r.Render(scene, geo, cam).WithContext(fmt::format("sample {}", i)));
-    EyeSample sample = DescribeScene(pack, scene, geo, cam);
-    sample.extras->details["preset"] = PresetName(o.preset);
-    sample.extras->details["gazebank_version"] = GazebankVersion();
-    if (o.scene.capture.enabled()) {
-      // Through the webcam: the eye's width and centre from its own alignment corners.
-      GB_ASSIGN_OR_RETURN(const auto corners, AlignmentCorners(sample));
-      const CaptureParams cp = SampleCapture(o.scene.capture, o.seed, i);
-      image = ApplyCapture(image, cv::norm(corners.lateral - corners.medial),
-                           0.5 * (corners.medial + corners.lateral), cp);
-      sample.extras->details["capture"] = cp.ToJson();
-    }
-    GB_RETURN_IF_ERROR(WriteImageAtomic(img_path, image, o.jpeg_quality));
-    GB_RETURN_IF_ERROR(WriteEyeSampleFile(json_path, sample));
+    GB_ASSIGN_OR_RETURN(const RenderedSample rendered,
+                        RenderSample(o.scene, o.seed, i, o.size, o.preset, pack, r, env_names));
+    GB_RETURN_IF_ERROR(WriteImageAtomic(img_path, rendered.image, o.jpeg_quality));
+    GB_RETURN_IF_ERROR(WriteEyeSampleFile(json_path, rendered.sample));
     ++result->rendered;
     progress.Add();
   }

@@ -10,7 +10,9 @@
 #include <array>
 #include <filesystem>
 #include <string>
+#include <vector>
 
+#include "core/eye_sample.h"
 #include "core/geometry.h"
 #include "core/index_set.h"
 #include "core/status.h"
@@ -58,6 +60,18 @@ struct RenderSetup {
 };
 StatusOr<RenderSetup> OpenRenderSetup(const std::string& assets_dir,
                                       const std::filesystem::path& hdr_dir, Preset preset);
+
+// One sampled scene rendered as `render` writes it: sample `index` of `seed` at `size`, through
+// the capture model when the scene has one, with its metadata (UnityEyes schema + extras, the
+// preset and version recorded). The renderer must have been made for `pack` and `preset`.
+struct RenderedSample {
+  cv::Mat image;  // 8-bit BGR
+  EyeSample sample;
+};
+StatusOr<RenderedSample> RenderSample(const SceneOptions& scene, uint64_t seed, uint64_t index,
+                                      cv::Size size, Preset preset, const EyeModelPack& pack,
+                                      Renderer& renderer,
+                                      const std::vector<std::string>& environment_names);
 
 // Parses "P,Y,DP,DY" (four numbers: a centre and spread of pitch and yaw, degrees). Errors quote
 // the text; the caller names where it came from. (Shards: core/index_set.h; sizes:

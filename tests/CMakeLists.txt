@@ -304,3 +304,17 @@ if(TARGET gazebank AND TARGET gazebank-synth)
            COMMAND ${GAZEBANK_ROOT}/scripts/cli-docs --check $<TARGET_FILE:gazebank>
                    $<TARGET_FILE:gazebank-synth> ${GAZEBANK_ROOT}/docs/cli.md)
 endif()
+
+# The Python module (#33, item 1): Python's unittest with Debian's python3, the package from the
+# build tree; the same gaze as `track` on cap13 bit for bit, bad arrays, two threads, the renderer
+# against `gazebank-synth render`, the stream, and the examples on the clip.
+if(GAZEBANK_PYTHON_BUILT AND TARGET gazebank AND TARGET gazebank-synth)
+  add_test(NAME python.module
+           COMMAND ${GAZEBANK_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py
+                   $<TARGET_FILE:gazebank> $<TARGET_FILE:gazebank-synth> ${GAZEBANK_TEST_BANK}
+                   ${GAZEBANK_SHARED_DIR} ${GAZEBANK_ROOT}/.cache/recordings/cap13.mp4
+                   ${CMAKE_CURRENT_BINARY_DIR}/python_test)
+  set_tests_properties(python.module PROPERTIES SKIP_RETURN_CODE 77 FIXTURES_REQUIRED test_bank
+                       LABELS pack,script
+                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
+endif()

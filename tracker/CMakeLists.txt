@@ -19,6 +19,7 @@ add_library(gazebank_tracker
   search/ann_flann.cpp
   search/hubness.cpp
   search/index_key.cpp
+  search/index_open.cpp
   search/knn.cpp
   search/reduction.cpp
   sources/dataset.cpp

@@ -59,26 +59,6 @@ struct BankDefaultFlags {
   bool path_only = false, refresh = false;
 };
 
-// The recipe as the bank job takes it: the same options `bank` parses from the recipe's flags
-// (`--count N --seed S --preset P --crop C --scene S`, every other flag at its default), so a bank
-// rendered either way is the same bank.
-StatusOr<BankJobOptions> RecipeJob(const BankRecipe& r, const std::string& assets,
-                                   const std::filesystem::path& out) {
-  BankJobOptions job;
-  job.out = out;
-  job.indices = IndexSet{.start = 1, .count = r.count};
-  job.seed = r.seed;
-  if (r.scene != "webcam" && r.scene != "unityeyes")
-    return Status::Error("unknown scene " + r.scene);
-  job.scene = r.scene == "webcam" ? SceneOptions::Webcam() : SceneOptions();
-  GB_ASSIGN_OR_RETURN(job.preset, ParsePreset(r.preset));
-  GB_ASSIGN_OR_RETURN(job.crop, CropGeometry::Parse(r.crop));
-  GB_ASSIGN_OR_RETURN(job.descriptor, DescriptorSpec::Parse(kDefaultBankDescriptor));
-  job.assets_dir = assets;
-  job.chunk = r.chunk;
-  return job;
-}
-
 StatusOr<ExitCode> RunBankDefault(const BankDefaultFlags& f) {
   GB_ASSIGN_OR_RETURN(const PackChoice choice, FindEyeModelPack(f.assets));
   GB_ASSIGN_OR_RETURN(const std::string pack, ReadEyeModelPackName(choice.dir));
@@ -86,8 +66,7 @@ StatusOr<ExitCode> RunBankDefault(const BankDefaultFlags& f) {
   if (f.count > 0) recipe.count = f.count;
   std::filesystem::path out = f.out;
   if (out.empty()) {
-    GB_ASSIGN_OR_RETURN(const std::filesystem::path cache, UserCacheDir());
-    out = cache / "banks" / BankRecipeFileName(recipe, pack);
+    GB_ASSIGN_OR_RETURN(out, RecipeBankPath(recipe, f.assets));
   }
   if (f.path_only) {
     std::printf("%s\n", out.c_str());

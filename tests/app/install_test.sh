@@ -4,6 +4,8 @@
 #  1. `cmake --install` into a scratch prefix; the installed tools run, find the built-in pack
 #     beside themselves (also after the tree is moved), find UnityEyes only where pointed to, and
 #     render and track.
+#     The Python module, installed in the prefix, imports from there (PYTHONPATH=P/lib/python3/
+#     dist-packages), finds the pack beside the tools, renders and tracks.
 #  2. examples/consumer, a separate CMake project, builds against the installed tree with
 #     find_package(gazebank) and runs (renders a bank, matches it with the tracker).
 #  3. CPack builds gazebank_<version>_<arch>.deb and gazebank-dev_..., with the dependencies
@@ -47,6 +49,35 @@ check_tools() {
     fail "$name: the default bank is not in the user's cache" "$log/track.log"
 }
 
+# check_python PYTHONPATH DATA_DIR NAME: the installed Python module (#33) imports with Debian's
+# python3 from PYTHONPATH (empty: python3's own path, for the installed .deb), finds the built-in
+# pack beside its tools, renders, and tracks the clip's first frames with the default bank.
+check_python() {
+  local pypath=$1 data=$2 name=$3 log=$out/$3
+  [ -n "$python" ] || return 0
+  mkdir -p "$log"
+  (cd / && PYTHONPATH=$pypath XDG_CACHE_HOME=$log/cache "$python" - "$data" "$clip" \
+    >"$log/python.log" 2>&1 <<'PY'
+import os, sys
+import gazebank
+data, clip = sys.argv[1:3]
+here = os.path.dirname(gazebank.__file__)
+r = gazebank.Renderer(assets="builtin", preset="fast", size=(64, 48))
+assert r.info["pack_dir"] == os.path.join(data, "packs", "builtin"), r.info
+image, meta = r.render(1)
+assert image.shape == (48, 64, 3) and "eye_details" in meta
+tracker = gazebank.Tracker(assets="builtin")
+faces = sum(len(tracker.process(f, t).faces) for f, t in gazebank.read_frames(clip, 5))
+assert faces == 5, faces
+print("python ok from", here)
+PY
+  ) || fail "$name: the Python module" "$log/python.log"
+  grep -q "python ok from $4" "$log/python.log" || fail "$name: imported from elsewhere" "$log/python.log"
+}
+# Debian's python3, where the module was built for (python/CMakeLists.txt); none: not built.
+python=""
+[ -n "$(find "$build/python/gazebank" -name '_gazebank*.so' 2>/dev/null)" ] && python=/usr/bin/python3
+
 # 1. cmake --install, then the same tree moved elsewhere.
 cmake --install "$build" --prefix "$out/prefix" --strip >"$out/install.log" 2>&1 ||
   fail "cmake --install" "$out/install.log"
@@ -58,6 +89,8 @@ done
 [ ! -e "$out/prefix/include/gazebank/synth/cli" ] || fail "the CLI's private headers were installed"
 mv "$out/prefix" "$out/moved"
 check_tools "$out/moved/bin" "$out/moved/share/gazebank" installed
+pydir=lib/python3/dist-packages
+check_python "$out/moved/$pydir" "$out/moved/share/gazebank" installed "$out/moved/$pydir/gazebank"
 
 # 2. The example consumer against the installed (moved) tree.
 cmake -S "$src/examples/consumer" -B "$out/example" -G Ninja -DCMAKE_PREFIX_PATH="$out/moved" \
@@ -95,11 +128,18 @@ grep -q "\.a$" "$out/deb.txt" && fail "static libraries in the runtime package"
 grep -q "usr/lib/.*cmake/gazebank/gazebankConfig.cmake" "$out/dev.txt" || fail "no CMake package in $dev"
 dpkg -x "$deb" "$out/root" && dpkg -x "$dev" "$out/root" || fail "dpkg -x"
 check_tools "$out/root/usr/bin" "$out/root/usr/share/gazebank" unpacked
+check_python "$out/root/usr/$pydir" "$out/root/usr/share/gazebank" unpacked "$out/root/usr/$pydir/gazebank"
+if [ -n "$python" ]; then
+  grep -q "usr/lib/python3/dist-packages/gazebank/_gazebank" "$out/deb.txt" ||
+    fail "no Python module in $deb"
+  grep -q "python3-numpy" <<<"$depends" || fail "the package does not depend on python3-numpy"
+fi
 
 if [ -n "${CI:-}" ] && [ "$(id -u)" = 0 ]; then
   dpkg -i "$deb" "$dev" >"$out/dpkg.log" 2>&1 || fail "dpkg -i" "$out/dpkg.log"
   [ "$(command -v gazebank)" = /usr/bin/gazebank ] || fail "gazebank is not on PATH from the package"
   check_tools /usr/bin /usr/share/gazebank dpkg
+  check_python "" /usr/share/gazebank dpkg /usr/lib/python3/dist-packages/gazebank
   dpkg -r gazebank-dev gazebank >>"$out/dpkg.log" 2>&1 || fail "dpkg -r" "$out/dpkg.log"
   [ ! -e /usr/bin/gazebank ] || fail "dpkg -r left /usr/bin/gazebank"
   echo "installed with dpkg -i, used from PATH, removed"

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# function_lengths.sh REPO_ROOT [MAX_LINES]: no function of core/, synth/, tracker/ or app/ is
+# function_lengths.sh REPO_ROOT [MAX_LINES]: no function of core/, synth/, tracker/, app/ or python/ is
 # longer than MAX_LINES (default 100) lines, as Debian's pmccabe counts them (first line of the
 # signature to the closing brace). pmccabe does not parse C++17 nested namespace definitions
 # (`namespace gazebank::tracker {`), so each file is read with those spelled as two namespaces;
@@ -33,7 +33,7 @@ while IFS= read -r f; do
       status=1
     fi
   done <<<"$out"
-done < <(git ls-files 'core/*.cpp' 'synth/*.cpp' 'tracker/*.cpp' 'app/*.cpp' |
+done < <(git ls-files 'core/*.cpp' 'synth/*.cpp' 'tracker/*.cpp' 'app/*.cpp' 'python/*.cpp' |
   grep -vx 'synth/shaders.cpp')  # GLSL source in raw strings, no C++ functions
 echo "function_lengths: $functions functions in $files files, longest allowed $max lines"
 exit $status

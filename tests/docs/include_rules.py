@@ -3,9 +3,9 @@
 """The include rule of CONTRIBUTING.md, checked on the tree (#28).
 
 Reads the layer rule (core at the bottom; synth and tracker on core and never each other; app on
-tracker and core) and the table "tracker/ by capability" from CONTRIBUTING.md, checks that every
+tracker and core; the Python module on core, synth and tracker) and the table "tracker/ by capability" from CONTRIBUTING.md, checks that every
 tracker folder's README.md restates its row ("May include: ..."), and then reads every
-`#include "..."` of core/, synth/, tracker/ and app/: one that crosses a forbidden line fails,
+`#include "..."` of core/, synth/, tracker/, app/ and python/: one that crosses a forbidden line fails,
 naming the file, the line and the rule. A study header may be included only by a study or by the
 study commands listed in the app row. Exit 0 when the tree keeps the rule, 1 otherwise.
 
@@ -20,6 +20,7 @@ LAYERS = {  # layer -> layers it may include (besides itself)
     "synth": {"core"},
     "tracker": {"core"},
     "app": {"core", "tracker"},
+    "python": {"core", "synth", "tracker"},
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"')
 
@@ -99,6 +100,11 @@ def main(root):
                     target = parts[1] if len(parts) > 2 else None
                     if target is None:
                         errors.append(f"{where}: tracker headers live in a folder by capability")
+                        continue
+                    if layer == "python":
+                        if target == "studies":
+                            errors.append(f"{where}: the Python module is the product; it never "
+                                          f"includes a study")
                         continue
                     if layer == "app":
                         if target == "studies" and rel not in study_commands:
