@@ -246,11 +246,13 @@ StatusOr<ExitCode> RunGaze(const GazeFlags& f) {
   for (const auto& [file, why] : r.invalid) GB_LOG_WARN("{}: {}", file.string(), why);
   if (!f.csv.empty()) {
     std::string text =
-        "json,error_deg,pixel_error,true_pitch_deg,true_yaw_deg,est_pitch_deg,est_yaw_deg\n";
+        "json,error_deg,pixel_error,true_pitch_deg,true_yaw_deg,est_pitch_deg,est_yaw_deg,"
+        "spread_deg,eye_px,expected_error_deg\n";
     for (const auto& s : r.samples)
-      text += fmt::format("{},{:.4f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f}\n", s.json.string(),
-                          s.error_deg, s.pixel_error, s.true_pitch_deg, s.true_yaw_deg,
-                          s.est_pitch_deg, s.est_yaw_deg);
+      text +=
+          fmt::format("{},{:.4f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f},{:.4f},{:.2f},{:.3f}\n",
+                      s.json.string(), s.error_deg, s.pixel_error, s.true_pitch_deg, s.true_yaw_deg,
+                      s.est_pitch_deg, s.est_yaw_deg, s.spread_deg, s.eye_px, s.expected_error_deg);
     GB_RETURN_IF_ERROR(WriteFileAtomic(f.csv, text));
   }
   const auto& s = r.summary;

@@ -273,8 +273,11 @@ void DrawPanel(LiveState* st_out, const tracker::Pipeline& pipeline, const Searc
     ImGui::Text("face %d: x %+.1f y %+.1f deg", face.id, RadToDeg(face.gaze_angle_x_rad),
                 RadToDeg(face.gaze_angle_y_rad));
     for (int e = 0; e < 2; ++e)
-      ImGui::Text("  eye %d: %s err %.2f", e, tracker::EyeStatusText(face.eyes[e]).c_str(),
-                  face.eyes[e].pixel_error);
+      if (face.eyes[e].measured)
+        ImGui::Text("  eye %d: %s, error ~%.0f deg", e,
+                    tracker::EyeStatusText(face.eyes[e]).c_str(), face.eyes[e].expected_error_deg);
+      else
+        ImGui::Text("  eye %d: %s", e, tracker::EyeStatusText(face.eyes[e]).c_str());
   }
   if (st.result.faces.empty()) ImGui::Text("no face");
   if (!screen_text.empty()) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "python/convert.h"
 
+#include <cmath>
 #include <cstring>
 
 namespace gazebank::python {
@@ -16,8 +17,11 @@ py::object ToPython(const nlohmann::json& j) {
       return py::int_(j.get<int64_t>());
     case nlohmann::json::value_t::number_unsigned:
       return py::int_(j.get<uint64_t>());
-    case nlohmann::json::value_t::number_float:
-      return py::float_(j.get<double>());
+    case nlohmann::json::value_t::number_float: {
+      // As the JSONL has it: nlohmann writes a NaN or infinity as null.
+      const double v = j.get<double>();
+      return std::isfinite(v) ? py::object(py::float_(v)) : py::object(py::none());
+    }
     case nlohmann::json::value_t::string:
       return py::str(j.get_ref<const std::string&>());
     case nlohmann::json::value_t::binary:

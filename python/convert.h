@@ -16,7 +16,8 @@
 namespace gazebank::python {
 namespace py = pybind11;
 
-// JSON as Python builds it from json.loads: dicts, lists, str, int, float, bool and None.
+// JSON as Python builds it from json.loads of its dump: dicts, lists, str, int, float, bool and
+// None (also for a NaN or infinite number, which the dump writes as null).
 py::object ToPython(const nlohmann::json& json);
 
 // A uint8 array of shape (H, W, 3), BGR, as a cv::Mat that shares its memory (rows may be padded;

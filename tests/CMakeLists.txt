@@ -168,6 +168,7 @@ gazebank_test(tracker_pipeline_test
   SOURCES tracker/pipeline_test.cpp tracker/one_euro_test.cpp tracker/gaze_test.cpp
           tracker/camera_test.cpp tracker/video_eval_test.cpp tracker/head_pose_test.cpp
           tracker/landmarks_test.cpp tracker/screen_test.cpp tracker/calibration_test.cpp
+          tracker/overlay_test.cpp
           tracker/publisher_test.cpp tracker/heatmap_test.cpp tracker/pose_match_test.cpp
           tracker/eye_size_match_test.cpp tracker/gaze_prior_test.cpp
   LIBS gazebank_tracker dlib::dlib)

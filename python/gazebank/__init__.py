@@ -77,7 +77,10 @@ class PointOfGaze:
 class Eye:
     """One eye's gaze. `status` says what happened ("ok", "closed", "held: ...", or why there is
     no crop); `has_gaze` is False when no gaze is reported, and then the gaze fields are not
-    meaningful. `pixel_error` is the nearest bank crop's distance, `confidence` 0..1."""
+    meaningful. `pixel_error` is the nearest bank crop's distance; `neighbor_spread_deg` how far
+    the neighbours' gaze spreads; `expected_error_deg` the angular error the tracker expects
+    from it (the median error of such eyes on held-out renders; None without a measurement this
+    frame); `confidence` 0..1 maps it (1 at 6 deg or less, 0 at 26 deg)."""
     has_gaze: bool
     measured: bool
     status: str
@@ -89,6 +92,8 @@ class Eye:
     pitch_rad: float
     yaw_rad: float
     pixel_error: float
+    neighbor_spread_deg: Optional[float]
+    expected_error_deg: Optional[float]
     confidence: float
     neighbor_row: int
     point_of_gaze: Optional[PointOfGaze]
@@ -106,8 +111,9 @@ class Eye:
         return Eye(bool(j["has_gaze"]), bool(j["measured"]), j["status"], tuple(j["medial"]),
                    tuple(j["lateral"]), float(j["eye_aspect_ratio"]), tuple(j["gaze"]),
                    tuple(j["raw_gaze"]), float(j["pitch_rad"]), float(j["yaw_rad"]),
-                   float(j["pixel_error"]), float(j["confidence"]), int(j["neighbor_row"]),
-                   PointOfGaze.from_json(j["point_of_gaze"]))
+                   float(j["pixel_error"]), _number(j["neighbor_spread_deg"]),
+                   _number(j["expected_error_deg"]), float(j["confidence"]),
+                   int(j["neighbor_row"]), PointOfGaze.from_json(j["point_of_gaze"]))
 
 
 @dataclass(frozen=True)
@@ -131,12 +137,14 @@ class HeadPose:
 @dataclass(frozen=True)
 class Face:
     """One face: its box (x, y, width, height), dlib's 68 landmarks (x, y), both eyes (eye 0 is
-    the left-most in the image), the combined gaze and OpenFace's gaze angles (x, y; rad)."""
+    the left-most in the image), the combined gaze and OpenFace's gaze angles (x, y; rad), and
+    the measured eyes' mean expected error (None when neither eye was measured)."""
     id: int
     box: Tuple[float, float, float, float]
     detected: bool
     has_gaze: bool
     confidence: float
+    expected_error_deg: Optional[float]
     gaze: Vec3
     gaze_angle_rad: Vec2
     head_pose: HeadPose
@@ -153,7 +161,8 @@ class Face:
     def from_json(j: Dict[str, Any]) -> "Face":
         centres = j.get("eye_centres_mm")
         return Face(int(j["id"]), tuple(j["box"]), bool(j["detected"]), bool(j["has_gaze"]),
-                    float(j["confidence"]), tuple(j["gaze"]), tuple(j["gaze_angle_rad"]),
+                    float(j["confidence"]), _number(j["expected_error_deg"]), tuple(j["gaze"]),
+                    tuple(j["gaze_angle_rad"]),
                     HeadPose.from_json(j["head_pose"]), PointOfGaze.from_json(j["point_of_gaze"]),
                     [tuple(p) for p in j["landmarks"]],
                     (Eye.from_json(j["eyes"][0]), Eye.from_json(j["eyes"][1])),
@@ -343,6 +352,10 @@ def read_frames(source: Any = 0, max_frames: int = 0) -> Iterator[Tuple[Any, flo
             n += 1
     finally:
         cap.release()
+
+
+def _number(v: Optional[float]) -> Optional[float]:
+    return None if v is None else float(v)
 
 
 def _path(p: Optional[Any]) -> Optional[str]:

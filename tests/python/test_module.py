@@ -84,6 +84,8 @@ class SameAsTrack(NeedsClip):
         self.assertEqual(face.eyes[1].yaw_rad, j["eyes"][1]["yaw_rad"])
         self.assertAlmostEqual(face.eyes[0].pitch_deg, numpy.degrees(j["eyes"][0]["pitch_rad"]))
         self.assertIsNotNone(face.head_pose.translation_mm)
+        self.assertEqual(face.eyes[0].expected_error_deg, j["eyes"][0]["expected_error_deg"])
+        self.assertGreater(face.expected_error_deg, 1.0)
         self.assertIn(face.eyes[0].status, ("ok", "closed") + tuple(
             s for s in [face.eyes[0].status] if s.startswith("held")))
         self.assertEqual(r.frame, 4)
@@ -272,7 +274,9 @@ class Examples(NeedsClip):
 
 
 if __name__ == "__main__":
-    os.makedirs(OUT, exist_ok=True)
+    import shutil
+    shutil.rmtree(OUT, ignore_errors=True)  # nothing from an earlier run (renders resume)
+    os.makedirs(OUT)
     gazebank.set_log_level("quiet")
     result = unittest.main(argv=[sys.argv[0], "-v"], exit=False).result
     if result.failures or result.errors:

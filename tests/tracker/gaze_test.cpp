@@ -67,6 +67,24 @@ TEST_F(GazeTest, NeighboursWeighByInverseDistance) {
   EXPECT_EQ(BlendNeighborGaze(*bank_, {}), glm::dvec3(0, 0, -1));  // nothing to blend
 }
 
+// The neighbours' spread (#33, item 2): the weighted RMS angle to their blend.
+TEST_F(GazeTest, SpreadIsTheWeightedRmsAngleToTheBlend) {
+  // Two symmetric gazes at equal distances: each lies atan(0.3) from the blend.
+  const std::vector<Neighbor> pair = {{0, 0, 0.5f}, {1, 0, 0.5f}};
+  const glm::dvec3 blend = BlendNeighborGaze(*bank_, pair);
+  EXPECT_NEAR(NeighborSpreadRad(*bank_, pair, blend), std::atan(0.3), 1e-7);
+  // One neighbour, or all at the same gaze: no spread.
+  EXPECT_EQ(NeighborSpreadRad(*bank_, {{2, 0, 0.4f}}, Gaze(2)), 0.0);
+  EXPECT_EQ(NeighborSpreadRad(*bank_, {}, glm::dvec3(0, 0, -1)), 0.0);
+  // A far neighbour counts less than a near one: the spread shrinks as it moves away.
+  const std::vector<Neighbor> uneven = {{0, 0, 0.1f}, {1, 0, 0.9f}};
+  EXPECT_LT(NeighborSpreadRad(*bank_, uneven, BlendNeighborGaze(*bank_, uneven)), std::atan(0.3));
+  // EstimateGaze reports it.
+  auto t = CropTransformFromCorners({100, 50}, {147, 50}, Eye::kLeft, crop_);
+  ASSERT_TRUE(t.ok());
+  EXPECT_NEAR(EstimateGaze(*bank_, *t, pair).spread_rad, std::atan(0.3), 1e-7);
+}
+
 TEST_F(GazeTest, ARightEyeCarriesTheCropGazeBackMirrored) {
   // The same eye shape either side: a right eye's crop transform reflects x.
   auto left = CropTransformFromCorners({100, 50}, {147, 50}, Eye::kLeft, crop_);

@@ -2,6 +2,7 @@
 // The pipeline's parts that need no recording: the eye aspect ratio, bad input to the pipeline,
 // the result files, and ProcessFaces on a tiny bank (measure, hold, closed eye, confidence).
 #include "tracker/gaze/pipeline.h"
+#include "tracker/gaze/error_model.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -385,24 +386,40 @@ TEST_F(ProcessFacesTest, AnEyeWithoutACropSaysWhyAndIsHeldWithoutConfidence) {
   EXPECT_EQ(r.faces[0].confidence, 0.5f * r.faces[0].eyes[0].confidence);
 }
 
-TEST_F(ProcessFacesTest, ConfidenceFallsToZeroAtMaxPixelError) {
+// Confidence is the expected error's (#33, item 2): the error model applied to the neighbours'
+// spread, mapped to 0..1; the face's expected error is its measured eyes' mean.
+TEST_F(ProcessFacesTest, ConfidenceComesFromTheExpectedError) {
   PipelineOptions o;
   auto p = Make(o);
   ASSERT_TRUE(p);
-  // Move the eyes onto another part of the texture: their crops are no longer in the bank.
-  for (auto& pt : face_.points) pt.y += 60;
-  const GazeResult far = At(*p, 0.0);
+  const GazeResult r = At(*p, 0.0);
   for (int e = 0; e < 2; ++e) {
-    const EyeResult& er = far.faces[0].eyes[e];
+    const EyeResult& er = r.faces[0].eyes[e];
     ASSERT_EQ(er.status, EyeStatus::kOk);
-    EXPECT_GT(er.pixel_error, o.max_pixel_error);
-    EXPECT_EQ(er.confidence, 0.0f);
+    EXPECT_GE(er.neighbor_spread_deg, 0.0);
+    EXPECT_DOUBLE_EQ(er.expected_error_deg, ExpectedErrorDeg(er.neighbor_spread_deg));
+    EXPECT_EQ(er.confidence, ConfidenceFromExpectedError(er.expected_error_deg));
   }
-  // With a threshold twice the error the neighbour is within the full-confidence part.
-  o.max_pixel_error = 2.0 * far.faces[0].eyes[0].pixel_error + 1e-3;
-  auto lenient = Make(o);
-  ASSERT_TRUE(lenient);
-  EXPECT_EQ(At(*lenient, 0.0).faces[0].eyes[0].confidence, 1.0f);
+  EXPECT_DOUBLE_EQ(r.faces[0].expected_error_deg, 0.5 * (r.faces[0].eyes[0].expected_error_deg +
+                                                         r.faces[0].eyes[1].expected_error_deg));
+  // With one neighbour there is no spread: the model's floor, full confidence.
+  o.k = 1;
+  auto one = Make(o);
+  ASSERT_TRUE(one);
+  const EyeResult& single = At(*one, 0.0).faces[0].eyes[0];
+  EXPECT_NEAR(single.neighbor_spread_deg, 0.0, 1e-9);  // the angle of a vector to itself
+  EXPECT_NEAR(single.expected_error_deg, kErrorAtNoSpreadDeg, 1e-9);
+  EXPECT_EQ(single.confidence, 1.0f);
+}
+
+TEST(ErrorModel, ConfidenceFallsFromOneToZeroOverTheExpectedError) {
+  EXPECT_EQ(ConfidenceFromExpectedError(0.0), 1.0f);
+  EXPECT_EQ(ConfidenceFromExpectedError(kFullConfidenceDeg), 1.0f);
+  EXPECT_FLOAT_EQ(ConfidenceFromExpectedError(0.5 * (kFullConfidenceDeg + kNoConfidenceDeg)), 0.5f);
+  EXPECT_EQ(ConfidenceFromExpectedError(kNoConfidenceDeg), 0.0f);
+  EXPECT_EQ(ConfidenceFromExpectedError(90.0), 0.0f);
+  EXPECT_EQ(ConfidenceFromExpectedError(std::numeric_limits<double>::quiet_NaN()), 0.0f);
+  EXPECT_LT(ExpectedErrorDeg(5.0), ExpectedErrorDeg(10.0));
 }
 
 // Stills (#11, item 8): unrelated photos share nothing. A closed eye in the next photo reports no

@@ -99,12 +99,27 @@ glm::dvec3 BlendNeighborGaze(const Bank& bank, const std::vector<Neighbor>& neig
   return len > 0 ? sum / len : glm::dvec3(0, 0, -1);
 }
 
+double NeighborSpreadRad(const Bank& bank, const std::vector<Neighbor>& neighbors,
+                         const glm::dvec3& blend) {
+  double sum = 0, weights = 0;
+  for (const Neighbor& n : neighbors) {
+    const BankRecord& r = bank.record(n.row);
+    const glm::dvec3 g(r.gaze_in_crop[0], r.gaze_in_crop[1], r.gaze_in_crop[2]);
+    const double w = 1.0 / (static_cast<double>(n.distance) + kBlendDistanceFloor);
+    const double angle = AngularDistanceRad(g, blend);
+    sum += w * angle * angle;
+    weights += w;
+  }
+  return weights > 0 ? std::sqrt(sum / weights) : 0.0;
+}
+
 GazeEstimate EstimateGaze(const Bank& bank, const CropTransform& transform,
                           std::vector<Neighbor> neighbors) {
   GazeEstimate e;
   e.neighbors = std::move(neighbors);
   if (e.neighbors.empty()) return e;
   e.gaze_in_crop = BlendNeighborGaze(bank, e.neighbors);
+  e.spread_rad = NeighborSpreadRad(bank, e.neighbors, e.gaze_in_crop);
   e.gaze_in_camera = transform.GazeToCamera(e.gaze_in_crop);
   const PitchYaw py = PitchYawFromVector(e.gaze_in_camera);
   e.pitch_rad = py.pitch_rad;

@@ -71,6 +71,9 @@ struct GazeEstimate {
   glm::dvec3 gaze_in_camera{0, 0, -1};
   double pitch_rad = 0, yaw_rad = 0;  // of gaze_in_camera
   float distance = 0;                 // the nearest neighbour's distance in the searched descriptor
+  // How far the neighbours' gaze lies from their blend: the blend's weights' RMS of each
+  // neighbour's angle to it (0 for one neighbour). The error model's first input (error_model.h).
+  double spread_rad = 0;
   std::vector<Neighbor> neighbors;
 };
 
@@ -78,6 +81,9 @@ struct GazeEstimate {
 // (distance 0) weighs a finite 100 times a neighbour at distance 1, not infinitely more.
 inline constexpr double kBlendDistanceFloor = 0.01;
 glm::dvec3 BlendNeighborGaze(const Bank& bank, const std::vector<Neighbor>& neighbors);
+// GazeEstimate::spread_rad of `neighbors` around `blend` (their BlendNeighborGaze).
+double NeighborSpreadRad(const Bank& bank, const std::vector<Neighbor>& neighbors,
+                         const glm::dvec3& blend);
 GazeEstimate EstimateGaze(const Bank& bank, const CropTransform& transform,
                           std::vector<Neighbor> neighbors);
 

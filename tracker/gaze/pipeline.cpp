@@ -8,6 +8,7 @@
 #include <set>
 
 #include "core/angles.h"
+#include "tracker/gaze/error_model.h"
 #include "tracker/gaze/gaze.h"
 #include "tracker/gaze/neighbor_preferences.h"
 
@@ -51,8 +52,8 @@ std::string EyeStatusText(const EyeResult& eye) {
 Status PipelineOptions::Check() const {
   GB_RETURN_IF_ERROR(landmarks.Check());
   if (k < 1) return Status::Error("k must be >= 1");
-  if (!(closed_eye_ratio >= 0) || !(max_pixel_error > 0) || !(hold_s >= 0))
-    return Status::Error("closed_eye_ratio, max_pixel_error and hold_s must be non-negative");
+  if (!(closed_eye_ratio >= 0) || !(hold_s >= 0))
+    return Status::Error("closed_eye_ratio and hold_s must be non-negative");
   if (!std::isfinite(medial_offset_crop_px) || std::abs(medial_offset_crop_px) > 20)
     return Status::Error("the medial corner offset must be within +-20 crop pixels");
   GB_RETURN_IF_ERROR(landmark_filter.Check());
@@ -231,16 +232,12 @@ void Pipeline::MatchEyes(const std::vector<PendingEye>& pending, GazeResult* out
                       ? glm::normalize(pending[i].view_to_camera * est.gaze_in_camera)
                       : est.gaze_in_camera;
     er.neighbor_row = found[i][0].row;
-    // The pixel error is the paper's (raw crops) whatever the match descriptor, so that it and
-    // the confidence keep one meaning across banks.
+    // The pixel error is the paper's (raw crops) whatever the match descriptor, so that it keeps
+    // one meaning across banks.
     er.pixel_error = NeighborPixelError(pending[i].prepared, bank_, found[i][0]);
-    // Confidence ramps from 1 (a neighbour within the first part of max_pixel_error) down to 0
-    // (a neighbour at max_pixel_error): the ramp spans the last kConfidenceRampFraction of it.
-    constexpr double kConfidenceRampFraction = 0.5;
-    er.confidence =
-        static_cast<float>(std::clamp((options_.max_pixel_error - er.pixel_error) /
-                                          (options_.max_pixel_error * kConfidenceRampFraction),
-                                      0.0, 1.0));
+    er.neighbor_spread_deg = RadToDeg(est.spread_rad);
+    er.expected_error_deg = ExpectedErrorDeg(er.neighbor_spread_deg);
+    er.confidence = ConfidenceFromExpectedError(er.expected_error_deg);
     if (options_.keep_crops) {
       er.crop = pending[i].prepared.crop;
       er.neighbor_crop = BankCropImage(bank_, er.neighbor_row);
@@ -253,7 +250,8 @@ void Pipeline::SmoothAndCombine(double timestamp_s, GazeResult* out) {
   for (FaceResult& fr : out->faces) {
     glm::dvec3 sum(0.0);
     float conf = 0;
-    int n = 0;
+    double expected_sum = 0;
+    int n = 0, measured = 0;
     for (int e = 0; e < 2; ++e) {
       EyeResult& er = fr.eyes[e];
       const auto key = std::make_pair(fr.id, e);
@@ -280,11 +278,16 @@ void Pipeline::SmoothAndCombine(double timestamp_s, GazeResult* out) {
         conf += er.confidence;
         ++n;
       }
+      if (er.measured) {
+        expected_sum += er.expected_error_deg;
+        ++measured;
+      }
     }
     if (n > 0) {
       fr.has_gaze = true;
       fr.gaze = glm::normalize(sum);
       fr.confidence = conf / 2.0f;  // an eye without a measurement counts as 0
+      if (measured > 0) fr.expected_error_deg = expected_sum / measured;
       // OpenFace: gaze_angle_x = atan2(x, -z), gaze_angle_y = atan2(y, -z).
       fr.gaze_angle_x_rad = std::atan2(fr.gaze.x, -fr.gaze.z);
       fr.gaze_angle_y_rad = std::atan2(fr.gaze.y, -fr.gaze.z);

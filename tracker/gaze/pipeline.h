@@ -16,6 +16,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include <array>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -51,7 +52,6 @@ struct PipelineOptions {
   LandmarkFilterOptions landmark_filter;
   bool smooth_landmarks = true;    // the landmark filter
   double closed_eye_ratio = 0.15;  // eye aspect ratio below which an eye counts as closed
-  double max_pixel_error = 0.75;   // a nearest neighbour further than this gives confidence 0
   double hold_s = 0.5;             // how long a held gaze is reported for a closed eye
   bool keep_crops = false;         // keep each eye's crop and neighbour (for the window)
   // Every frame is an unrelated photo (a folder of stills, not a frame sequence): faces are
@@ -101,7 +101,11 @@ struct EyeResult {
   glm::dvec3 view_ray{0, 0, 1};       // camera ray through the eye's centre (unit)
   double pitch_rad = 0, yaw_rad = 0;  // of gaze
   float pixel_error = 0;              // nearest neighbour's distance
-  float confidence = 0;               // 0..1
+  // The neighbours' gaze spread (GazeEstimate::spread_rad) and the angular error the tracker
+  // expects from it (tracker/gaze/error_model.h); NaN without a measurement this frame.
+  double neighbor_spread_deg = std::numeric_limits<double>::quiet_NaN();
+  double expected_error_deg = std::numeric_limits<double>::quiet_NaN();
+  float confidence = 0;  // 0..1, from expected_error_deg (ConfidenceFromExpectedError); 0 if held
   uint64_t neighbor_row = 0;
   cv::Mat crop, neighbor_crop;  // with keep_crops: 8-bit grey
 };
@@ -119,7 +123,9 @@ struct FaceResult {
   bool has_gaze = false;                              // at least one eye reports a gaze
   glm::dvec3 gaze{0, 0, -1};                          // mean of the eyes that report one
   double gaze_angle_x_rad = 0, gaze_angle_y_rad = 0;  // OpenFace's gaze_angle_x / _y
-  float confidence = 0;
+  float confidence = 0;  // the mean of the eyes', an eye without a measurement counting as 0
+  // The measured eyes' mean expected error (NaN when neither eye is measured this frame).
+  double expected_error_deg = std::numeric_limits<double>::quiet_NaN();
   // From the landmarks and the frame's intrinsics (tracker/face/head_pose.h); none when refused.
   bool has_head_pose = false;
   HeadPose head_pose;

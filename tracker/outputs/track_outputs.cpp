@@ -53,7 +53,7 @@ std::string CsvHeader(bool point_of_gaze) {
   for (int e = 0; e < 2; ++e)
     h += fmt::format(
         ",eye_{0}_medial_x,eye_{0}_medial_y,eye_{0}_lateral_x,eye_{0}_lateral_y,eye_{0}_"
-        "confidence,eye_{0}_pixel_error,eye_{0}_measured",
+        "confidence,eye_{0}_pixel_error,eye_{0}_expected_error_deg,eye_{0}_measured",
         e);
   // OpenFace's head pose columns (mm, radians; zeros when there is none).
   h += ",pose_Tx,pose_Ty,pose_Tz,pose_Rx,pose_Ry,pose_Rz";
@@ -65,8 +65,8 @@ std::string CsvRows(const GazeResult& r, bool point_of_gaze) {
   // OpenFace numbers frames from 1.
   if (r.faces.empty())
     return fmt::format(
-        "{},0,{:.3f},0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0{}\n", r.frame + 1,
-        r.timestamp_s, point_of_gaze ? kNoPointOfGaze : "");
+        "{},0,{:.3f},0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,nan,0,0,0,0,0,0,0,nan,0,0,0,0,0,0,0{}\n",
+        r.frame + 1, r.timestamp_s, point_of_gaze ? kNoPointOfGaze : "");
   std::string out;
   for (const FaceResult& f : r.faces) {
     out += fmt::format("{},{},{:.3f},{:.3f},{}", r.frame + 1, f.id, r.timestamp_s, f.confidence,
@@ -79,9 +79,9 @@ std::string CsvRows(const GazeResult& r, bool point_of_gaze) {
     out += fmt::format(",{:.5f},{:.5f}", f.gaze_angle_x_rad, f.gaze_angle_y_rad);
     for (int e = 0; e < 2; ++e) {
       const EyeResult& er = f.eyes[e];
-      out += fmt::format(",{:.2f},{:.2f},{:.2f},{:.2f},{:.3f},{:.4f},{}", er.medial.x, er.medial.y,
-                         er.lateral.x, er.lateral.y, er.confidence, er.pixel_error,
-                         er.measured ? 1 : 0);
+      out += fmt::format(",{:.2f},{:.2f},{:.2f},{:.2f},{:.3f},{:.4f},{:.2f},{}", er.medial.x,
+                         er.medial.y, er.lateral.x, er.lateral.y, er.confidence, er.pixel_error,
+                         er.expected_error_deg, er.measured ? 1 : 0);
     }
     const HeadPose hp = f.has_head_pose ? f.head_pose : HeadPose{glm::dmat3(0.0)};
     out += fmt::format(",{:.1f},{:.1f},{:.1f},{:.4f},{:.4f},{:.4f}", hp.translation_mm.x,
@@ -111,6 +111,7 @@ nlohmann::json JsonFrame(const GazeResult& r) {
     jf["detected"] = f.detected;
     jf["has_gaze"] = f.has_gaze;
     jf["confidence"] = f.confidence;
+    jf["expected_error_deg"] = f.expected_error_deg;
     jf["gaze"] = {f.gaze.x, f.gaze.y, f.gaze.z};
     jf["gaze_angle_rad"] = {f.gaze_angle_x_rad, f.gaze_angle_y_rad};
     if (f.has_head_pose)
@@ -145,6 +146,8 @@ nlohmann::json JsonFrame(const GazeResult& r) {
                             {"pitch_rad", er.pitch_rad},
                             {"yaw_rad", er.yaw_rad},
                             {"pixel_error", er.pixel_error},
+                            {"neighbor_spread_deg", er.neighbor_spread_deg},
+                            {"expected_error_deg", er.expected_error_deg},
                             {"confidence", er.confidence},
                             {"neighbor_row", er.neighbor_row},
                             {"point_of_gaze", PointOfGazeJson(f.point_of_gaze.eyes[e])}});

@@ -73,9 +73,9 @@ struct EyeCorrection {
 Status CheckCorrection(const EyeCorrection& correction);
 
 struct CalibrationOptions {
-  // The tracker's own confidence (pipeline.h: 1 for a close bank match, 0 at max_pixel_error);
-  // only frames it disowns are dropped by default, since a webcam eye's nearest crop is rarely
-  // close (pixel error 0.5 against the bank's 0.45 on its own renders).
+  // The tracker's own confidence (tracker/gaze/error_model.h: 1 for an expected error of 6 deg or
+  // less, 0 at 26 deg): by default only eyes it expects to be off by 25.8 deg or more are dropped
+  // (their neighbours disagree wildly); `--min-confidence 0.5` keeps those expected within 16 deg.
   float min_confidence = 0.01f;
   double outlier_deg = 5.0;
   int min_samples_per_target = 5;  // usable samples, per eye

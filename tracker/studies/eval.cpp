@@ -17,6 +17,7 @@
 #include "core/eye_sample.h"
 #include "core/image_io.h"
 #include "core/progress.h"
+#include "tracker/gaze/error_model.h"
 #include "tracker/gaze/gaze.h"
 #include "tracker/gaze/neighbor_preferences.h"
 #include "tracker/sources/dataset.h"
@@ -228,6 +229,9 @@ GazeEvalResult ScoreGaze(const Bank& bank, const KnnIndex& index, const GazeQuer
       row.true_yaw_deg = RadToDeg(t.yaw_rad);
       row.est_pitch_deg = RadToDeg(est.pitch_rad);
       row.est_yaw_deg = RadToDeg(est.yaw_rad);
+      row.spread_deg = RadToDeg(est.spread_rad);
+      row.expected_error_deg = ExpectedErrorDeg(row.spread_deg);
+      row.eye_px = q.eye_px[j];
       errors.push_back(row.error_deg);
       result.samples.push_back(row);
     }

@@ -86,6 +86,9 @@ struct GazeEvalSample {
   double error_deg = 0;
   float pixel_error = 0;
   double true_pitch_deg = 0, true_yaw_deg = 0, est_pitch_deg = 0, est_yaw_deg = 0;
+  // What the tracker knows of its own error (tracker/gaze/error_model.h): the neighbours' spread,
+  // the eye's width at the sensor (the capture's; 0 when none is recorded) and the prediction.
+  double spread_deg = 0, eye_px = 0, expected_error_deg = 0;
 };
 
 struct GazeEvalResult {
