@@ -81,7 +81,7 @@ StatusOr<ExitCode> RunKnnBench(const KnnBenchFlags& f) {
   o.methods = f.methods;
   if (!f.checks.empty()) o.efforts["flann"] = f.checks;
   if (!f.nprobe.empty()) o.efforts["faiss-ivf"] = o.efforts["faiss-ivfpq"] = f.nprobe;
-  if (!f.ef_search.empty()) o.efforts["faiss-hnsw"] = f.ef_search;
+  if (!f.ef_search.empty()) o.efforts["faiss-hnsw"] = o.efforts["hnsw"] = f.ef_search;
   for (const std::string& kind : o.methods) {
     tracker::AnnOptions check = o.build;
     check.kind = kind;
@@ -316,7 +316,7 @@ Runner RegisterBench(CLI::App& app) {
   knn->add_option("--nprobe", f->nprobe, "faiss-ivf/ivfpq nprobe swept")
       ->delimiter(',')
       ->check(CLI::PositiveNumber);
-  knn->add_option("--ef-search", f->ef_search, "faiss-hnsw efSearch swept")
+  knn->add_option("--ef-search", f->ef_search, "hnsw and faiss-hnsw efSearch swept")
       ->delimiter(',')
       ->check(CLI::PositiveNumber);
   knn->add_option("--branching", f->build.branching, "flann k-means branching")

@@ -26,8 +26,8 @@ StatusOr<ExitCode> RunIndexBuild(const IndexBuildFlags& f) {
   const auto& kinds = tracker::AnnKinds();
   if (std::find(kinds.begin(), kinds.end(), f.index.kind) == kinds.end())
     return UsageError(Status::Error(fmt::format(
-        "--index {}: index-build makes the approximate indexes (flann, faiss-ivf, faiss-hnsw, "
-        "faiss-ivfpq); exact search needs none",
+        "--index {}: index-build makes the approximate indexes (flann, hnsw, faiss-ivf, "
+        "faiss-hnsw, faiss-ivfpq); exact search needs none",
         f.index.kind)));
   const tracker::AnnOptions o = f.index.Ann();
   if (Status s = o.Check(); !s.ok()) return UsageError(s.WithContext("--index " + o.kind));

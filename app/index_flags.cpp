@@ -20,8 +20,8 @@ void IndexFlags::Add(CLI::App* cmd, Scope scope) {
   std::vector<std::string> kinds = {"exact"};
   kinds.insert(kinds.end(), tracker::AnnKinds().begin(), tracker::AnnKinds().end());
   cmd->add_option("--index", kind,
-                  "nearest-neighbour search: exact, flann (k-means tree), faiss-ivf, faiss-hnsw "
-                  "or faiss-ivfpq")
+                  "nearest-neighbour search: exact, flann (k-means tree), hnsw (hnswlib), "
+                  "faiss-ivf, faiss-hnsw or faiss-ivfpq")
       ->check(CLI::IsMember(kinds))
       ->capture_default_str();
   if (all)
@@ -56,9 +56,10 @@ void IndexFlags::Add(CLI::App* cmd, Scope scope) {
   if (all) {
     cmd->add_option("--pq-m", ann.pq_m, "faiss-ivfpq: bytes per row (sub-quantisers)")
         ->capture_default_str();
-    cmd->add_option("--hnsw-m", ann.hnsw_m, "faiss-hnsw: links per node")->capture_default_str();
+    cmd->add_option("--hnsw-m", ann.hnsw_m, "hnsw, faiss-hnsw: links per node")
+        ->capture_default_str();
   }
-  cmd->add_option("--ef-search", ann.ef_search, "faiss-hnsw: candidates kept while searching")
+  cmd->add_option("--ef-search", ann.ef_search, "hnsw, faiss-hnsw: candidates kept while searching")
       ->capture_default_str();
   cmd->add_option("--index-file", index_file,
                   "a saved index to load (`gazebank index-build`); default: BANK.<index> when it "

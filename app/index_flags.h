@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The kNN settings every command that searches a bank takes: --index exact | flann | faiss-ivf |
-// faiss-hnsw | faiss-ivfpq and their knobs. Parsed here, built in tracker/ (knn.h, ann.h).
+// hnsw | faiss-hnsw | faiss-ivfpq and their knobs. Parsed here, built in tracker/ (knn.h, ann.h).
 #pragma once
 
 #include <CLI/CLI.hpp>

@@ -7,6 +7,7 @@ find_library(LZ4_LIBRARY lz4 REQUIRED)  # FLANN's headers use LZ4 for index seri
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # HMAC-SHA256 of saved indexes
 find_package(cppzmq REQUIRED)  # Debian's cppzmq-dev (header-only) over libzmq3-dev
 find_package(faiss REQUIRED)  # Debian's libfaiss-dev: a static CPU build with its CMake config
+find_path(HNSWLIB_INCLUDE_DIR hnswlib/hnswlib.h REQUIRED)  # Debian's libhnswlib-dev (header-only)
 
 # One library, in folders by capability (each folder's README.md says what it holds and which
 # folders it may include; tests/docs/include_rules.py checks it against CONTRIBUTING.md).
@@ -17,6 +18,7 @@ add_library(gazebank_tracker
   search/ann.cpp
   search/ann_faiss.cpp
   search/ann_flann.cpp
+  search/ann_hnsw.cpp
   search/hubness.cpp
   search/index_key.cpp
   search/index_open.cpp
@@ -49,7 +51,7 @@ add_library(gazebank_tracker
 target_include_directories(gazebank_tracker PUBLIC $<BUILD_INTERFACE:${GAZEBANK_ROOT}>
                            $<INSTALL_INTERFACE:${GAZEBANK_INSTALL_INCLUDEDIR}>)
 set_target_properties(gazebank_tracker PROPERTIES EXPORT_NAME tracker)
-target_include_directories(gazebank_tracker SYSTEM PRIVATE ${FLANN_INCLUDE_DIR})
+target_include_directories(gazebank_tracker SYSTEM PRIVATE ${FLANN_INCLUDE_DIR} ${HNSWLIB_INCLUDE_DIR})
 target_link_libraries(gazebank_tracker
   PUBLIC gazebank_core opencv_videoio opencv_calib3d
   PRIVATE dlib::dlib OpenMP::OpenMP_CXX OpenSSL::Crypto cppzmq faiss xxhash ${LZ4_LIBRARY} $<BUILD_INTERFACE:gazebank_warnings>)

@@ -221,6 +221,25 @@ TEST_F(KnnTest, ApproximateBuildsAreReproducibleAcrossRunsAndThreadCounts) {
   }
 }
 
+// Not only the same answers: the same index bytes from builds on 1 and 2 threads (#32).
+TEST_F(KnnTest, ApproximateBuildsGiveTheSameBytesOnOneAndTwoThreads) {
+  for (const std::string& kind : AnnKinds()) {
+    AnnOptions o;
+    o.kind = kind;
+    o.pq_m = 8;
+    o.threads = 1;
+    auto a = AnnIndex::Build(*bank_, o);
+    o.threads = 2;
+    auto b = AnnIndex::Build(*bank_, o);
+    ASSERT_TRUE(a.ok() && b.ok()) << kind;
+    auto bytes_a = (*a)->BackendBytes();
+    auto bytes_b = (*b)->BackendBytes();
+    ASSERT_TRUE(bytes_a.ok() && bytes_b.ok()) << kind;
+    EXPECT_FALSE(bytes_a->empty()) << kind;
+    EXPECT_TRUE(*bytes_a == *bytes_b) << kind << ": the index bytes depend on the thread count";
+  }
+}
+
 TEST_F(KnnTest, ASavedIndexLoadsToTheSameResults) {
   const auto batch = Batch();
   for (const std::string& kind : AnnKinds()) {

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <nlohmann/json.hpp>
 #include "core/bytes.h"
@@ -48,9 +49,7 @@ nlohmann::json BankIdentity(const Bank& bank) {
 Status AnnOptions::Check() const {
   if (std::find(AnnKinds().begin(), AnnKinds().end(), kind) == AnnKinds().end())
     return Status::Error(
-        fmt::format("unknown index '{}' (one of flann, faiss-ivf, faiss-hnsw, "
-                    "faiss-ivfpq)",
-                    kind));
+        fmt::format("unknown index '{}' (one of {})", kind, fmt::join(AnnKinds(), ", ")));
   if (pca_dims < 1 || pca_dims > 4096) return Status::Error("pca_dims must be in 1..4096");
   if (pca_sample < 2) return Status::Error("pca_sample must be >= 2");
   if (branching < 2 || branching > 1024) return Status::Error("branching must be in 2..1024");
@@ -76,7 +75,7 @@ std::string AnnOptions::BuildKey() const {
   if (kind == "flann") {
     j["branching"] = branching;
     j["iterations"] = iterations;
-  } else if (kind == "faiss-hnsw") {
+  } else if (kind == "faiss-hnsw" || kind == "hnsw") {
     j["hnsw_m"] = hnsw_m;
     j["ef_construction"] = ef_construction;
   } else {
@@ -119,6 +118,9 @@ StatusOr<std::unique_ptr<AnnIndex>> AnnIndex::Build(const Bank& bank, const AnnO
   if (IsFaiss(options.kind)) {
     GB_ASSIGN_OR_RETURN(self->backend_,
                         BuildFaissBackend(options, std::move(reduced), n, dims, progress));
+  } else if (options.kind == "hnsw") {
+    GB_ASSIGN_OR_RETURN(self->backend_,
+                        BuildHnswBackend(options, std::move(reduced), n, dims, progress));
   } else {
     GB_ASSIGN_OR_RETURN(self->backend_,
                         BuildFlannBackend(options, std::move(reduced), n, dims, progress));
@@ -188,6 +190,8 @@ std::unique_ptr<KnnIndex> AnnIndex::WithSearchOptions(const AnnOptions& search) 
 // payload under this user's key (tracker/search/index_key.h), payload (the PCA basis, then the
 // backend's bytes). The hash names corruption; the signature keeps files this user did not write
 // away from the FAISS and FLANN deserialisers, which are not safe on crafted input.
+
+StatusOr<std::string> AnnIndex::BackendBytes() const { return backend_->Serialize(); }
 
 std::filesystem::path DefaultIndexPath(const std::filesystem::path& bank_path,
                                        const std::string& kind) {
@@ -299,8 +303,9 @@ StatusOr<std::unique_ptr<AnnIndex>> AnnIndex::Load(const Bank& bank,
   if (self->reduction_.crop_size() != bank.crop().size) return fail("PCA basis of another crop");
   const std::string_view rest = payload.substr(poff);
   const int dims = self->reduction_.dims();
-  auto backend = IsFaiss(o.kind) ? LoadFaissBackend(o, rest, bank.size(), dims)
-                                 : LoadFlannBackend(o, rest, bank.size(), dims);
+  auto backend = IsFaiss(o.kind)    ? LoadFaissBackend(o, rest, bank.size(), dims)
+                 : o.kind == "hnsw" ? LoadHnswBackend(o, rest, bank.size(), dims)
+                                    : LoadFlannBackend(o, rest, bank.size(), dims);
   if (!backend.ok()) return fail(backend.message());
   self->backend_ = std::move(backend).value();
   self->build_seconds_ = header.value("build_seconds", 0.0);

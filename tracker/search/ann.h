@@ -4,6 +4,8 @@
 // bank's rows, so what comes back is always sorted by the true distance (ties to the lower row).
 //
 //   flann        FLANN's hierarchical k-means tree (k-means++ centres), `checks` leaves per query
+//   hnsw         hnswlib's HNSW graph (compiled with the project's SIMD flags), `ef_search`
+//                candidates kept while walking it; built on one thread, in row order
 //   faiss-ivf    FAISS inverted file over k-means cells, `nprobe` cells per query
 //   faiss-hnsw   FAISS HNSW graph, `ef_search` candidates kept while walking it
 //   faiss-ivfpq  FAISS inverted file with product-quantised codes (pq_m bytes per row): only the
@@ -35,7 +37,8 @@
 namespace gazebank::tracker {
 
 inline const std::vector<std::string>& AnnKinds() {
-  static const std::vector<std::string> kinds = {"flann", "faiss-ivf", "faiss-hnsw", "faiss-ivfpq"};
+  static const std::vector<std::string> kinds = {"flann", "hnsw", "faiss-ivf", "faiss-hnsw",
+                                                 "faiss-ivfpq"};
   return kinds;
 }
 
@@ -48,7 +51,7 @@ struct AnnOptions {
   int branching = 32;   // flann: k-means tree branching
   int iterations = 11;  // flann: k-means iterations per level
   int nlist = 0;        // faiss-ivf/ivfpq: cells; 0 = about 4 sqrt(rows), >= 39 rows per cell
-  int hnsw_m = 32;      // faiss-hnsw: links per node
+  int hnsw_m = 32;      // hnsw, faiss-hnsw: links per node
   int ef_construction = 64;
   int pq_m = 16;  // faiss-ivfpq: sub-quantisers of 8 bits (must divide the reduced dimensions)
   // Search.
@@ -94,6 +97,9 @@ class AnnIndex final : public KnnIndex {
 
   const AnnOptions& options() const { return options_; }
   double build_seconds() const { return build_seconds_; }
+  // The backend's own bytes, as a saved index carries them after its header and PCA basis: for
+  // checking that builds are reproducible byte for byte (the header records the build's time).
+  StatusOr<std::string> BackendBytes() const;
 
  private:
   AnnIndex(const Bank& bank, const AnnOptions& options);

@@ -42,6 +42,13 @@ StatusOr<std::unique_ptr<AnnBackend>> BuildFaissBackend(const AnnOptions& o,
 StatusOr<std::unique_ptr<AnnBackend>> LoadFaissBackend(const AnnOptions& o, std::string_view bytes,
                                                        uint64_t n, int dims);
 
+StatusOr<std::unique_ptr<AnnBackend>> BuildHnswBackend(const AnnOptions& o,
+                                                       std::vector<float> reduced, uint64_t n,
+                                                       int dims,
+                                                       const AnnIndex::Progress& progress);
+StatusOr<std::unique_ptr<AnnBackend>> LoadHnswBackend(const AnnOptions& o, std::string_view bytes,
+                                                      uint64_t n, int dims);
+
 // The BLAS under the index's PCA (OpenCV's gemm) and FAISS's k-means and cell search, as a saved
 // index records it: OpenBLAS's configuration line, or "reference". The sums, and so the index a
 // seed gives, depend on it.

@@ -145,7 +145,9 @@ std::vector<KnnStudyRow> RunKnnStudy(const Bank& full, const GazeQueries& q,
           KnnStudyRow r = base;
           r.index = kind;
           r.pca_dims = dims;
-          r.knob = kind == "flann" ? "checks" : kind == "faiss-hnsw" ? "efSearch" : "nprobe";
+          r.knob = kind == "flann"                          ? "checks"
+                   : kind == "faiss-hnsw" || kind == "hnsw" ? "efSearch"
+                                                            : "nprobe";
           r.effort = effort;
           r.rerank = run.rerank;
           r.build_s = index.build_seconds();
@@ -168,7 +170,7 @@ std::vector<KnnStudyRow> RunKnnStudy(const Bank& full, const GazeQueries& q,
 
 std::vector<int> DefaultEfforts(const std::string& kind) {
   if (kind == "flann") return {32, 64, 128, 256, 512, 1024};
-  if (kind == "faiss-hnsw") return {16, 32, 64, 128, 256};
+  if (kind == "faiss-hnsw" || kind == "hnsw") return {16, 32, 64, 128, 256};
   return {1, 2, 4, 8, 16, 32, 64};
 }
 
