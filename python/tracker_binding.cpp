@@ -114,16 +114,14 @@ class Tracker {
     choice.save_built = !a.bank;  // the default bank keeps its index in the cache too
     const std::string path = a.bank ? *a.bank : EnsureDefaultBank(a.assets.value_or(""));
     bank_ = OpenMatchedBank(path);
-    std::unique_ptr<tracker::KnnIndex> index;
+    StatusOr<std::unique_ptr<tracker::KnnIndex>> index = Status::Error("not opened");
     {
-      py::gil_scoped_release release;
-      auto opened = tracker::OpenIndex(*bank_, choice);
-      if (opened.ok()) index = std::move(opened).value();
-      status_ = opened.status();
+      py::gil_scoped_release release;  // a build takes seconds on a large bank
+      index = tracker::OpenIndex(*bank_, choice);
     }
-    OkOrRaise(status_, ErrorKind::kFile);
-    pipeline_ =
-        ValueOrRaise(tracker::Pipeline::Create(*bank_, std::move(index), po), ErrorKind::kFile);
+    pipeline_ = ValueOrRaise(
+        tracker::Pipeline::Create(*bank_, ValueOrRaise(std::move(index), ErrorKind::kFile), po),
+        ErrorKind::kFile);
     info_ = tracker::TrackHeader("python", *bank_, pipeline_->index().Describe());
     if (po.screen) info_["screen"] = tracker::ScreenToJson(*po.screen);
     if (profile_)
@@ -162,7 +160,6 @@ class Tracker {
   std::optional<tracker::CalibrationProfile> profile_;
   std::unique_ptr<tracker::Pipeline> pipeline_;
   nlohmann::json info_;
-  Status status_;
   std::mutex mutex_;  // one frame at a time through the pipeline and its filters
   int64_t next_frame_ = 0;
 };

@@ -52,6 +52,15 @@ target_include_directories(gazebank_tracker PUBLIC $<BUILD_INTERFACE:${GAZEBANK_
                            $<INSTALL_INTERFACE:${GAZEBANK_INSTALL_INCLUDEDIR}>)
 set_target_properties(gazebank_tracker PROPERTIES EXPORT_NAME tracker)
 target_include_directories(gazebank_tracker SYSTEM PRIVATE ${FLANN_INCLUDE_DIR} ${HNSWLIB_INCLUDE_DIR})
+# hnswlib 0.6.2's hand-written SSE code prefetches one link past the end of a node's list
+# (nmslib/hnswlib#107, unfixed upstream): a 4-byte read past the list, within the allocator's
+# rounding, that AddressSanitizer reports. Sanitizer builds leave hnswlib's hand-written SIMD out
+# (as hnswlib's own sanitizer tests do) and so check the rest of it; release builds keep it, as
+# its kernels make the search 1.6x faster here (0.049 against 0.079 ms per query, 20k bank).
+if(GAZEBANK_SANITIZE OR GAZEBANK_FUZZ)
+  set_source_files_properties(search/ann_hnsw.cpp PROPERTIES COMPILE_DEFINITIONS
+                              NO_MANUAL_VECTORIZATION)
+endif()
 target_link_libraries(gazebank_tracker
   PUBLIC gazebank_core opencv_videoio opencv_calib3d
   PRIVATE dlib::dlib OpenMP::OpenMP_CXX OpenSSL::Crypto cppzmq faiss xxhash ${LZ4_LIBRARY} $<BUILD_INTERFACE:gazebank_warnings>)
