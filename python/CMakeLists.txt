@@ -30,6 +30,9 @@ target_link_libraries(_gazebank PRIVATE gazebank_tracker gazebank_synth gazebank
 set_target_properties(_gazebank PROPERTIES CXX_VISIBILITY_PRESET hidden
                       LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 target_link_options(_gazebank PRIVATE -Wl,--exclude-libs,ALL)
+# pybind11 is header-only and heavy: parsed once for the module's files (as CLI11 for the CLIs).
+target_precompile_headers(_gazebank PRIVATE <pybind11/pybind11.h> <pybind11/numpy.h>
+                          <pybind11/stl.h>)
 
 # Where an installed package finds the tools' folder (bin/), from its own folder: the data
 # (the built-in pack) is found from there as the tools find it.

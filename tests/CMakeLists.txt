@@ -236,7 +236,9 @@ if(TARGET gazebank AND TARGET gazebank-synth)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/install_test.sh ${CMAKE_BINARY_DIR}
                    ${GAZEBANK_ROOT} ${GAZEBANK_ROOT}/.cache/recordings/cap12.mp4
                    ${CMAKE_CURRENT_BINARY_DIR}/install_test)
-  set_tests_properties(install.tree_and_deb PROPERTIES SKIP_RETURN_CODE 77 LABELS pack,script)
+  # Not a pack test: it names its packs itself (--assets builtin; UnityEyes only where
+  # GAZEBANK_ASSETS points), so the second pass would run it unchanged.
+  set_tests_properties(install.tree_and_deb PROPERTIES SKIP_RETURN_CODE 77 LABELS script)
 endif()
 
 # Window tests in a real X server (Xvfb) on cap12 with the test bank, screenshots checked:
@@ -315,7 +317,9 @@ if(GAZEBANK_PYTHON_BUILT AND TARGET gazebank AND TARGET gazebank-synth)
                    $<TARGET_FILE:gazebank> $<TARGET_FILE:gazebank-synth> ${GAZEBANK_TEST_BANK}
                    ${GAZEBANK_SHARED_DIR} ${GAZEBANK_ROOT}/.cache/recordings/cap13.mp4
                    ${CMAKE_CURRENT_BINARY_DIR}/python_test)
+  # Run once: the module adds no pack-dependent code of its own (it calls what the pack tests
+  # cover in both passes), and its renderer test names the built-in pack.
   set_tests_properties(python.module PROPERTIES SKIP_RETURN_CODE 77 FIXTURES_REQUIRED test_bank
-                       LABELS pack,script
+                       LABELS script
                        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
 endif()
