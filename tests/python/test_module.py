@@ -86,8 +86,8 @@ class SameAsTrack(NeedsClip):
         self.assertIsNotNone(face.head_pose.translation_mm)
         self.assertEqual(face.eyes[0].expected_error_deg, j["eyes"][0]["expected_error_deg"])
         self.assertGreater(face.expected_error_deg, 1.0)
-        self.assertIn(face.eyes[0].status, ("ok", "closed") + tuple(
-            s for s in [face.eyes[0].status] if s.startswith("held")))
+        status = face.eyes[0].status
+        self.assertTrue(status in ("ok", "closed") or status.startswith("held"), status)
         self.assertEqual(r.frame, 4)
         self.assertEqual(tracker.info["bank"]["path"], self.bank)
 
