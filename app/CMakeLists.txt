@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 add_executable(gazebank
   gazebank_main.cpp
+  bank_adapt_command.cpp
   bank_command.cpp
   index_command.cpp
   bench_command.cpp

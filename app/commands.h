@@ -34,6 +34,7 @@ Runner RegisterInspect(CLI::App& app);
 Runner RegisterBankBuild(CLI::App& app);
 Runner RegisterBankInfo(CLI::App& app);
 Runner RegisterBankDefault(CLI::App& app);  // app/default_bank.cpp
+Runner RegisterBankAdapt(CLI::App& app);
 Runner RegisterIndexBuild(CLI::App& app);
 Runner RegisterEval(CLI::App& app);
 Runner RegisterBench(CLI::App& app);

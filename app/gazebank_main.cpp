@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   add(gazebank::app::RegisterBankBuild(app));
   add(gazebank::app::RegisterBankInfo(app));
   add(gazebank::app::RegisterBankDefault(app));
+  add(gazebank::app::RegisterBankAdapt(app));
   add(gazebank::app::RegisterIndexBuild(app));
   add(gazebank::app::RegisterEval(app));
   add(gazebank::app::RegisterBench(app));

@@ -40,8 +40,7 @@ json BankJobMetadata(const BankJobOptions& o, const std::string& pack_name,
   m["seed"] = o.seed;
   m["gaze_deg"] = {o.scene.gaze_pitch_deg, o.scene.gaze_yaw_deg, o.scene.gaze_dpitch_deg,
                    o.scene.gaze_dyaw_deg};
-  m["camera_deg"] = {o.scene.camera_pitch_deg, o.scene.camera_yaw_deg, o.scene.camera_dpitch_deg,
-                     o.scene.camera_dyaw_deg};
+  m["camera_deg"] = o.scene.CameraJson();
   m["pca_scale"] = o.scene.pca_scale;
   // Only when on, so that banks made before the capture model keep their metadata (and resume).
   if (o.scene.capture.enabled()) m["capture"] = o.scene.capture.ToString();
@@ -54,6 +53,7 @@ json BankJobMetadata(const BankJobOptions& o, const std::string& pack_name,
   // not be merged with these), "canthi" the medial canthus (core/eye_crop.h).
   m["corners"] = o.corners == CornerConvention::kCanthi ? "canthi" : "rendered-surface";
   m["environments"] = environment_names;
+  if (!o.scene_description.is_null()) m["scene"] = o.scene_description;
   m["indices"] = o.indices.ToJson();
   return m;
 }

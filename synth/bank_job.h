@@ -38,6 +38,9 @@ struct BankJobOptions {
   CornerConvention corners = CornerConvention::kLidMargin;
   // What the tracker matches this bank with (core/descriptor.h), recorded in its metadata.
   DescriptorSpec descriptor = DescriptorSpec::Raw();
+  // The scene the bank is adapted to (`gazebank bank-adapt`, tracker/scene/scene.h), recorded in
+  // the metadata as "scene"; null: none (a generic bank).
+  nlohmann::json scene_description;
   int supersample = 3;                // canvas = crop size x this, area-averaged down
   cv::Size reference_size{400, 300};  // the image the landmarks in the metadata refer to
   std::string assets_dir;

@@ -81,6 +81,11 @@ StatusOr<CaptureOptions> CaptureOptions::Parse(const std::string& text) {
   CaptureOptions o;
   std::stringstream ss(text);
   std::string item;
+  // "webcam,key=value,...": the webcam model with some of its parts changed.
+  if (text.starts_with("webcam,")) {
+    o = Webcam();
+    std::getline(ss, item, ',');
+  }
   while (std::getline(ss, item, ',')) {
     const auto eq = item.find('=');
     const std::string name = item.substr(0, eq);
@@ -90,7 +95,7 @@ StatusOr<CaptureOptions> CaptureOptions::Parse(const std::string& text) {
     if (eq == std::string::npos || !key)
       return Status::Error(fmt::format(
           "capture '{}': '{}' is not key=value with a key of eye, blur, motion, noise, jpeg, "
-          "gain, lamp (or say 'off' or 'webcam')",
+          "gain, lamp (or say 'off' or 'webcam', or start with 'webcam,' to change its parts)",
           text, item));
     Range r;
     char tail = 0;

@@ -19,6 +19,8 @@
 // key=value with ranges as lo:hi, e.g. "eye=15:40,blur=0:1,noise=0:4,jpeg=60:95,lamp=-0.5:0.5".
 // Keys: eye (px, drawn log-uniform), blur (sigma px), motion (px), noise (grey levels), jpeg
 // (quality), gain (log2 stops), lamp (ramp amplitude a). A value without ':' is fixed.
+// "webcam,key=value,..." is the webcam preset with those parts changed (e.g. "webcam,eye=16:20":
+// its model at one eye size, as a bank adapted to a scene renders it).
 #pragma once
 
 #include <nlohmann/json_fwd.hpp>

@@ -118,8 +118,7 @@ nlohmann::ordered_json DatasetDescription(const RenderJobOptions& o, const std::
   ds["preset"] = PresetName(o.preset);
   ds["gaze_deg"] = {o.scene.gaze_pitch_deg, o.scene.gaze_yaw_deg, o.scene.gaze_dpitch_deg,
                     o.scene.gaze_dyaw_deg};
-  ds["camera_deg"] = {o.scene.camera_pitch_deg, o.scene.camera_yaw_deg, o.scene.camera_dpitch_deg,
-                      o.scene.camera_dyaw_deg};
+  ds["camera_deg"] = o.scene.CameraJson();
   ds["pca_scale"] = o.scene.pca_scale;
   ds["capture"] = o.scene.capture.ToString();
   ds["eye"] = o.scene.eye == EyeSide::kLeft    ? "left"

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "core/angles.h"
 #include "core/geometry.h"
@@ -48,6 +49,22 @@ SceneOptions SceneOptions::Webcam() {
   return o;
 }
 
+std::vector<SceneOptions::CameraRange> SceneOptions::CameraRanges() const {
+  if (!camera_mixture.empty()) return camera_mixture;
+  return {{camera_pitch_deg, camera_yaw_deg, camera_dpitch_deg, camera_dyaw_deg}};
+}
+
+nlohmann::json SceneOptions::CameraJson() const {
+  auto one = [](const CameraRange& c) {
+    return nlohmann::json::array({c.pitch_deg, c.yaw_deg, c.dpitch_deg, c.dyaw_deg});
+  };
+  const auto ranges = CameraRanges();
+  if (camera_mixture.empty()) return one(ranges[0]);
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& c : ranges) list.push_back(one(c));
+  return list;
+}
+
 Status SceneOptions::Check() const {
   GB_RETURN_IF_ERROR(capture.Check());
   auto range = [](const char* what, double c, double spread, double limit) -> Status {
@@ -62,8 +79,10 @@ Status SceneOptions::Check() const {
   };
   GB_RETURN_IF_ERROR(range("gaze pitch", gaze_pitch_deg, gaze_dpitch_deg, 60));
   GB_RETURN_IF_ERROR(range("gaze yaw", gaze_yaw_deg, gaze_dyaw_deg, 60));
-  GB_RETURN_IF_ERROR(range("camera pitch", camera_pitch_deg, camera_dpitch_deg, 90));
-  GB_RETURN_IF_ERROR(range("camera yaw", camera_yaw_deg, camera_dyaw_deg, 90));
+  for (const CameraRange& c : CameraRanges()) {
+    GB_RETURN_IF_ERROR(range("camera pitch", c.pitch_deg, c.dpitch_deg, 90));
+    GB_RETURN_IF_ERROR(range("camera yaw", c.yaw_deg, c.dyaw_deg, 90));
+  }
   if (!std::isfinite(pca_scale) || pca_scale < 0 || pca_scale > 5)
     return Status::Error(fmt::format("shape coefficient scale {} must be in [0, 5]", pca_scale));
   return Status::Ok();
@@ -85,10 +104,11 @@ SceneParams SampleScene(const SceneOptions& o, const EyeModelPack& pack, uint64_
   const double yaw =
       gaze.Uniform(o.gaze_yaw_deg - o.gaze_dyaw_deg, o.gaze_yaw_deg + o.gaze_dyaw_deg);
   RandomStream cam(seed, index, "camera");
-  const double cp = cam.Uniform(o.camera_pitch_deg - o.camera_dpitch_deg,
-                                o.camera_pitch_deg + o.camera_dpitch_deg);
-  const double cy =
-      cam.Uniform(o.camera_yaw_deg - o.camera_dyaw_deg, o.camera_yaw_deg + o.camera_dyaw_deg);
+  SceneOptions::CameraRange c{o.camera_pitch_deg, o.camera_yaw_deg, o.camera_dpitch_deg,
+                              o.camera_dyaw_deg};
+  if (!o.camera_mixture.empty()) c = o.camera_mixture[index % o.camera_mixture.size()];
+  const double cp = cam.Uniform(c.pitch_deg - c.dpitch_deg, c.pitch_deg + c.dpitch_deg);
+  const double cy = cam.Uniform(c.yaw_deg - c.dyaw_deg, c.yaw_deg + c.dyaw_deg);
   // A right eye is rendered as the mirror image of a left eye: yaws change sign in the model.
   const double mirror = s.eye == Eye::kRight ? -1.0 : 1.0;
   s.eye_euler_x_deg = -pitch;

@@ -8,6 +8,7 @@
 
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
+#include <nlohmann/json_fwd.hpp>
 #include <opencv2/core/matx.hpp>
 #include <opencv2/core/types.hpp>
 
@@ -36,6 +37,21 @@ struct SceneOptions {
   // above the eye, yaw positive = camera towards the subject's right. {phi_p, phi_y, dphi_p,
   // dphi_y}; UnityEyes' default is 0, 0, 20, 40.
   double camera_pitch_deg = 0, camera_yaw_deg = 0, camera_dpitch_deg = 20, camera_dyaw_deg = 40;
+  // Several camera ranges instead of the one above (`--camera A;B`): sample i draws from
+  // component i mod K, so the K views share a bank evenly and every shard or chunk holds all of
+  // them. A bank adapted to a scene holds each eye's view so (a right eye's crop is stored
+  // mirrored, so it sees the camera at another place than the left eye; issue 31). Empty: the
+  // single range above, drawn exactly as before.
+  struct CameraRange {
+    double pitch_deg = 0, yaw_deg = 0, dpitch_deg = 0, dyaw_deg = 0;
+    bool operator==(const CameraRange&) const = default;
+  };
+  std::vector<CameraRange> camera_mixture;
+  // The camera ranges in use: camera_mixture, or the single range as one component.
+  std::vector<CameraRange> CameraRanges() const;
+  // As bank and dataset metadata record it: [pitch, yaw, dpitch, dyaw] for one range (as banks
+  // made before mixtures have it), a list of those for a mixture.
+  nlohmann::json CameraJson() const;
   double pca_scale = 1.0;  // kappa: PCA coefficients ~ N(0, (kappa sigma)^2)
   EyeSide eye = EyeSide::kLeft;
   // What the camera does to the image (synth/capture.h); off by default, as in UnityEyes.

@@ -170,7 +170,7 @@ gazebank_test(tracker_pipeline_test
           tracker/landmarks_test.cpp tracker/screen_test.cpp tracker/calibration_test.cpp
           tracker/overlay_test.cpp
           tracker/publisher_test.cpp tracker/heatmap_test.cpp tracker/pose_match_test.cpp
-          tracker/eye_size_match_test.cpp tracker/gaze_prior_test.cpp
+          tracker/eye_size_match_test.cpp tracker/gaze_prior_test.cpp tracker/scene_test.cpp
   LIBS gazebank_tracker dlib::dlib)
 
 # Shell tests of `gazebank` on a real clip with the test bank: SCRIPT GAZEBANK BANK_STEM SHARED
@@ -191,6 +191,21 @@ if(TARGET gazebank-synth)
                    $<TARGET_FILE:gazebank-synth> ${GAZEBANK_SHARED_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/realism_groups_test)
   set_tests_properties(cli.realism_groups PROPERTIES SKIP_RETURN_CODE 77 LABELS pack,script)
+  # A bank rendered for the scene in front of the camera (#31): on a rendered scene of known truth
+  # (with the bad-input paths), and measured on a real clip.
+  add_test(NAME cli.bank_adapt_renders
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/bank_adapt_test.sh renders $<TARGET_FILE:gazebank>
+                   $<TARGET_FILE:gazebank-synth> ${GAZEBANK_TEST_BANK} ${GAZEBANK_SHARED_DIR}
+                   ${GAZEBANK_ROOT}/.cache/recordings/cap12.mp4
+                   ${CMAKE_CURRENT_BINARY_DIR}/bank_adapt_renders_test)
+  set_tests_properties(cli.bank_adapt_renders PROPERTIES LABELS pack,script)
+  add_test(NAME cli.bank_adapt_clip
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/bank_adapt_test.sh clip $<TARGET_FILE:gazebank>
+                   $<TARGET_FILE:gazebank-synth> ${GAZEBANK_TEST_BANK} ${GAZEBANK_SHARED_DIR}
+                   ${GAZEBANK_ROOT}/.cache/recordings/cap12.mp4
+                   ${CMAKE_CURRENT_BINARY_DIR}/bank_adapt_clip_test)
+  set_tests_properties(cli.bank_adapt_clip PROPERTIES SKIP_RETURN_CODE 77 FIXTURES_REQUIRED test_bank
+                       LABELS pack,script)
   # eval gaze's defaults are track's (#28, item 5).
   add_test(NAME cli.eval_defaults
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/eval_defaults_test.sh $<TARGET_FILE:gazebank>

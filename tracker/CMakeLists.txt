@@ -38,6 +38,7 @@ add_library(gazebank_tracker
   gaze/one_euro.cpp
   gaze/pipeline.cpp
   gaze/pose_match.cpp
+  scene/scene.cpp
   outputs/calibration_session.cpp
   outputs/overlay.cpp
   outputs/publisher.cpp

@@ -11,6 +11,7 @@
 #include "core/bank.h"
 #include "core/default_bank.h"
 #include "core/exit_code.h"
+#include "core/file_io.h"
 #include "core/log.h"
 #include "core/paths.h"
 #include "synth/bank_job.h"
@@ -22,6 +23,7 @@ namespace {
 
 struct BankFlags {
   std::string out, crop = "paper", descriptor = kDefaultBankDescriptor, corners = "lid-margin";
+  std::string scene_description;  // a JSON file to record in the metadata
   DistributionFlags distribution;
   BankJobOptions job;
 };
@@ -38,6 +40,14 @@ Status ParseFlags(const BankFlags& f, BankJobOptions* job) {
   GB_ASSIGN_OR_RETURN(job->descriptor,
                       DescriptorSpec::Parse(f.descriptor).WithContext("--descriptor"));
   job->corners = f.corners == "canthi" ? CornerConvention::kCanthi : CornerConvention::kLidMargin;
+  if (!f.scene_description.empty()) {
+    GB_ASSIGN_OR_RETURN(const std::string text,
+                        ReadFile(f.scene_description).WithContext("--scene-description"));
+    job->scene_description = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+    if (!job->scene_description.is_object())
+      return Status::Error(
+          fmt::format("--scene-description: {} is not a JSON object", f.scene_description));
+  }
   return Status::Ok();
 }
 
@@ -138,6 +148,9 @@ Runner RegisterBank(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--supersample", f->job.supersample, "canvas = crop size x this")
       ->capture_default_str();
+  cmd->add_option("--scene-description", f->scene_description,
+                  "a JSON object (the scene a bank is adapted to, `gazebank bank-adapt`) to "
+                  "record in the bank's metadata as \"scene\"");
   cmd->add_option("--chunk", f->job.chunk, "samples per resumable chunk")
       ->check(UnsignedAtMost(kMaxJobSamples))
       ->capture_default_str();

@@ -24,11 +24,14 @@ void DistributionFlags::Add(CLI::App* cmd) {
       ->capture_default_str();
   gaze_opt = cmd->add_option("--gaze", gaze,
                              "eyeball pitch,yaw centre and spread, degrees (unityeyes: 0,0,30,30)");
-  camera_opt = cmd->add_option(
-      "--camera", camera, "camera pitch,yaw centre and spread, degrees (unityeyes: 0,0,20,40)");
+  camera_opt = cmd->add_option("--camera", camera,
+                               "camera pitch,yaw centre and spread, degrees (unityeyes: "
+                               "0,0,20,40); several joined by ';' are a mixture: sample i "
+                               "draws from range i mod their count");
   cmd->add_option("--capture", capture,
                   "webcam capture model: off, webcam, or key=lo:hi,... with keys eye, blur, "
-                  "motion, noise, jpeg, gain, lamp (synth/capture.h); default: the scene's");
+                  "motion, noise, jpeg, gain, lamp (synth/capture.h; webcam,key=lo:hi,...: the "
+                  "webcam model with those parts changed); default: the scene's");
   cmd->add_option("--pca-scale", pca_scale, "shape coefficient scale")->capture_default_str();
   cmd->add_option("--hdr", hdr, "folder of .exr/.hdr panoramas (default: Debian blender-data)");
   cmd->add_option("--assets", assets, kAssetsHelp);
@@ -47,9 +50,19 @@ Status DistributionFlags::Parse(IndexSet* indices, SceneOptions* so, Preset* p) 
     so->gaze_dyaw_deg = g[3];
   }
   if (camera_opt == nullptr || camera_opt->count() > 0) {
-    GB_ASSIGN_OR_RETURN(const auto c, ParseRange4(camera).WithContext("--camera"));
-    so->camera_pitch_deg = c[0], so->camera_yaw_deg = c[1], so->camera_dpitch_deg = c[2],
-    so->camera_dyaw_deg = c[3];
+    std::vector<SceneOptions::CameraRange> ranges;
+    size_t from = 0;
+    while (true) {
+      const size_t semi = camera.find(';', from);
+      const std::string part = camera.substr(from, semi - from);
+      GB_ASSIGN_OR_RETURN(const auto c, ParseRange4(part).WithContext("--camera"));
+      ranges.push_back({c[0], c[1], c[2], c[3]});
+      if (semi == std::string::npos) break;
+      from = semi + 1;
+    }
+    so->camera_pitch_deg = ranges[0].pitch_deg, so->camera_yaw_deg = ranges[0].yaw_deg,
+    so->camera_dpitch_deg = ranges[0].dpitch_deg, so->camera_dyaw_deg = ranges[0].dyaw_deg;
+    if (ranges.size() > 1) so->camera_mixture = ranges;
   }
   if (!capture.empty()) {
     GB_ASSIGN_OR_RETURN(so->capture, CaptureOptions::Parse(capture).WithContext("--capture"));

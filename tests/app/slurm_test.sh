@@ -44,9 +44,9 @@ for bad in "--count 0 --shards 1" "--count 10 --shards 0" "--count 3 --shards 4"
 done
 [ -z "$(squeue -h)" ] || fail "a refused submission left jobs behind"
 
-# 3 shards of 120 samples, 4 chunks of 30 each.
-flags=(--chunk 30 --scene webcam --preset fast --seed 3)
-"$submit" --out "$out/bank/cluster.bank" --count 360 --shards 3 --max-chunks 2 --synth "$synth" \
+# 3 shards of 48 samples, 4 chunks of 12 each (small: the test is of the scheduling, not the renders).
+flags=(--chunk 12 --scene webcam --preset fast --seed 3)
+"$submit" --out "$out/bank/cluster.bank" --count 144 --shards 3 --max-chunks 2 --synth "$synth" \
   -- "${flags[@]}" >"$out/submit.log" 2>&1 || fail "submit-bank" "$out/submit.log"
 cat "$out/submit.log"
 work=$out/bank/cluster.bank.slurm
@@ -98,7 +98,7 @@ grep -q "rendered [0-9]*, kept [1-9][0-9]* from an earlier run" "$work/logs/rend
   fail "the shard banks were left after the merge"
 
 # One local run with the same flags gives the same bytes.
-"$synth" bank --out "$out/local.bank" --count 360 "${flags[@]}" >"$out/local.log" 2>&1 ||
+"$synth" bank --out "$out/local.bank" --count 144 "${flags[@]}" >"$out/local.log" 2>&1 ||
   fail "the local run" "$out/local.log"
 cmp "$out/bank/cluster.bank" "$out/local.bank" || fail "the cluster's bank differs from one local run"
 echo "the cluster's bank is byte-identical to one local run ($(stat -c %s "$out/local.bank") bytes)"

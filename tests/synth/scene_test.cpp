@@ -6,8 +6,11 @@
 
 #include <cmath>
 
+#include <nlohmann/json.hpp>
+
 #include "core/angles.h"
 #include "core/eye_sample.h"
+#include "synth/capture.h"
 #include "synth/eye_geometry.h"
 #include "synth/model_pack.h"
 #include "synth/scene.h"
@@ -100,6 +103,51 @@ TEST_F(SceneTest, RejectsRangesPastTheLimits) {
   o.camera_dyaw_deg = -1;
   EXPECT_NE(o.Check().message().find("negative"), std::string::npos);
   EXPECT_TRUE(SceneOptions().Check().ok());
+}
+
+// A camera mixture (`--camera A;B`, issue 31): sample i draws from component i mod K, with the
+// component's own range; one range alone is drawn as the plain fields are, and the metadata
+// keeps the single range's four numbers.
+TEST_F(SceneTest, ACameraMixtureDrawsEachComponentInTurn) {
+  SceneOptions o;
+  o.camera_mixture = {{10, 20, 0, 0}, {-5, -30, 2, 3}};
+  ASSERT_TRUE(o.Check().ok()) << o.Check().message();
+  for (uint64_t i = 0; i < 40; ++i) {
+    const SceneParams s = SampleScene(o, *pack_, 3, i, {});
+    if (i % 2 == 0) {
+      EXPECT_EQ(s.camera_pitch_deg, 10) << i;
+      EXPECT_EQ(s.camera_yaw_deg, 20) << i;
+    } else {
+      EXPECT_GE(s.camera_pitch_deg, -7) << i;
+      EXPECT_LE(s.camera_pitch_deg, -3) << i;
+      EXPECT_GE(s.camera_yaw_deg, -33) << i;
+      EXPECT_LE(s.camera_yaw_deg, -27) << i;
+    }
+  }
+  EXPECT_EQ(o.CameraJson().dump(), "[[10.0,20.0,0.0,0.0],[-5.0,-30.0,2.0,3.0]]");
+  SceneOptions plain;
+  EXPECT_EQ(plain.CameraJson().dump(), "[0.0,0.0,20.0,40.0]");
+  SceneOptions one = plain;
+  one.camera_mixture = {{0, 0, 20, 40}};
+  for (uint64_t i = 0; i < 20; ++i) {
+    EXPECT_EQ(SampleScene(one, *pack_, 3, i, {}).camera_yaw_deg,
+              SampleScene(plain, *pack_, 3, i, {}).camera_yaw_deg);
+  }
+  o.camera_mixture[1].dyaw_deg = 80;
+  EXPECT_NE(o.Check().message().find("camera yaw"), std::string::npos);
+}
+
+// "webcam,key=value": the webcam capture model with those parts changed.
+TEST(CaptureSpec, TheWebcamModelWithSomePartsChanged) {
+  auto changed = CaptureOptions::Parse("webcam,eye=16:20");
+  ASSERT_TRUE(changed.ok()) << changed.message();
+  CaptureOptions want = CaptureOptions::Webcam();
+  want.eye_px = {16, 20};
+  EXPECT_EQ(*changed, want);
+  EXPECT_NE(*changed, CaptureOptions::Webcam());
+  auto bad = CaptureOptions::Parse("webcam,size=3");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("'size=3'"), std::string::npos) << bad.message();
 }
 
 }  // namespace
