@@ -29,6 +29,7 @@ namespace fs = std::filesystem;
 
 struct AdaptFlags {
   std::string input, out, scene_out, bank, assets, landmarks = tracker::kDefaultShapePredictor;
+  std::string adapt_what = "pitch,yaw,eye";
   double seconds = 5, pose_noise_deg = 0;
   uint64_t pose_noise_seed = 1;
   bool measure_only = false;
@@ -93,7 +94,10 @@ StatusOr<tracker::SceneDescription> MeasureFrames(const AdaptFlags& f,
 StatusOr<ExitCode> RunBankAdapt(const AdaptFlags& f) {
   if (!(f.seconds > 0)) return UsageError(Status::Error("--seconds must be > 0"));
   if (!(f.pose_noise_deg >= 0)) return UsageError(Status::Error("--pose-noise must be >= 0"));
-  if (Status st = f.adapt.Check(); !st.ok()) return UsageError(st);
+  tracker::AdaptOptions adapt = f.adapt;
+  if (Status st = adapt.ParseAdapted(f.adapt_what).WithContext("--adapt"); !st.ok())
+    return UsageError(st);
+  if (Status st = adapt.Check(); !st.ok()) return UsageError(st);
   auto camera = f.camera.Options();
   if (!camera.ok()) return UsageError(camera.status());
   const bool renders = IsRenderFolder(f.input);
@@ -115,16 +119,17 @@ StatusOr<ExitCode> RunBankAdapt(const AdaptFlags& f) {
   }
   GB_LOG_INFO("scene: {}", scene.Summary());
   GB_ASSIGN_OR_RETURN(const tracker::AdaptedBankPlan plan,
-                      tracker::PlanAdaptedBank(scene, f.adapt));
+                      tracker::PlanAdaptedBank(scene, adapt));
   GB_RETURN_IF_ERROR(WriteFileAtomic(scene_path, scene.ToJson().dump(2) + "\n"));
   GB_LOG_INFO("wrote the scene description {}", scene_path.string());
   if (f.measure_only) return kExitOk;
 
-  const auto args = tracker::AdaptedBankArgs(plan, f.adapt, f.out, scene_path, f.assets);
+  const auto args = tracker::AdaptedBankArgs(plan, adapt, f.out, scene_path, f.assets);
   GB_LOG_INFO(
       "rendering {} samples for the scene into {}: camera {} (pitch,yaw,+-pitch,+-yaw "
       "deg per eye's view), capture {}",
-      f.adapt.count, f.out, plan.CameraFlag(), plan.CaptureFlag());
+      adapt.count, f.out, plan.cameras.empty() ? "the recipe's" : plan.CameraFlag(),
+      plan.CaptureFlag());
   GB_ASSIGN_OR_RETURN(const int code, RunSynth(args));
   if (code == kExitIncomplete)
     GB_LOG_WARN("{} is not complete yet; the same command continues where it stopped", f.out);
@@ -167,6 +172,11 @@ Runner RegisterBankAdapt(CLI::App& app) {
                   "write the scene description and render nothing");
   });
   InGroup(cmd, kBankGroup, [&] {
+    cmd->add_option("--adapt", f->adapt_what,
+                    "what to centre on the scene: pitch, yaw (each eye's view of the camera) and "
+                    "eye (its size), or a part of that list; the rest keeps the default recipe's "
+                    "range")
+        ->capture_default_str();
     cmd->add_option("--count", f->adapt.count, "samples to render")->capture_default_str();
     cmd->add_option("--seed", f->adapt.seed, "random seed of the render")->capture_default_str();
     cmd->add_option("--pose-margin", f->adapt.pose_margin_deg,

@@ -16,6 +16,7 @@
 #include "synth/scene.h"
 #include "tests/synth/shared_pack.h"
 #include "tests/test_paths.h"
+#include "tracker/scene/scene.h"
 
 namespace gazebank::synth {
 namespace {
@@ -135,6 +136,17 @@ TEST_F(SceneTest, ACameraMixtureDrawsEachComponentInTurn) {
   }
   o.camera_mixture[1].dyaw_deg = 80;
   EXPECT_NE(o.Check().message().find("camera yaw"), std::string::npos);
+}
+
+// bank-adapt keeps the recipe's camera on an axis it does not adapt (tracker/scene/scene.h):
+// the webcam scene's.
+TEST(SceneOptionsWebcam, IsTheCameraBankAdaptKeepsForAnAxisNotAdapted) {
+  const SceneOptions w = SceneOptions::Webcam();
+  const tracker::AdaptOptions a;
+  EXPECT_EQ(a.generic_pitch, w.camera_pitch_deg);
+  EXPECT_EQ(a.generic_dpitch, w.camera_dpitch_deg);
+  EXPECT_EQ(a.generic_yaw, w.camera_yaw_deg);
+  EXPECT_EQ(a.generic_dyaw, w.camera_dyaw_deg);
 }
 
 // "webcam,key=value": the webcam capture model with those parts changed.

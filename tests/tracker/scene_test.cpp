@@ -8,6 +8,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/angles.h"
@@ -101,6 +102,26 @@ TEST(AdaptedBankPlan, CentresABankOnEachEyesView) {
   EXPECT_EQ(value("--count"), "20000");
   EXPECT_EQ(value("--scene-description"), "a.bank.scene.json");
   EXPECT_EQ(value("--assets"), "builtin");
+
+  // Only the eye's size: the recipe's camera, no --camera; only the pitch: the recipe's yaw.
+  AdaptOptions eye_only = o;
+  ASSERT_TRUE(eye_only.ParseAdapted("eye").ok());
+  auto eye_plan = PlanAdaptedBank(d, eye_only);
+  ASSERT_TRUE(eye_plan.ok()) << eye_plan.message();
+  EXPECT_TRUE(eye_plan->cameras.empty());
+  EXPECT_EQ(eye_plan->CaptureFlag(), plan->CaptureFlag());
+  const auto eye_args = AdaptedBankArgs(*eye_plan, eye_only, "a.bank", "s.json", "");
+  EXPECT_EQ(std::count(eye_args.begin(), eye_args.end(), "--camera"), 0);
+  AdaptOptions pitch_only = o;
+  ASSERT_TRUE(pitch_only.ParseAdapted("pitch").ok());
+  EXPECT_EQ(pitch_only.Adapted(), "pitch");
+  auto pitch_plan = PlanAdaptedBank(d, pitch_only);
+  ASSERT_TRUE(pitch_plan.ok());
+  EXPECT_EQ(pitch_plan->CameraFlag(), "10.00,0.00,7.00,25.00;10.00,0.00,7.00,25.00");
+  EXPECT_EQ(pitch_plan->CaptureFlag(), "webcam");
+  AdaptOptions bad = o;
+  EXPECT_FALSE(bad.ParseAdapted("pitch,roll").ok());
+  EXPECT_FALSE(bad.ParseAdapted("").ok());
 
   // One eye seen: one range. No head pose: nothing to centre on.
   d.views[0] = SceneView{};

@@ -326,7 +326,35 @@ StatusOr<SceneDescription> MeasureRenderedScene(const fs::path& dir, double pose
   return meter.Finish();
 }
 
+Status AdaptOptions::ParseAdapted(const std::string& text) {
+  pitch = yaw = eye = false;
+  size_t from = 0;
+  while (from <= text.size()) {
+    const size_t comma = std::min(text.find(',', from), text.size());
+    const std::string part = text.substr(from, comma - from);
+    if (part == "pitch")
+      pitch = true;
+    else if (part == "yaw")
+      yaw = true;
+    else if (part == "eye")
+      eye = true;
+    else
+      return Status::Error(
+          fmt::format("'{}': what to adapt is a list of pitch, yaw and eye", text));
+    from = comma + 1;
+  }
+  return Status::Ok();
+}
+
+std::string AdaptOptions::Adapted() const {
+  std::string s;
+  for (auto [on, name] : {std::pair{pitch, "pitch"}, {yaw, "yaw"}, {eye, "eye"}})
+    if (on) s += (s.empty() ? "" : ",") + std::string(name);
+  return s;
+}
+
 Status AdaptOptions::Check() const {
+  if (!pitch && !yaw && !eye) return Status::Error("nothing to adapt: name pitch, yaw or eye");
   if (count < 1) return Status::Error("an adapted bank needs at least one sample");
   auto angle = [](double v, const char* what) {
     return std::isfinite(v) && v >= 0 && v <= 45
@@ -353,17 +381,21 @@ StatusOr<AdaptedBankPlan> PlanAdaptedBank(const SceneDescription& scene, const A
     *centre = std::clamp(*centre, -80.0, 80.0);
     *half = std::min(*half, 89.0 - std::abs(*centre));
   };
-  for (int e = 0; e < 2; ++e) {
-    if (!scene.has_view(e)) continue;
-    CameraRangeDeg c;
-    range(scene.views[e].pitch_deg, &c.pitch, &c.dpitch);
-    range(scene.views[e].yaw_deg, &c.yaw, &c.dyaw);
-    plan.cameras.push_back(c);
+  if (o.pitch || o.yaw) {
+    for (int e = 0; e < 2; ++e) {
+      if (!scene.has_view(e)) continue;
+      CameraRangeDeg c{o.generic_pitch, o.generic_yaw, o.generic_dpitch, o.generic_dyaw};
+      if (o.pitch) range(scene.views[e].pitch_deg, &c.pitch, &c.dpitch);
+      if (o.yaw) range(scene.views[e].yaw_deg, &c.yaw, &c.dyaw);
+      plan.cameras.push_back(c);
+    }
+    if (plan.cameras.empty())
+      return Status::Error("the scene has no head pose: no eye's view was measured");
   }
-  if (plan.cameras.empty())
-    return Status::Error("the scene has no head pose: no eye's view was measured");
-  plan.eye_px_lo = std::clamp(scene.eye_px.p10 / (1 + o.eye_margin), 4.0, 250.0);
-  plan.eye_px_hi = std::clamp(scene.eye_px.p90 * (1 + o.eye_margin), plan.eye_px_lo, 255.0);
+  if (o.eye) {
+    plan.eye_px_lo = std::clamp(scene.eye_px.p10 / (1 + o.eye_margin), 4.0, 250.0);
+    plan.eye_px_hi = std::clamp(scene.eye_px.p90 * (1 + o.eye_margin), plan.eye_px_lo, 255.0);
+  }
   return plan;
 }
 
@@ -376,6 +408,7 @@ std::string AdaptedBankPlan::CameraFlag() const {
 }
 
 std::string AdaptedBankPlan::CaptureFlag() const {
+  if (eye_px_hi <= 0) return "webcam";
   return fmt::format("webcam,eye={:.1f}:{:.1f}", eye_px_lo, eye_px_hi);
 }
 
@@ -398,12 +431,11 @@ std::vector<std::string> AdaptedBankArgs(const AdaptedBankPlan& plan, const Adap
                                    recipe.crop,
                                    "--chunk",
                                    std::to_string(recipe.chunk),
-                                   "--camera",
-                                   plan.CameraFlag(),
                                    "--capture",
                                    plan.CaptureFlag(),
                                    "--scene-description",
                                    scene_json.string()};
+  if (!plan.cameras.empty()) args.insert(args.end(), {"--camera", plan.CameraFlag()});
   if (!assets.empty()) args.insert(args.end(), {"--assets", assets});
   return args;
 }

@@ -129,6 +129,14 @@ struct AdaptOptions {
   double pose_margin_deg = 5;
   double min_half_range_deg = 2;  // a still head still gets a range this wide on each side
   double eye_margin = 0.15;       // eye widths drawn from p10 / (1 + m) to p90 * (1 + m)
+  // What is centred on the scene; the rest keeps the default recipe's range (`--adapt`).
+  bool pitch = true, yaw = true, eye = true;
+  // The default recipe's camera (the webcam scene, synth/scene.cpp SceneOptions::Webcam:
+  // pitch 5 +- 15, yaw 0 +- 25), for an axis not adapted.
+  double generic_pitch = 5, generic_dpitch = 15, generic_yaw = 0, generic_dyaw = 25;
+  // "pitch,yaw,eye" or a part of it, e.g. "eye" or "pitch,eye".
+  Status ParseAdapted(const std::string& text);
+  std::string Adapted() const;
   Status Check() const;
 };
 
@@ -136,10 +144,13 @@ struct CameraRangeDeg {
   double pitch = 0, yaw = 0, dpitch = 0, dyaw = 0;
 };
 struct AdaptedBankPlan {
-  std::vector<CameraRangeDeg> cameras;  // one per eye with a view (both when both were seen)
-  double eye_px_lo = 0, eye_px_hi = 0;
-  std::string CameraFlag() const;   // "p,y,dp,dy;p,y,dp,dy"
-  std::string CaptureFlag() const;  // "webcam,eye=lo:hi": the webcam model at the scene's size
+  // One per eye with a view (both when both were seen); empty when neither axis is adapted (the
+  // recipe's camera).
+  std::vector<CameraRangeDeg> cameras;
+  double eye_px_lo = 0, eye_px_hi = 0;  // 0, 0: the recipe's eye sizes
+  std::string CameraFlag() const;   // "p,y,dp,dy;p,y,dp,dy"; empty: the recipe's
+  std::string CaptureFlag() const;  // "webcam,eye=lo:hi": the webcam model at the scene's size;
+                                    // "webcam" when the eye is not adapted
 };
 StatusOr<AdaptedBankPlan> PlanAdaptedBank(const SceneDescription& scene, const AdaptOptions& o);
 
