@@ -118,8 +118,7 @@ StatusOr<ExitCode> RunBankAdapt(const AdaptFlags& f) {
     GB_ASSIGN_OR_RETURN(scene, MeasureFrames(f, *camera));
   }
   GB_LOG_INFO("scene: {}", scene.Summary());
-  GB_ASSIGN_OR_RETURN(const tracker::AdaptedBankPlan plan,
-                      tracker::PlanAdaptedBank(scene, adapt));
+  GB_ASSIGN_OR_RETURN(const tracker::AdaptedBankPlan plan, tracker::PlanAdaptedBank(scene, adapt));
   GB_RETURN_IF_ERROR(WriteFileAtomic(scene_path, scene.ToJson().dump(2) + "\n"));
   GB_LOG_INFO("wrote the scene description {}", scene_path.string());
   if (f.measure_only) return kExitOk;

@@ -148,9 +148,9 @@ struct AdaptedBankPlan {
   // recipe's camera).
   std::vector<CameraRangeDeg> cameras;
   double eye_px_lo = 0, eye_px_hi = 0;  // 0, 0: the recipe's eye sizes
-  std::string CameraFlag() const;   // "p,y,dp,dy;p,y,dp,dy"; empty: the recipe's
-  std::string CaptureFlag() const;  // "webcam,eye=lo:hi": the webcam model at the scene's size;
-                                    // "webcam" when the eye is not adapted
+  std::string CameraFlag() const;       // "p,y,dp,dy;p,y,dp,dy"; empty: the recipe's
+  std::string CaptureFlag() const;      // "webcam,eye=lo:hi": the webcam model at the scene's size;
+                                        // "webcam" when the eye is not adapted
 };
 StatusOr<AdaptedBankPlan> PlanAdaptedBank(const SceneDescription& scene, const AdaptOptions& o);
 
