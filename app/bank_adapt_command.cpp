@@ -37,11 +37,12 @@ struct AdaptFlags {
   CameraFlags camera;
 };
 
-bool IsRenderFolder(const std::string& input) {
+// The number of rendered samples (UnityEyes layout) in `input`; 0 when it is not such a folder.
+size_t RenderedSamples(const std::string& input) {
   std::error_code ec;
-  if (!fs::is_directory(input, ec)) return false;
+  if (!fs::is_directory(input, ec)) return 0;
   auto samples = tracker::ListSamples(input);
-  return samples.ok() && !samples->empty();
+  return samples.ok() ? samples->size() : 0;
 }
 
 // The scene over the first `f.seconds` of a video, camera or image folder, each frame through
@@ -100,8 +101,8 @@ StatusOr<ExitCode> RunBankAdapt(const AdaptFlags& f) {
   if (Status st = adapt.Check(); !st.ok()) return UsageError(st);
   auto camera = f.camera.Options();
   if (!camera.ok()) return UsageError(camera.status());
-  const bool renders = IsRenderFolder(f.input);
-  if (!renders && f.pose_noise_deg > 0)
+  const size_t renders = RenderedSamples(f.input);
+  if (renders == 0 && f.pose_noise_deg > 0)
     return UsageError(Status::Error(
         "--pose-noise stands in for a pose estimate on rendered samples; a video's head pose is "
         "already an estimate"));
@@ -109,9 +110,9 @@ StatusOr<ExitCode> RunBankAdapt(const AdaptFlags& f) {
       f.scene_out.empty() ? fs::path(f.out + ".scene.json") : fs::path(f.scene_out);
 
   tracker::SceneDescription scene;
-  if (renders) {
+  if (renders > 0) {
     GB_LOG_INFO("measuring the scene of {} rendered samples in {} (head pose + {} deg of noise)",
-                tracker::ListSamples(f.input)->size(), f.input, f.pose_noise_deg);
+                renders, f.input, f.pose_noise_deg);
     GB_ASSIGN_OR_RETURN(
         scene, tracker::MeasureRenderedScene(f.input, f.pose_noise_deg, f.pose_noise_seed));
   } else {
@@ -125,10 +126,10 @@ StatusOr<ExitCode> RunBankAdapt(const AdaptFlags& f) {
 
   const auto args = tracker::AdaptedBankArgs(plan, adapt, f.out, scene_path, f.assets);
   GB_LOG_INFO(
-      "rendering {} samples for the scene into {}: camera {} (pitch,yaw,+-pitch,+-yaw "
-      "deg per eye's view), capture {}",
-      adapt.count, f.out, plan.cameras.empty() ? "the recipe's" : plan.CameraFlag(),
-      plan.CaptureFlag());
+      "rendering {} samples for the scene ({} adapted) into {}: camera {} "
+      "(pitch,yaw,+-pitch,+-yaw deg per eye's view), capture {}",
+      adapt.count, adapt.Adapted(), f.out,
+      plan.cameras.empty() ? "the recipe's" : plan.CameraFlag(), plan.CaptureFlag());
   GB_ASSIGN_OR_RETURN(const int code, RunSynth(args));
   if (code == kExitIncomplete)
     GB_LOG_WARN("{} is not complete yet; the same command continues where it stopped", f.out);

@@ -309,4 +309,19 @@ StatusOr<SampleCorners> AlignmentCorners(const EyeSample& sample, CornerConventi
   return c;
 }
 
+double SensorEyeWidthPx(const EyeSample& s) {
+  if (!s.extras || !s.extras->details.is_object()) return 0;
+  const nlohmann::json& d = s.extras->details;
+  const auto c = d.find("capture");
+  if (c == d.end() || !c->is_object()) return 0;
+  const auto e = c->find("eye_px");
+  if (e == c->end() || !e->is_number()) return 0;
+  const double px = e->get<double>();
+  if (!(px > 0) || !std::isfinite(px)) return 0;
+  // The eye's width in the render, measured as the capture measured it (render_job.cpp).
+  const auto corners = AlignmentCorners(s);
+  if (!corners.ok()) return px;
+  return std::min(px, cv::norm(corners->lateral - corners->medial));
+}
+
 }  // namespace gazebank

@@ -151,4 +151,9 @@ struct SampleCorners {
 StatusOr<SampleCorners> AlignmentCorners(
     const EyeSample& sample, CornerConvention convention = CornerConvention::kLidMargin);
 
+// A rendered sample's eye width at the sensor, corner to corner: the capture model's eye size
+// (gazebank.details.capture.eye_px) where it shrank the eye (it never enlarges one, so never above
+// the render's own width between the lid-margin corners); 0 where the sample records none.
+double SensorEyeWidthPx(const EyeSample& sample);
+
 }  // namespace gazebank

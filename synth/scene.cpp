@@ -49,9 +49,14 @@ SceneOptions SceneOptions::Webcam() {
   return o;
 }
 
+SceneOptions::CameraRange SceneOptions::CameraRangeOf(uint64_t index) const {
+  if (!camera_mixture.empty()) return camera_mixture[index % camera_mixture.size()];
+  return {camera_pitch_deg, camera_yaw_deg, camera_dpitch_deg, camera_dyaw_deg};
+}
+
 std::vector<SceneOptions::CameraRange> SceneOptions::CameraRanges() const {
   if (!camera_mixture.empty()) return camera_mixture;
-  return {{camera_pitch_deg, camera_yaw_deg, camera_dpitch_deg, camera_dyaw_deg}};
+  return {CameraRangeOf(0)};
 }
 
 nlohmann::json SceneOptions::CameraJson() const {
@@ -104,9 +109,7 @@ SceneParams SampleScene(const SceneOptions& o, const EyeModelPack& pack, uint64_
   const double yaw =
       gaze.Uniform(o.gaze_yaw_deg - o.gaze_dyaw_deg, o.gaze_yaw_deg + o.gaze_dyaw_deg);
   RandomStream cam(seed, index, "camera");
-  SceneOptions::CameraRange c{o.camera_pitch_deg, o.camera_yaw_deg, o.camera_dpitch_deg,
-                              o.camera_dyaw_deg};
-  if (!o.camera_mixture.empty()) c = o.camera_mixture[index % o.camera_mixture.size()];
+  const SceneOptions::CameraRange c = o.CameraRangeOf(index);
   const double cp = cam.Uniform(c.pitch_deg - c.dpitch_deg, c.pitch_deg + c.dpitch_deg);
   const double cy = cam.Uniform(c.yaw_deg - c.dyaw_deg, c.yaw_deg + c.dyaw_deg);
   // A right eye is rendered as the mirror image of a left eye: yaws change sign in the model.

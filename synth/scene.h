@@ -49,6 +49,8 @@ struct SceneOptions {
   std::vector<CameraRange> camera_mixture;
   // The camera ranges in use: camera_mixture, or the single range as one component.
   std::vector<CameraRange> CameraRanges() const;
+  // The range sample `index` draws its camera from.
+  CameraRange CameraRangeOf(uint64_t index) const;
   // As bank and dataset metadata record it: [pitch, yaw, dpitch, dyaw] for one range (as banks
   // made before mixtures have it), a list of those for a mixture.
   nlohmann::json CameraJson() const;

@@ -12,6 +12,7 @@
 #include "core/default_bank.h"
 #include "core/exit_code.h"
 #include "core/file_io.h"
+#include "core/json_limits.h"
 #include "core/log.h"
 #include "core/paths.h"
 #include "synth/bank_job.h"
@@ -43,7 +44,9 @@ Status ParseFlags(const BankFlags& f, BankJobOptions* job) {
   if (!f.scene_description.empty()) {
     GB_ASSIGN_OR_RETURN(const std::string text,
                         ReadFile(f.scene_description).WithContext("--scene-description"));
-    job->scene_description = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+    GB_ASSIGN_OR_RETURN(
+        job->scene_description,
+        ParseJsonLimited(text, f.scene_description).WithContext("--scene-description"));
     if (!job->scene_description.is_object())
       return Status::Error(
           fmt::format("--scene-description: {} is not a JSON object", f.scene_description));

@@ -77,8 +77,7 @@ print("bank:", cams, meta["capture"])
 PY
 "$gazebank" eval gaze --bank "$out/a.bank" --dataset "$out/scene" --json >"$out/eval.json" \
   2>"$out/eval.log" || fail "eval gaze on the adapted bank" "$out/eval.log"
-grep -q '"n": *60' "$out/eval.json" || grep -q '"n":60' "$out/eval.json" ||
-  fail "eval gaze did not measure the 60 eyes" "$out/eval.json"
+grep -qE '"n": *60[,}]' "$out/eval.json" || fail "eval gaze did not measure the 60 eyes" "$out/eval.json"
 
 # Bad input: a message, a non-zero exit, and nothing written.
 expect() {  # CODE PATTERN ARGS...

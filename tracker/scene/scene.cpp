@@ -13,6 +13,7 @@
 #include "core/angles.h"
 #include "core/default_bank.h"
 #include "core/eye_crop.h"
+#include "core/json_limits.h"
 #include "core/random.h"
 #include "tracker/face/head_pose.h"
 #include "tracker/gaze/pose_match.h"
@@ -50,7 +51,7 @@ StatusOr<SceneSpread> SpreadAt(const json& j, const char* key) {
 struct EyeLight {
   double gradient_deg = 0, gradient = 0, contrast = 0, brightness = 0;
 };
-bool MeasureEyeLight(const cv::Mat& grey, const cv::Point2d& medial, const cv::Point2d& lateral,
+bool MeasureEyeLight(const cv::Mat& image, const cv::Point2d& medial, const cv::Point2d& lateral,
                      EyeLight* out) {
   const double w = cv::norm(lateral - medial);
   if (!(w >= 4)) return false;
@@ -59,17 +60,22 @@ bool MeasureEyeLight(const cv::Mat& grey, const cv::Point2d& medial, const cv::P
       cv::Rect(
           cv::Point(static_cast<int>(std::lround(c.x - w)), static_cast<int>(std::lround(c.y - w))),
           cv::Size(static_cast<int>(std::lround(2 * w)), static_cast<int>(std::lround(2 * w)))) &
-      cv::Rect(0, 0, grey.cols, grey.rows);
+      cv::Rect(0, 0, image.cols, image.rows);
   if (box.width < 8 || box.height < 8) return false;
+  cv::Mat grey;  // of the square alone
+  if (image.channels() == 1)
+    grey = image(box);
+  else
+    cv::cvtColor(image(box), grey, cv::COLOR_BGR2GRAY);
   const int step = std::max(1, std::max(box.width, box.height) / 32);
   cv::Matx33d ata = cv::Matx33d::zeros();
   cv::Vec3d atb(0, 0, 0);
   double sum = 0, sum2 = 0;
   int n = 0;
   for (int y = box.y; y < box.y + box.height; y += step) {
-    const uint8_t* row = grey.ptr<uint8_t>(y);
+    const uint8_t* row = grey.ptr<uint8_t>(y - box.y);
     for (int x = box.x; x < box.x + box.width; x += step) {
-      const double v = row[x];
+      const double v = row[x - box.x];
       const cv::Vec3d a(1.0, (x - c.x) / w, (y - c.y) / w);
       ata += a * a.t();
       atb += a * v;
@@ -112,8 +118,8 @@ json SceneSpread::ToJson() const {
 
 StatusOr<SceneSpread> SceneSpread::FromJson(const json& j) {
   SceneSpread s;
-  GB_ASSIGN_OR_RETURN(const double n, Number(j, "n"));
-  if (n < 0 || n != std::floor(n) || n > 1e9) return Status::Error("'n' must be a whole count");
+  if (!j.is_object() || !j.contains("n")) return Status::Error("'n' is missing");
+  GB_ASSIGN_OR_RETURN(const int64_t n, JsonInteger(j["n"], 0, INT32_MAX).WithContext("'n'"));
   s.n = static_cast<int>(n);
   if (s.n == 0) return s;
   GB_ASSIGN_OR_RETURN(s.median, Number(j, "median"));
@@ -160,8 +166,14 @@ StatusOr<SceneDescription> SceneDescription::FromJson(const json& j) {
                                      kSceneDescriptionVersion));
   d.source = j.value("source", "");
   d.source_kind = j.value("source_kind", "");
-  d.frames = j.value("frames", 0);
-  d.frames_with_face = j.value("frames_with_face", 0);
+  auto count = [&](const char* key, int* out) -> Status {
+    if (!j.contains(key)) return Status::Ok();
+    GB_ASSIGN_OR_RETURN(const int64_t v, JsonInteger(j[key], 0, INT32_MAX).WithContext(key));
+    *out = static_cast<int>(v);
+    return Status::Ok();
+  };
+  GB_RETURN_IF_ERROR(count("frames", &d.frames));
+  GB_RETURN_IF_ERROR(count("frames_with_face", &d.frames_with_face));
   const json& views = j.contains("views_deg") ? j["views_deg"] : json();
   if (!views.is_array() || views.size() != 2)
     return Status::Error("'views_deg' must list the two eyes' views");
@@ -174,14 +186,24 @@ StatusOr<SceneDescription> SceneDescription::FromJson(const json& j) {
   GB_ASSIGN_OR_RETURN(d.eye_px, SpreadAt(j, "eye_px"));
   if (j.contains("camera") && j["camera"].is_object()) {
     const json& c = j["camera"];
-    if (c.contains("image_size") && c["image_size"].is_array() && c["image_size"].size() == 2)
-      d.image_size = {c["image_size"][0].get<int>(), c["image_size"][1].get<int>()};
+    if (c.contains("image_size") && c["image_size"].is_array() && c["image_size"].size() == 2) {
+      GB_ASSIGN_OR_RETURN(
+          const int64_t w,
+          JsonInteger(c["image_size"][0], 0, kMaxSampleImageSide).WithContext("image_size"));
+      GB_ASSIGN_OR_RETURN(
+          const int64_t h,
+          JsonInteger(c["image_size"][1], 0, kMaxSampleImageSide).WithContext("image_size"));
+      d.image_size = {static_cast<int>(w), static_cast<int>(h)};
+    }
     d.fx = c.value("fx", 0.0), d.fy = c.value("fy", 0.0);
     d.cx = c.value("cx", 0.0), d.cy = c.value("cy", 0.0);
     d.intrinsics = c.value("from", "");
   }
   d.pose_noise_deg = j.value("pose_noise_deg", 0.0);
-  d.pose_noise_seed = j.value("pose_noise_seed", uint64_t{0});
+  if (j.contains("pose_noise_seed")) {
+    GB_ASSIGN_OR_RETURN(d.pose_noise_seed,
+                        JsonUnsigned(j["pose_noise_seed"]).WithContext("pose_noise_seed"));
+  }
   if (j.contains("light") && j["light"].is_object()) {
     const json& l = j["light"];
     GB_ASSIGN_OR_RETURN(d.light.gradient_deg, SpreadAt(l, "gradient_deg"));
@@ -209,10 +231,10 @@ std::string SceneDescription::Summary() const {
 SceneMeter::SceneMeter(std::string source, std::string source_kind)
     : source_(std::move(source)), kind_(std::move(source_kind)) {}
 
-void SceneMeter::AddLight(const cv::Mat& grey, const cv::Point2d& medial,
+void SceneMeter::AddLight(const cv::Mat& image, const cv::Point2d& medial,
                           const cv::Point2d& lateral) {
   EyeLight light;
-  if (!MeasureEyeLight(grey, medial, lateral, &light)) return;
+  if (!MeasureEyeLight(image, medial, lateral, &light)) return;
   gradient_deg_.push_back(light.gradient_deg);
   gradient_.push_back(light.gradient);
   contrast_.push_back(light.contrast);
@@ -229,8 +251,6 @@ void SceneMeter::AddFrame(const cv::Mat& bgr, const GazeResult& result,
     if (!face || f.box.area() > face->box.area()) face = &f;
   if (!face) return;
   ++with_face_;
-  cv::Mat grey;
-  cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
   std::array<glm::dvec3, 2> centres{};
   if (face->has_head_pose) centres = EyeballCentresInCamera(face->head_pose);
   for (int e = 0; e < 2; ++e) {
@@ -244,43 +264,27 @@ void SceneMeter::AddFrame(const cv::Mat& bgr, const GazeResult& result,
       pitch_[e].push_back(RadToDeg(v.x));
       yaw_[e].push_back(RadToDeg(v.y));
     }
-    AddLight(grey, er.medial, er.lateral);
+    AddLight(bgr, er.medial, er.lateral);
   }
 }
 
-void SceneMeter::AddSample(const EyeSample& sample, const cv::Mat& bgr, double pose_noise_deg,
-                           uint64_t seed) {
+void SceneMeter::AddSample(const EyeSample& sample, const cv::Mat& image) {
   const uint64_t index = sample.extras ? sample.extras->index : static_cast<uint64_t>(frames_);
   ++frames_;
   auto corners = AlignmentCorners(sample);
   if (!corners.ok()) return;
   ++with_face_;
   size_ = sample.image_size;
-  pose_noise_deg_ = pose_noise_deg, pose_noise_seed_ = seed;
   const int e = corners->eye == Eye::kRight ? 0 : 1;
-  RandomStream noise(seed, index, "scene-pose-noise");
-  const double dp = noise.Normal() * pose_noise_deg, dy = noise.Normal() * pose_noise_deg;
+  RandomStream noise(pose_noise_seed_, index, "scene-pose-noise");
+  const double dp = noise.Normal() * pose_noise_deg_, dy = noise.Normal() * pose_noise_deg_;
   const glm::dvec2 v =
       StoredCameraPose(sample.camera_pitch_rad, sample.camera_yaw_rad, corners->eye);
   pitch_[e].push_back(RadToDeg(v.x) + dp);
   yaw_[e].push_back(RadToDeg(v.y) + dy);
-  double width = cv::norm(corners->lateral - corners->medial);
-  if (sample.extras && sample.extras->details.contains("capture")) {
-    const json& c = sample.extras->details["capture"];
-    if (c.is_object() && c.contains("eye_px") && c["eye_px"].is_number()) {
-      const double sensor = c["eye_px"].get<double>();
-      if (sensor > 0) width = std::min(width, sensor);
-    }
-  }
-  eye_px_.push_back(width);
-  if (!bgr.empty()) {
-    cv::Mat grey;
-    if (bgr.channels() == 1)
-      grey = bgr;
-    else
-      cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
-    AddLight(grey, corners->medial, corners->lateral);
-  }
+  const double sensor = SensorEyeWidthPx(sample);
+  eye_px_.push_back(sensor > 0 ? sensor : cv::norm(corners->lateral - corners->medial));
+  if (!image.empty()) AddLight(image, corners->medial, corners->lateral);
 }
 
 StatusOr<SceneDescription> SceneMeter::Finish() const {
@@ -317,11 +321,12 @@ StatusOr<SceneDescription> MeasureRenderedScene(const fs::path& dir, double pose
   if (files.empty()) return Status::Error(fmt::format("no rendered samples in {}", dir.string()));
   SceneMeter meter(dir.string(), "renders");
   meter.set_intrinsics_source("renders (orthographic eye cameras; no intrinsics)");
+  meter.set_pose_noise(pose_noise_deg, seed);
   for (const SampleFiles& f : files) {
     GB_ASSIGN_OR_RETURN(const EyeSample sample, ReadEyeSampleFile(f.json).WithContext(f.json));
     cv::Mat image;
     if (!f.image.empty()) image = cv::imread(f.image.string(), cv::IMREAD_COLOR);
-    meter.AddSample(sample, image, pose_noise_deg, seed);
+    meter.AddSample(sample, image);
   }
   return meter.Finish();
 }

@@ -92,11 +92,12 @@ class SceneMeter {
   // One tracked frame: its largest face's eyes (corners as the pipeline cut them), and with a
   // head pose, each eye's view. `intrinsics`: the camera model the pipeline used for this frame.
   void AddFrame(const cv::Mat& bgr, const GazeResult& result, const CameraIntrinsics& intrinsics);
-  // One rendered sample and its image: the view from its head pose plus `pose_noise_deg` of
-  // noise (seeded by `seed` and the sample's index), the width from its corners, or from the
-  // capture model's sensor width when the sample records one (the eye the renderer drew, before
-  // the image was scaled back up).
-  void AddSample(const EyeSample& sample, const cv::Mat& bgr, double pose_noise_deg, uint64_t seed);
+  // One rendered sample and its image: the view from its head pose plus the pose noise (below;
+  // seeded by its seed and the sample's index), the width from its corners, or the capture
+  // model's sensor width when the sample records one (core/eye_crop.h SensorEyeWidthPx).
+  void AddSample(const EyeSample& sample, const cv::Mat& image);
+  // Gaussian noise (deg, per axis) that AddSample adds to each sample's head pose.
+  void set_pose_noise(double deg, uint64_t seed) { pose_noise_deg_ = deg, pose_noise_seed_ = seed; }
   void set_intrinsics_source(std::string text) { intrinsics_ = std::move(text); }
   int frames() const { return frames_; }
   int frames_with_face() const { return with_face_; }
@@ -104,7 +105,8 @@ class SceneMeter {
   StatusOr<SceneDescription> Finish() const;
 
  private:
-  void AddLight(const cv::Mat& grey, const cv::Point2d& medial, const cv::Point2d& lateral);
+  // The light around one eye, from a square of `image` (BGR or grey) around its corners.
+  void AddLight(const cv::Mat& image, const cv::Point2d& medial, const cv::Point2d& lateral);
 
   std::string source_, kind_, intrinsics_;
   int frames_ = 0, with_face_ = 0;

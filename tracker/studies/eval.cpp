@@ -126,27 +126,6 @@ cv::Mat RealismSheet(const Bank& bank, const RealismResult& result, int pairs, i
   return sheet;
 }
 
-namespace {
-
-// The query eye's width at the sensor: the capture's eye size where it shrank the eye (it never
-// enlarges one), 0 where the sample records none.
-double CaptureEyePx(const EyeSample& s) {
-  if (!s.extras || !s.extras->details.is_object()) return 0;
-  const nlohmann::json& d = s.extras->details;
-  const auto c = d.find("capture");
-  if (c == d.end() || !c->is_object()) return 0;
-  const auto e = c->find("eye_px");
-  if (e == c->end() || !e->is_number()) return 0;
-  const double px = e->get<double>();
-  if (!(px > 0) || !std::isfinite(px)) return 0;
-  // The eye's width in the render, measured as the capture measured it (render_job.cpp).
-  const auto corners = AlignmentCorners(s);
-  if (!corners.ok()) return px;
-  return std::min(px, cv::norm(corners->lateral - corners->medial));
-}
-
-}  // namespace
-
 StatusOr<GazeQueries> LoadGazeQueries(const fs::path& dataset, const CropGeometry& crop,
                                       const DescriptorSpec& spec, CornerConvention corners,
                                       const GazeEvalOptions& o) {
@@ -166,7 +145,7 @@ StatusOr<GazeQueries> LoadGazeQueries(const fs::path& dataset, const CropGeometr
     q.truth.push_back(eye->sample.gaze_in_camera);
     q.pose_rad.push_back(
         StoredCameraPose(eye->sample.camera_pitch_rad, eye->sample.camera_yaw_rad, eye->eye));
-    q.eye_px.push_back(CaptureEyePx(eye->sample));
+    q.eye_px.push_back(SensorEyeWidthPx(eye->sample));
     q.eyes.push_back(std::move(eye->prepared));
     q.json.push_back(f.json);
   }
