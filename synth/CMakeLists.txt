@@ -14,6 +14,7 @@ add_library(gazebank_synth
   shaders.cpp
   render_job.cpp
   bank_job.cpp
+  bank_workers.cpp
   bench.cpp
 )
 target_include_directories(gazebank_synth PUBLIC $<BUILD_INTERFACE:${GAZEBANK_ROOT}>

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "synth/bank_job.h"
 
+#include <sched.h>
 #include <opencv2/imgproc.hpp>
 
 #include <chrono>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -13,12 +15,26 @@
 #include "core/paths.h"
 #include "core/progress.h"
 #include "core/version.h"
+#include "synth/bank_workers.h"
 #include "synth/model_pack.h"
 #include "synth/render_job.h"
 
 namespace gazebank::synth {
 namespace fs = std::filesystem;
 using nlohmann::json;
+
+namespace {
+constexpr int kMaxRenderProcesses = 256;
+
+// 0: one per CPU this process may run on (its affinity: taskset, a scheduler's binding).
+int RenderProcesses(int requested) {
+  if (requested > 0) return requested;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+}  // namespace
 
 Status BankJobOptions::Check() const {
   if (out.empty()) return Status::Error("no bank file given");
@@ -29,6 +45,9 @@ Status BankJobOptions::Check() const {
     return Status::Error(fmt::format("supersampling {} must be in 1..8", supersample));
   if (chunk < 1) return Status::Error("the chunk size must be at least 1");
   if (max_chunks < 0) return Status::Error(fmt::format("max chunks {} must be >= 0", max_chunks));
+  if (processes < 0 || processes > kMaxRenderProcesses)
+    return Status::Error(
+        fmt::format("render processes {} must be in 0..{}", processes, kMaxRenderProcesses));
   return scene.Check();
 }
 
@@ -133,18 +152,20 @@ StatusOr<BankJobResult> RunBankJob(const BankJobOptions& o) {
         fmt::format("the bank path {} is a folder; give a bank file name", o.out.string()));
   const fs::path parent = o.out.parent_path().empty() ? fs::path(".") : o.out.parent_path();
   GB_RETURN_IF_ERROR(EnsureDirectory(parent));
-  GB_ASSIGN_OR_RETURN(auto setup, OpenRenderSetup(o.assets_dir, o.hdr_dir, o.preset));
-  const EyeModelPack* pack = setup.pack.get();
-  Renderer& r = *setup.renderer;
-  const std::vector<std::string> env_names = r.environment_names();
-  GB_LOG_INFO("eye model pack: {} ({}): {}", pack->name, setup.pack_dir.string(), setup.pack_why);
-  GB_LOG_INFO("renderer: {}; preset {}; crop {} x{} supersampled", r.gl_description(),
-              PresetName(o.preset), o.crop.ToString(), o.supersample);
+  GB_ASSIGN_OR_RETURN(auto source, OpenSampleSource(o, RenderProcesses(o.processes)));
+  const SampleSourceInfo& info = source->info();
+  const std::vector<std::string>& env_names = info.environment_names;
+  GB_LOG_INFO("eye model pack: {} ({}): {}", info.pack_name, info.pack_dir, info.pack_why);
+  GB_LOG_INFO("renderer: {}; preset {}; crop {} x{} supersampled; {}", info.gl_description,
+              PresetName(o.preset), o.crop.ToString(), o.supersample,
+              info.processes > 1 ? fmt::format("{} render processes", info.processes)
+                                 : std::string("rendered on this thread"));
 
   BankJobResult result;
-  result.gl_description = r.gl_description();
-  const json meta = BankJobMetadata(o, pack->name, env_names);
-  const json provenance = {{"renderer", r.gl_description()}, {"gazebank", GazebankVersion()}};
+  result.gl_description = info.gl_description;
+  result.processes = info.processes;
+  const json meta = BankJobMetadata(o, info.pack_name, env_names);
+  const json provenance = {{"renderer", info.gl_description}, {"gazebank", GazebankVersion()}};
   if (IsFinished(o.out, meta)) {
     result.reused = o.indices.size();
     GB_LOG_INFO("{} is already complete", o.out.string());
@@ -181,12 +202,8 @@ StatusOr<BankJobResult> RunBankJob(const BankJobOptions& o) {
     }
     ++chunks_rendered;
     GB_ASSIGN_OR_RETURN(auto writer, BankWriter::Create(file, o.crop));
-    for (uint64_t i = set.start; i < set.end(); ++i) {
-      if (!set.Contains(i)) continue;
-      GB_ASSIGN_OR_RETURN(auto s, RenderBankSample(r, *pack, o, i, env_names));
-      auto norm = NormaliseCrop(s.crop);
-      if (!norm.ok()) return norm.status().WithContext(fmt::format("sample {}", i));
-      GB_RETURN_IF_ERROR(writer->Add(*norm, s.record));
+    auto add = [&](uint64_t, SourceSample& s) -> Status {
+      GB_RETURN_IF_ERROR(writer->Add(s.normalised, s.record));
       ++result.rendered;
       progress.Add();
       // An early estimate of the whole run, from the rate between two early samples of this
@@ -200,7 +217,9 @@ StatusOr<BankJobResult> RunBankJob(const BankJobOptions& o) {
         GB_LOG_INFO("estimate: about {} for the {} samples left ({:.1f} ms/sample on this machine)",
                     FormatDuration(s_per * static_cast<double>(left)), left, 1000.0 * s_per);
       }
-    }
+      return Status::Ok();
+    };
+    GB_RETURN_IF_ERROR(source->Render(set, add));
     chunk_meta["provenance"] = provenance;
     GB_RETURN_IF_ERROR(writer->Finish(chunk_meta));
   }

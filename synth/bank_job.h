@@ -50,6 +50,10 @@ struct BankJobOptions {
   // Stop after rendering this many chunks (0 = no limit), leaving the rest for a later run: for
   // schedulers with time limits or preemptible machines.
   int max_chunks = 0;
+  // Render processes, one GL context each (synth/bank_workers.h); 0: one per CPU core. 1 renders
+  // on the calling thread. The bank's bytes do not depend on it. A process that has already used
+  // EGL renders on its own thread whatever this says (the CLI asks for one per core).
+  int processes = 1;
   bool progress = true;
   Status Check() const;  // OK, or what is wrong
 };
@@ -59,6 +63,7 @@ struct BankJobResult {
   bool complete = false;              // false when max_chunks stopped it early
   double seconds = 0;
   std::string gl_description;
+  int processes = 1;  // render processes used (1: rendered on the calling thread)
 };
 
 StatusOr<BankJobResult> RunBankJob(const BankJobOptions& options);

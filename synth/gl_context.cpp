@@ -6,6 +6,8 @@
 #include <EGL/eglext.h>
 #include <GL/glcorearb.h>
 
+#include <atomic>
+#include <cstdlib>
 #include <map>
 #include <mutex>
 #include <vector>
@@ -13,6 +15,8 @@
 #include <fmt/format.h>
 
 namespace gazebank::synth {
+
+void OneRasterThreadPerContext() { setenv("LP_NUM_THREADS", "0", /*overwrite=*/0); }
 namespace {
 
 constexpr const char* kNoEglHelp =
@@ -42,6 +46,7 @@ std::string EglErrorName(EGLint e) {
 // EGL displays are per device and process-wide: eglGetPlatformDisplay gives every caller the same
 // handle, and eglTerminate ends every context on it. So a display is terminated only when the
 // last GlContext on it goes (two renderers in one process, e.g. two presets, each keep theirs).
+std::atomic<bool> g_egl_used{false};
 std::mutex g_displays_mutex;
 std::map<EGLDisplay, int> g_contexts_per_display;
 
@@ -118,7 +123,10 @@ void GlContext::MakeCurrent() {
   eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_);
 }
 
+bool GlContext::UsedInProcess() { return g_egl_used.load(); }
+
 StatusOr<std::unique_ptr<GlContext>> GlContext::Create(const GlContextOptions& options) {
+  g_egl_used = true;
   const char* client_ext = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
   const std::string ext = client_ext ? client_ext : "";
   auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(

@@ -15,6 +15,12 @@ struct GlContextOptions {
   bool prefer_gpu = true;  // try EGL devices that are not software renderers first
 };
 
+// Asks llvmpipe to rasterise on the thread that draws (LP_NUM_THREADS=0) instead of its own pool,
+// unless the environment already sets LP_NUM_THREADS: for processes that render on one context
+// per core. Mesa reads it once, when the process's first display is initialised, so call it
+// before the first GlContext::Create. GPU drivers ignore it.
+void OneRasterThreadPerContext();
+
 class GlContext {
  public:
   ~GlContext();
@@ -23,6 +29,9 @@ class GlContext {
 
   // Creates the context and makes it current on this thread.
   static StatusOr<std::unique_ptr<GlContext>> Create(const GlContextOptions& options = {});
+  // Whether this process has called Create (and so loaded and initialised an EGL driver, whose
+  // threads a forked child would not have).
+  static bool UsedInProcess();
 
   void MakeCurrent();
   // Leaves no EGL context current on this thread (so a window's GLX context can be made current).

@@ -122,6 +122,15 @@ StatusOr<GLuint> Program(const char* vs, const char* fs, const char* name) {
   return p;
 }
 
+std::string WithDefines(const char* src, const std::vector<std::string>& names) {
+  std::string s(src);
+  const size_t eol = s.find('\n');
+  std::string defines;
+  for (const std::string& n : names) defines += "#define " + n + "\n";
+  s.insert(eol == std::string::npos ? s.size() : eol + 1, defines);
+  return s;
+}
+
 std::vector<Vertex> MakeVertices(const std::vector<glm::dvec3>& pos_m,
                                  const std::vector<glm::dvec3>& normals,
                                  const std::vector<glm::dvec2>* uvs) {

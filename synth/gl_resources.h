@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "core/status.h"
@@ -40,6 +41,9 @@ cv::Mat NormalMapFromHeight(const cv::Mat& height_gray8, double bumpiness);
 GLuint UploadTexture(const cv::Mat& img, bool rgb_order, bool clamp, bool mipmaps = true);
 // Compiles and links a vertex + fragment program; errors carry the driver's log.
 StatusOr<GLuint> Program(const char* vs, const char* fs, const char* name);
+// `src` with "#define NAME" lines inserted after its first line (the #version line): a variant of
+// a shader with the code behind other #ifdefs compiled out.
+std::string WithDefines(const char* src, const std::vector<std::string>& names);
 
 // A triangle mesh on the GPU: the index buffer made once, vertices streamed per render.
 struct GpuMesh {

@@ -118,7 +118,11 @@ struct Renderer::Impl {
   const EyeModelPack* pack = nullptr;
   std::vector<Environment> envs;
   std::vector<GLuint> env_textures;
-  GLuint skin_prog = 0, eye_prog = 0, wet_prog = 0, lash_prog = 0, depth_prog = 0;
+  // Program variants with the unused code compiled out (llvmpipe runs both sides of a branch on
+  // a uniform): index [shadows] and, for the skin, [shadows][look-down albedo].
+  std::array<std::array<GLuint, 2>, 2> skin_prog{};
+  std::array<GLuint, 2> eye_prog{}, wet_prog{};
+  GLuint lash_prog = 0, depth_prog = 0;
   GpuMesh region, eyeball, wetness, lash;
   std::vector<GLuint> iris_tex;
   std::array<GLuint, 4> lash_tex{};
@@ -157,23 +161,26 @@ struct Renderer::Impl {
 
   // ---- Create's stages ----
 
-  Status CompilePrograms() {
-    struct P {
-      GLuint* out;
-      const char* fs;
-      const char* name;
+  Status CompilePrograms(const RenderOptions& o) {
+    auto compile = [](const char* fs, std::vector<std::string> defines,
+                      const char* name) -> StatusOr<GLuint> {
+      return Program(shaders::kMeshVertex, WithDefines(fs, defines).c_str(), name);
     };
-    for (const P& p : {P{&skin_prog, shaders::kSkinFragment, "skin"},
-                       P{&eye_prog, shaders::kEyeballFragment, "eyeball"},
-                       P{&wet_prog, shaders::kWetnessFragment, "wetness"},
-                       P{&lash_prog, shaders::kLashFragment, "lashes"}}) {
-      GB_ASSIGN_OR_RETURN(auto prog, Program(shaders::kMeshVertex, p.fs, p.name));
-      *p.out = prog;
+    for (int shadows = 0; shadows < 2; ++shadows) {
+      std::vector<std::string> d;
+      if (shadows) d.push_back("GB_SHADOWS");
+      for (int down = 0; down < 2; ++down) {
+        std::vector<std::string> ds = d;
+        if (down) ds.push_back("GB_LOOK_DOWN");
+        if (o.indirect_specular) ds.push_back("GB_INDIRECT_SPECULAR");
+        GB_ASSIGN_OR_RETURN(skin_prog[shadows][down], compile(shaders::kSkinFragment, ds, "skin"));
+      }
+      GB_ASSIGN_OR_RETURN(eye_prog[shadows], compile(shaders::kEyeballFragment, d, "eyeball"));
+      GB_ASSIGN_OR_RETURN(wet_prog[shadows], compile(shaders::kWetnessFragment, d, "wetness"));
     }
-    GB_ASSIGN_OR_RETURN(auto depth,
+    GB_ASSIGN_OR_RETURN(lash_prog, compile(shaders::kLashFragment, {}, "lashes"));
+    GB_ASSIGN_OR_RETURN(depth_prog,
                         Program(shaders::kDepthVertex, shaders::kDepthFragment, "depth"));
-    depth_prog = depth;
-
     return Status::Ok();
   }
 
@@ -334,47 +341,47 @@ struct Renderer::Impl {
   }
 
   void DrawEyeball(const Pass& p, const EyeGeometry& geo, bool segmentation) {
-    SetCommon(eye_prog, p, p.shadow_taps);
-    BindTexture(eye_prog, "uIris", kUnitIris, iris_tex[p.scene.iris]);
-    BindTexture(eye_prog, "uGloss", kUnitGloss, gloss_tex);
-    BindTexture(eye_prog, "uEyeBump", kUnitEyeBump, eye_bump_tex);
+    const GLuint prog = eye_prog[p.shadow_taps > 0];
+    SetCommon(prog, p, p.shadow_taps);
+    BindTexture(prog, "uIris", kUnitIris, iris_tex[p.scene.iris]);
+    BindTexture(prog, "uGloss", kUnitGloss, gloss_tex);
+    BindTexture(prog, "uEyeBump", kUnitEyeBump, eye_bump_tex);
     const glm::mat3 eye_rot(geo.eye_rotation);
-    glUniformMatrix3fv(glGetUniformLocation(eye_prog, "uEyeRotation"), 1, GL_FALSE,
+    glUniformMatrix3fv(glGetUniformLocation(prog, "uEyeRotation"), 1, GL_FALSE,
                        glm::value_ptr(eye_rot));
     // The index of refraction of the iris look-up (paper eq. 1-2), lower than a real cornea's
     // 1.376. It dates from the renderer's first commit (34b6e7c), which records no source for it;
     // it has not been fitted.
     constexpr float kIrisLookupRefractiveIndex = 1.2f;
-    glUniform1f(glGetUniformLocation(eye_prog, "uRefractiveIndex"), kIrisLookupRefractiveIndex);
-    glUniform1f(glGetUniformLocation(eye_prog, "uPupil"), float(p.scene.pupil));
-    glUniform1f(glGetUniformLocation(eye_prog, "uIrisPlane"),
+    glUniform1f(glGetUniformLocation(prog, "uRefractiveIndex"), kIrisLookupRefractiveIndex);
+    glUniform1f(glGetUniformLocation(prog, "uPupil"), float(p.scene.pupil));
+    glUniform1f(glGetUniformLocation(prog, "uIrisPlane"),
                 float(pack->iris_plane_m * kWorldPerMetre));
-    glUniform4f(glGetUniformLocation(eye_prog, "uMask"), 0, 1, 0, segmentation ? 1 : 0);
+    glUniform4f(glGetUniformLocation(prog, "uMask"), 0, 1, 0, segmentation ? 1 : 0);
     eyeball.Draw();
   }
 
   void DrawSkin(const Pass& p, const Skin& skin, const RenderOptions& o) {
-    SetCommon(skin_prog, p, p.shadow_taps);
-    BindTexture(skin_prog, "uColor", kUnitSkinColor, skin.color);
-    BindTexture(skin_prog, "uColorDown", kUnitSkinColorDown, skin.down);
-    BindTexture(skin_prog, "uBump", kUnitSkinBump, skin.bump);
-    BindTexture(skin_prog, "uDetail", kUnitSkinDetail, detail_tex);
-    BindTexture(skin_prog, "uMargin", kUnitMarginMask, margin_tex);
-    BindTexture(skin_prog, "uLut", kUnitScatterLut, lut_tex);
     // The look-down albedo fades in with downward gaze, fully at 30 degrees.
     const double theta = WrapAngleDeg(p.scene.eye_euler_x_deg);
     const double w = std::pow(std::clamp(theta / 30.0, 0.0, 1.0), 2.0);
-    glUniform1f(glGetUniformLocation(skin_prog, "uLookDown"), float(w));
-    glUniform3fv(glGetUniformLocation(skin_prog, "uCaruncleColor"), 1,
-                 glm::value_ptr(skin.caruncle));
-    glUniform1i(glGetUniformLocation(skin_prog, "uIndirectSpecular"), o.indirect_specular ? 1 : 0);
-    glUniform4f(glGetUniformLocation(skin_prog, "uMask"), 1, 0, 0, o.segmentation ? 1 : 0);
+    const GLuint prog = skin_prog[p.shadow_taps > 0][w > 0.0];
+    SetCommon(prog, p, p.shadow_taps);
+    BindTexture(prog, "uColor", kUnitSkinColor, skin.color);
+    BindTexture(prog, "uColorDown", kUnitSkinColorDown, skin.down);
+    BindTexture(prog, "uBump", kUnitSkinBump, skin.bump);
+    BindTexture(prog, "uDetail", kUnitSkinDetail, detail_tex);
+    BindTexture(prog, "uMargin", kUnitMarginMask, margin_tex);
+    BindTexture(prog, "uLut", kUnitScatterLut, lut_tex);
+    glUniform1f(glGetUniformLocation(prog, "uLookDown"), float(w));
+    glUniform3fv(glGetUniformLocation(prog, "uCaruncleColor"), 1, glm::value_ptr(skin.caruncle));
+    glUniform4f(glGetUniformLocation(prog, "uMask"), 1, 0, 0, o.segmentation ? 1 : 0);
     region.Draw();
   }
 
   void DrawWetness(const Pass& p) {
     glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    SetCommon(wet_prog, p, p.shadow_taps);
+    SetCommon(wet_prog[p.shadow_taps > 0], p, p.shadow_taps);
     wetness.Draw();
   }
 
@@ -525,7 +532,7 @@ StatusOr<std::unique_ptr<Renderer>> Renderer::Create(const EyeModelPack& pack,
   Impl& m = *r->impl_;
   m.pack = &pack;
   m.envs = std::move(environments);
-  GB_RETURN_IF_ERROR(m.CompilePrograms());
+  GB_RETURN_IF_ERROR(m.CompilePrograms(options));
   m.CreateMeshes();
   GB_RETURN_IF_ERROR(m.UploadPackTextures(options.max_texture_size));
   m.UploadEnvironments();
@@ -587,7 +594,7 @@ StatusOr<cv::Mat> Renderer::Render(const SceneParams& scene, const EyeGeometry& 
   context_->MakeCurrent();
   GB_ASSIGN_OR_RETURN(auto skin, m.GetSkin(scene.skin, options_.max_texture_size));
 
-  // Stages: geometry, shadow map, eyeball, skin, transparent layers (wetness, lashes), read-back.
+  // Stages: geometry, shadow map, skin, eyeball, transparent layers (wetness, lashes), read-back.
   const bool draw_wetness = options_.wetness && !options_.segmentation;
   m.UploadGeometry(geo, draw_wetness);
   const glm::mat4 view_proj = ViewProjection(cam, scene.eye);
@@ -609,8 +616,13 @@ StatusOr<cv::Mat> Renderer::Render(const SceneParams& scene, const EyeGeometry& 
                         cam,
                         shadows ? options_.shadow_taps : 0,
                         options_.shadow_map_size};
-  m.DrawEyeball(pass, geo, options_.segmentation);
+  // The skin first: the eyeball behind it then fails the depth test before it is shaded (most of
+  // the eyeball is). LEQUAL keeps the eyeball where the two are at the same depth (the lid margin
+  // shrinkwrapped onto it), as drawing the eyeball first with LESS did: the same pixels.
   m.DrawSkin(pass, *skin, options_);
+  glDepthFunc(GL_LEQUAL);
+  m.DrawEyeball(pass, geo, options_.segmentation);
+  glDepthFunc(GL_LESS);
   // Transparent layers: no depth writes.
   glEnable(GL_BLEND);
   glDepthMask(GL_FALSE);

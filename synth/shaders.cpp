@@ -28,6 +28,9 @@ namespace gazebank::synth::shaders {
   "  return uSH[0] + uSH[1] * n.y + uSH[2] * n.z + uSH[3] * n.x + uSH[4] * n.x * n.y\n"            \
   "    + uSH[5] * n.y * n.z + uSH[6] * (3.0 * n.z * n.z - 1.0) + uSH[7] * n.x * n.z\n"             \
   "    + uSH[8] * (n.x * n.x - n.y * n.y); }\n"                                                    \
+  "#ifndef GB_SHADOWS\n"                                                                           \
+  "float shadowAt(vec4 sp) { return 1.0; }\n"                                                      \
+  "#else\n"                                                                                        \
   "float shadowAt(vec4 sp) { if (uShadowTaps == 0) return 1.0;\n"                                  \
   "  vec3 p = sp.xyz / sp.w * 0.5 + 0.5;\n"                                                        \
   "  if (p.x < 0.0 || p.x > 1.0 || p.y < 0.0 || p.y > 1.0) return 1.0;\n"                          \
@@ -37,6 +40,7 @@ namespace gazebank::synth::shaders {
   "0));\n"                                                                                         \
   "  s += texture(uShadowMap, p + vec3(-o, o, 0)); s += texture(uShadowMap, p + vec3(o, o, 0));\n" \
   "  return 0.25 * s; }\n"                                                                         \
+  "#endif\n"                                                                                       \
   "float ggxD(float nh, float a) { float a2 = a * a; float d = nh * nh * (a2 - 1.0) + 1.0;\n"      \
   "  return a2 / (PI * d * d + 1e-7); }\n"                                                         \
   "vec3 perturb(vec3 N, vec3 p, vec2 uv, vec3 tn) {\n"                                             \
@@ -82,13 +86,16 @@ in vec3 vPos; in vec3 vNormal; in vec2 vUv; in vec4 vShadowPos;
 uniform sampler2D uColor, uColorDown, uBump, uDetail, uMargin, uLut;
 uniform float uLookDown;     // w = clamp01(theta / 30)^2
 uniform vec3 uCaruncleColor;
-uniform int uIndirectSpecular;
 out vec4 fragColor;
 void main() {
   vec3 Ng = normalize(vNormal);
   vec3 V = normalize(uCamPos - vPos);
   if (dot(Ng, V) < 0.0) Ng = -Ng;
+#ifdef GB_LOOK_DOWN
   vec3 albedo = mix(texture(uColor, vUv).rgb, texture(uColorDown, vUv).rgb, uLookDown);
+#else
+  vec3 albedo = texture(uColor, vUv).rgb;  // uLookDown is 0: mix() would return this exactly
+#endif
   float M = texture(uMargin, vUv).r;
   albedo = mix(albedo, uCaruncleColor, M);
   vec3 tb = texture(uBump, vUv).xyz * 2.0 - 1.0;
@@ -113,10 +120,10 @@ void main() {
   color += diffuseAlbedo * ambientSH(Ng);
   // The original computed this indirect specular term and then dropped it (SPEC.md section 7);
   // it is added here.
-  if (uIndirectSpecular != 0) {
-    float fr = s + (1.0 - s) * pow(1.0 - NV, 5.0);
-    color += 0.25 * fr * envLookup(reflect(-V, N), uEnvMaxLod * sqrt(a)) * (1.0 - a);
-  }
+#ifdef GB_INDIRECT_SPECULAR
+  float fr = s + (1.0 - s) * pow(1.0 - NV, 5.0);
+  color += 0.25 * fr * envLookup(reflect(-V, N), uEnvMaxLod * sqrt(a)) * (1.0 - a);
+#endif
   fragColor = uMask.a > 0.0 ? vec4(uMask.rgb, 1.0) : vec4(color, 1.0);
 }
 )";

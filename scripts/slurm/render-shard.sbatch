@@ -43,15 +43,18 @@ on_usr1() {
 }
 trap on_usr1 USR1
 
-# llvmpipe starts one rasterising thread per CPU of the machine, not of the task: hold it to the
-# task's CPUs (one core measured 91 samples/s with the machine's 2 threads, 108/s with 1).
-if [ -n "${SLURM_CPUS_PER_TASK:-}" ] && [ -z "${LP_NUM_THREADS:-}" ]; then
-  export LP_NUM_THREADS=$SLURM_CPUS_PER_TASK
+# llvmpipe starts one rasterising thread per CPU of the machine, not of the task: a one-CPU task
+# holds it to one (measured 91 samples/s with the machine's 2 threads, 108/s with 1). With more
+# CPUs, gazebank-synth's render processes each rasterise on their own thread.
+if [ "${SLURM_CPUS_PER_TASK:-1}" = 1 ] && [ -z "${LP_NUM_THREADS:-}" ]; then
+  export LP_NUM_THREADS=1
 fi
 
-log "rendering on $(hostname -s) with ${SLURM_CPUS_PER_TASK:-all} CPUs"
+# One render process per CPU of the task (one: gazebank-synth renders in its own process, which
+# is what the requeue logic below watches).
+log "rendering on $(hostname -s) with ${SLURM_CPUS_PER_TASK:-1} CPUs"
 "$SYNTH" bank --count "$COUNT" --shard "$k/$SHARDS" --max-chunks "$MAX_CHUNKS" \
-  --out "$work/shard-$k-of-$SHARDS.bank" "${bank_args[@]}" &
+  --processes "${SLURM_CPUS_PER_TASK:-1}" --out "$work/shard-$k-of-$SHARDS.bank" "${bank_args[@]}" &
 child=$!
 # wait returns early when a trapped signal arrives; wait again until the child is gone.
 while true; do

@@ -65,10 +65,14 @@ StatusOr<ExitCode> RunBank(const BankFlags& f) {
   return result.complete ? kExitOk : kExitIncomplete;
 }
 
+constexpr const char* kRenderProcessesHelp =
+    "render processes, one GL context each (0 = one per CPU core, 1 = render in this process); "
+    "the bank's bytes do not depend on it";
+
 struct BankDefaultFlags {
   std::string assets, out;
   uint64_t count = 0;  // 0: the recipe's
-  int max_chunks = 0;
+  int max_chunks = 0, processes = 0;
   bool path_only = false, refresh = false;
 };
 
@@ -96,6 +100,7 @@ StatusOr<ExitCode> RunBankDefault(const BankDefaultFlags& f) {
       out.string(), recipe.count, recipe.seed, recipe.scene, recipe.preset, recipe.crop);
   GB_ASSIGN_OR_RETURN(BankJobOptions job, RecipeJob(recipe, f.assets, out));
   job.max_chunks = f.max_chunks;
+  job.processes = f.processes;
   GB_ASSIGN_OR_RETURN(const BankJobResult result, RunBankJob(job));
   if (result.rendered > 0)
     GB_LOG_INFO("{}: rendered {}, kept {} from an earlier run, in {:.1f} s", out.string(),
@@ -160,6 +165,8 @@ Runner RegisterBank(CLI::App& app) {
   cmd->add_option("--max-chunks", f->job.max_chunks,
                   "stop after rendering this many chunks; rerun to continue (0 = no limit)")
       ->capture_default_str();
+  f->job.processes = 0;  // one per core
+  cmd->add_option("--processes", f->job.processes, kRenderProcessesHelp)->capture_default_str();
   return [f] { return ExitCodeOf(RunBank(*f)); };
 }
 
@@ -182,6 +189,7 @@ Runner RegisterBankDefault(CLI::App& app) {
                               "continue (0 = no limit)",
                               r.chunk))
       ->capture_default_str();
+  cmd->add_option("--processes", f->processes, kRenderProcessesHelp)->capture_default_str();
   return [f] { return ExitCodeOf(RunBankDefault(*f)); };
 }
 

@@ -150,6 +150,49 @@ TEST_F(BankJobTest, ShardsMergedEqualOneRunAndResumeKeepsFinishedChunks) {
   EXPECT_EQ(rerun->reused, 10u);
 }
 
+// Render processes (one GL context each, synth/bank_workers.h) hand their samples back in index
+// order: the bank is the same bytes as one rendered on the calling thread. Once this process has
+// an EGL context it can no longer fork working renderers, and renders on its own thread.
+TEST_F(BankJobTest, RenderProcessesGiveTheSameBankAsOneThread) {
+  BankJobOptions two = o_;
+  two.out = dir_ / "two.bank";
+  two.processes = 2;
+  auto a = RunBankJob(two);  // first: no EGL in this test's process yet
+  ASSERT_TRUE(a.ok()) << a.message();
+  EXPECT_EQ(a->processes, 2);
+  EXPECT_EQ(a->rendered, 10u);
+  BankJobOptions one = o_;
+  one.out = dir_ / "one.bank";
+  auto b = RunBankJob(one);
+  ASSERT_TRUE(b.ok()) << b.message();
+  EXPECT_EQ(b->processes, 1);
+  auto x = Bank::Open(two.out), y = Bank::Open(one.out);
+  ASSERT_TRUE(x.ok() && y.ok());
+  ASSERT_EQ((*x)->size(), 10u);
+  EXPECT_EQ(std::memcmp((*x)->descriptors(), (*y)->descriptors(), 10 * (*x)->stride()), 0);
+  for (uint64_t i = 0; i < 10; ++i)
+    EXPECT_EQ(std::memcmp(&(*x)->record(i), &(*y)->record(i), sizeof(BankRecord)), 0) << i;
+  two.out = dir_ / "after.bank";
+  auto c = RunBankJob(two);
+  ASSERT_TRUE(c.ok()) << c.message();
+  EXPECT_EQ(c->processes, 1);
+}
+
+// A render process that cannot open its renderer (here: a corrupt panorama, which only the
+// render processes read) fails the job with its message; no bank is written.
+TEST_F(BankJobTest, ARenderProcessFailureFailsTheJobWithItsMessage) {
+  const fs::path hdr = dir_ / "hdr";
+  fs::create_directories(hdr);
+  std::ofstream(hdr / "broken.exr") << "not an OpenEXR file";
+  o_.hdr_dir = hdr;
+  o_.out = dir_ / "x.bank";
+  o_.processes = 2;
+  auto r = RunBankJob(o_);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("broken.exr"), std::string::npos) << r.message();
+  EXPECT_FALSE(fs::exists(o_.out));
+}
+
 TEST_F(BankJobTest, RefusesAFolderAsOutputAndBadOptions) {
   o_.out = dir_;
   auto r = RunBankJob(o_);
@@ -160,6 +203,9 @@ TEST_F(BankJobTest, RefusesAFolderAsOutputAndBadOptions) {
   EXPECT_FALSE(RunBankJob(o_).ok());
   o_.supersample = 3;
   o_.scene.gaze_dpitch_deg = 200;
+  EXPECT_FALSE(RunBankJob(o_).ok());
+  o_.scene.gaze_dpitch_deg = 30;
+  o_.processes = -1;
   EXPECT_FALSE(RunBankJob(o_).ok());
   EXPECT_FALSE(fs::exists(dir_ / "x.bank"));
 }
