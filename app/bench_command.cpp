@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -68,6 +69,28 @@ std::string Table(const std::vector<tracker::KnnStudyRow>& rows) {
   return t;
 }
 
+// What PCA and the re-rank depth allow, whatever finds the candidates (RerankBounds): a table
+// with a column per re-rank depth and a row per bank size and PCA size.
+void PrintRerankBounds(const std::vector<tracker::RerankBoundRow>& bounds) {
+  fmt::print(
+      "\nrecall@1 bound of the reduced space (exact nearest row among the R nearest in "
+      "PCA space):\n\n| bank | pca |");
+  std::vector<int> reranks;
+  for (const auto& b : bounds)
+    if (std::find(reranks.begin(), reranks.end(), b.rerank) == reranks.end())
+      reranks.push_back(b.rerank);
+  for (int r : reranks) fmt::print(" R={} |", r);
+  fmt::print("\n| --- | --- |");
+  for (size_t i = 0; i < reranks.size(); ++i) fmt::print(" --- |");
+  for (size_t i = 0; i < bounds.size(); ++i) {
+    if (i == 0 || bounds[i].bank_size != bounds[i - 1].bank_size ||
+        bounds[i].pca_dims != bounds[i - 1].pca_dims)
+      fmt::print("\n| {} | {} |", bounds[i].bank_size, bounds[i].pca_dims);
+    fmt::print(" {:.3f} |", bounds[i].recall_bound);
+  }
+  fmt::print("\n");
+}
+
 StatusOr<ExitCode> RunKnnBench(const KnnBenchFlags& f) {
   tracker::KnnStudyOptions o;
   o.build = f.build;
@@ -103,7 +126,8 @@ StatusOr<ExitCode> RunKnnBench(const KnnBenchFlags& f) {
   const std::string machine = fmt::format("{} threads, {} SAD", std::thread::hardware_concurrency(),
                                           tracker::SadKernelName());
   GB_LOG_INFO("{} held-out queries; {}", queries.eyes.size(), machine);
-  auto rows = tracker::RunKnnStudy(*bank, queries, o);
+  std::vector<tracker::RerankBoundRow> bounds;
+  auto rows = tracker::RunKnnStudy(*bank, queries, o, /*timing_only=*/false, &bounds);
   if (f.tile_to > bank->size()) {
     // Past the rendered bank: timing only, on repeated rows.
     const std::filesystem::path tiled =
@@ -123,6 +147,10 @@ StatusOr<ExitCode> RunKnnBench(const KnnBenchFlags& f) {
     if (!parent.empty()) GB_RETURN_IF_ERROR(EnsureDirectory(parent));
   }
   GB_RETURN_IF_ERROR(WriteFileAtomic(f.csv, tracker::KnnStudyCsv(rows)));
+  const std::filesystem::path csv(f.csv);
+  const std::string bound_csv =
+      (csv.parent_path() / (csv.stem().string() + "-bound" + csv.extension().string())).string();
+  GB_RETURN_IF_ERROR(WriteFileAtomic(bound_csv, tracker::RerankBoundCsv(bounds)));
   // The plots are for the largest bank whose accuracy was measured.
   uint64_t largest = 0;
   for (const auto& r : rows)
@@ -136,6 +164,10 @@ StatusOr<ExitCode> RunKnnBench(const KnnBenchFlags& f) {
     return Status::Error(fmt::format("cannot write {}", f.plot));
   if (!cv::imwrite(recall_plot, tracker::KnnStudyPlot(rows, largest, "recall", title)))
     return Status::Error(fmt::format("cannot write {}", recall_plot));
+  const std::string bound_plot =
+      (plot.parent_path() / (plot.stem().string() + "-bound" + plot.extension().string())).string();
+  if (!cv::imwrite(bound_plot, tracker::RerankBoundPlot(bounds, title)))
+    return Status::Error(fmt::format("cannot write {}", bound_plot));
   // How close exact search is to reading the bank once (its floor: the scan is memory-bound).
   {
     const std::unique_ptr<Bank> big = bank->Prefix(largest ? largest : bank->size());
@@ -149,7 +181,8 @@ StatusOr<ExitCode> RunKnnBench(const KnnBenchFlags& f) {
             big->size(), gbps, floor_ms, r.ms_per_pair, 100 * floor_ms / r.ms_per_pair);
   }
   fmt::print("{}", Table(rows));
-  GB_LOG_INFO("wrote {}, {} and {}", f.csv, f.plot, recall_plot);
+  PrintRerankBounds(bounds);
+  GB_LOG_INFO("wrote {}, {}, {}, {} and {}", f.csv, bound_csv, f.plot, recall_plot, bound_plot);
   return kExitOk;
 }
 

@@ -12,6 +12,7 @@
 #include "core/bank.h"
 #include "core/status.h"
 #include "tracker/search/ann.h"
+#include "tracker/search/index_open.h"
 #include "tracker/search/knn.h"
 
 namespace gazebank::app {
@@ -43,13 +44,13 @@ struct IndexFlags {
   std::string domain_eyes;
   std::string domain_crop = "mpiigaze";
 
-  // The tracking commands' default (`track`, `live`, `bench track`), chosen by `bench knn`
-  // (docs/results/search-speed.md): FAISS IVF, nprobe 32 - at the cost of FLANN's k-means tree
-  // with 256 checks it finds the exact nearest row for 0.96 of held-out eyes against 0.74 (100k
-  // bank).
+  // The tracking commands' default (`track`, `live`, `bench track`, and what `eval` measures):
+  // tracker::kTrackingIndex with tracker::kTrackingRerank candidates re-ranked
+  // (tracker/search/index_open.h).
   static IndexFlags ForTracking() {
     IndexFlags f;
-    f.kind = "faiss-ivf";
+    f.kind = tracker::kTrackingIndex;
+    f.ann = tracker::TrackingAnnOptions();
     return f;
   }
 

@@ -191,8 +191,8 @@ class Tracker:
 
     bank:      a bank file; None: the default bank of `assets`' pack, rendered once into the
                user's cache when it is not there yet (as `gazebank track` without --bank does).
-    index:     the search: "faiss-ivf" (the default), "exact", "hnsw" (hnswlib), "flann",
-               "faiss-hnsw" or "faiss-ivfpq". A saved index beside the bank (BANK.<index>) is loaded; else it is
+    index:     the search: "hnsw" (hnswlib, the default, 64 candidates re-ranked), "exact",
+               "faiss-ivf", "flann", "faiss-hnsw" or "faiss-ivfpq". A saved index beside the bank (BANK.<index>) is loaded; else it is
                built (and saved beside the default bank).
     profile:   a calibration profile (`gazebank calibrate`): corrected gaze and the point of gaze.
     assets:    without a bank: whose default bank (auto, builtin, unityeyes or a pack folder).

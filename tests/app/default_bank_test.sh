@@ -61,7 +61,7 @@ head -n 1 "$out/first.jsonl" | grep -qF "\"path\":\"$path\"" ||
   fail "second track failed" "$out/second.log"
 grep -qF "using the default bank $path" "$out/second.log" || fail "not reused" "$out/second.log"
 grep -q "rendering\|rendered" "$out/second.log" && fail "rendered again" "$out/second.log"
-grep -q "loaded faiss ivf" "$out/second.log" || fail "the saved index was not loaded" "$out/second.log"
+grep -q "loaded hnswlib" "$out/second.log" || fail "the saved index was not loaded" "$out/second.log"
 cmp -s "$out/first.csv" "$out/second.csv" || fail "the second run's results differ from the first"
 
 # --assets is for the default bank only; with --bank it is refused.

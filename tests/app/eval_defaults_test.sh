@@ -23,7 +23,7 @@ python3 - "$json" "$paper" "$k" "$index" <<'PY' || exit 1
 import json, sys
 j, paper, k, index = json.loads(sys.argv[1]), json.loads(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
 assert j["k"] == k, (j["k"], k)
-# The index describes itself as "faiss ivf (...)", "flann ...", "exact ...": the kind's words.
+# The index describes itself as "hnswlib (...)", "faiss ivf (...)", "exact ...": the kind's words.
 assert j["index"].startswith(index.replace("-", " ")), (j["index"], index)
 assert j["n"] == 12, j
 assert paper["k"] == 1 and paper["index"].startswith("exact"), paper

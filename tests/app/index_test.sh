@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: MIT
 # index_test.sh GAZEBANK BANK_STEM SHARED CLIP OUTDIR: the approximate indexes on a real clip with
 # the test bank. The same input, bank and flags give byte-identical outputs on every run and
-# thread count (the default FAISS IVF index and FLANN); `index-build` saves an index that `track`
+# thread count (the default hnsw index, FAISS IVF and FLANN); `index-build` saves an index that `track`
 # then loads, with the output of a fresh build; a saved index for another descriptor is refused;
 # hub correction (--hub-k, a study option: `eval video` here) caches its local scales beside the bank, gives the same output from
 # the cache and on one thread, and changes the matches. The index a seed gives does not follow a
@@ -36,7 +36,10 @@ track ivf2
 track ivf_t1 --threads 1
 same ivf1 ivf2 "two runs of the default index"
 same ivf1 ivf_t1 "the default index on 1 and on all threads"
-grep -q "built faiss ivf" "$out/ivf1.log" || { echo "not FAISS IVF by default:"; cat "$out/ivf1.log"; exit 1; }
+grep -q "built hnswlib" "$out/ivf1.log" || { echo "not hnsw by default:"; cat "$out/ivf1.log"; exit 1; }
+track faiss1 --index faiss-ivf
+track faiss_t1 --index faiss-ivf --threads 1
+same faiss1 faiss_t1 "faiss-ivf on 1 and on all threads"
 track flann1 --index flann
 track flann_t1 --index flann --threads 1
 same flann1 flann_t1 "flann on 1 and on all threads"
@@ -62,7 +65,7 @@ done
   { echo "the index differs with OPENBLAS_NUM_THREADS=1 and unset"; exit 1; }
 track ivf_saved --index faiss-ivf
 grep -q "loaded faiss ivf" "$out/ivf_saved.log" || { echo "the saved index was not loaded:"; cat "$out/ivf_saved.log"; exit 1; }
-same ivf1 ivf_saved "the saved index and a fresh build"
+same faiss1 ivf_saved "the saved index and a fresh build"
 # Built for the bank's own descriptor: refused for raw matching (a fresh build instead), and an
 # error when named explicitly.
 evalv ivf_raw --index faiss-ivf --descriptor raw

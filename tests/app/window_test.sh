@@ -34,13 +34,13 @@ echo "video NCC with frame 39: $ncc; panel mean $panel_mean, sd $panel_sd"
 awk -v n="$ncc" 'BEGIN { exit !(n > 0.95) }' || { echo "the video area does not show the clip"; exit 1; }
 awk -v m="$panel_mean" -v s="$panel_sd" 'BEGIN { exit !(m < 0.25 && s > 0.05) }' ||
   { echo "the panel is not a dark panel with text"; exit 1; }
-# I switches between the two searches, both built once at start (the approximate index, FAISS IVF
+# I switches between the two searches, both built once at start (the approximate index, hnswlib's
 # by default, is not rebuilt on a press), and back again.
 log=$(xvfb-run -a -s "-screen 0 1280x800x24" "$gazebank" live --input "$clip" --bank "$bank" \
   --screenshot "$out/live_switch.png" --frames 10 --index exact --keys II 2>&1) ||
   { echo "gazebank live --keys II failed:"; echo "$log"; exit 1; }
-grep -q "switched to faiss ivf" <<<"$log" || { echo "I did not switch to FAISS IVF:"; echo "$log"; exit 1; }
+grep -q "switched to hnswlib" <<<"$log" || { echo "I did not switch to hnsw:"; echo "$log"; exit 1; }
 grep -q "switched to exact" <<<"$log" || { echo "a second I did not switch back:"; echo "$log"; exit 1; }
-builds=$(grep -c "built faiss ivf" <<<"$log")
-[ "$builds" -eq 1 ] || { echo "the FAISS IVF index was built $builds times, expected once"; exit 1; }
+builds=$(grep -c "built hnswlib" <<<"$log")
+[ "$builds" -eq 1 ] || { echo "the hnsw index was built $builds times, expected once"; exit 1; }
 echo "ok"

@@ -5,11 +5,13 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
 #include "tests/tracker/row_bank.h"
+#include "tracker/search/reduction.h"
 
 namespace gazebank::tracker {
 namespace {
@@ -121,6 +123,85 @@ TEST(JitteredBank, RefusesBadSettingsAndAnEmptyBank) {
   EXPECT_FALSE(s.ok());
   EXPECT_FALSE(fs::exists(out)) << "nothing is left behind";
   fs::remove(empty_path);
+}
+
+// The reduced space's recall bound (issue 32) is what an exact search there, re-ranking its R
+// nearest rows by the SAD, would reach: computed here by sorting every row, independently of
+// RerankBounds' counting. It rises with R and is 1 once R covers the bank.
+TEST(RerankBound, IsTheRecallOfAnExactSearchInTheReducedSpaceReRankedBySad) {
+  const fs::path src_path = testing::ProcessTempPath("bound", "src.bank");
+  const fs::path jit_path = testing::ProcessTempPath("bound", "jit.bank");
+  const auto src = RampBank(src_path, 40);
+  JitterOptions jo;
+  jo.seed = 3;
+  ASSERT_TRUE(WriteJitteredBank(*src, 400, jo, jit_path, false).ok());
+  auto opened = Bank::Open(jit_path);
+  ASSERT_TRUE(opened.ok()) << opened.message();
+  const Bank& bank = **opened;
+  // Queries: other jittered variants of the source rows (seed 4), none of them a bank row.
+  const fs::path q_path = testing::ProcessTempPath("bound", "queries.bank");
+  jo.seed = 4;
+  ASSERT_TRUE(WriteJitteredBank(*src, 100, jo, q_path, false).ok());
+  auto qbank = Bank::Open(q_path);
+  ASSERT_TRUE(qbank.ok());
+  GazeQueries q;
+  for (uint64_t i = 40; i < (*qbank)->size(); ++i) {
+    PreparedEye e;
+    e.descriptor.assign((*qbank)->descriptor(i), (*qbank)->descriptor(i) + bank.stride());
+    q.eyes.push_back(std::move(e));
+  }
+  const int pixels = bank.crop().descriptor_length();
+  auto sad = [&](const uint8_t* a, uint64_t row) {
+    uint32_t s = 0;
+    for (int p = 0; p < pixels; ++p) s += std::abs(int(a[p]) - int(bank.descriptor(row)[p]));
+    return s;
+  };
+  std::vector<uint64_t> nearest;
+  std::vector<uint32_t> best;
+  for (const PreparedEye& e : q.eyes) {
+    uint64_t arg = 0;
+    for (uint64_t r = 1; r < bank.size(); ++r)
+      if (sad(e.match_data(), r) < sad(e.match_data(), arg)) arg = r;
+    nearest.push_back(arg);
+    best.push_back(sad(e.match_data(), arg));
+  }
+  const std::vector<int> reranks = {1, 2, 4, 8, 32, 400};
+  const auto bounds = RerankBounds(bank, q, nearest, 8, 400, reranks);
+  ASSERT_EQ(bounds.size(), reranks.size());
+  // The reference: every row sorted by reduced distance, the first R re-ranked by SAD.
+  const Reduction red = Reduction::Fit(bank, 8, 400);
+  std::vector<float> rows(bank.size() * red.dims());
+  red.ProjectRows(bank, 0, bank.size(), rows.data());
+  std::vector<const uint8_t*> ptrs;
+  for (const auto& e : q.eyes) ptrs.push_back(e.match_data());
+  const cv::Mat1f qr = red.ProjectQueries(ptrs.data(), ptrs.size());
+  for (size_t b = 0; b < reranks.size(); ++b) {
+    int hits = 0;
+    for (size_t i = 0; i < q.eyes.size(); ++i) {
+      std::vector<std::pair<float, uint64_t>> order;
+      for (uint64_t r = 0; r < bank.size(); ++r) {
+        float d = 0;
+        const float* a = qr.ptr<float>(static_cast<int>(i));
+        const float* c = rows.data() + r * red.dims();
+        for (int j = 0; j < red.dims(); ++j) d += (a[j] - c[j]) * (a[j] - c[j]);  // as RerankBounds
+        order.push_back({d, r});
+      }
+      std::sort(order.begin(), order.end());
+      uint32_t found = UINT32_MAX;
+      for (int k = 0; k < reranks[b]; ++k)
+        found = std::min(found, sad(q.eyes[i].match_data(), order[k].second));
+      hits += found == best[i];
+    }
+    EXPECT_EQ(bounds[b].rerank, reranks[b]);
+    EXPECT_DOUBLE_EQ(bounds[b].recall_bound, static_cast<double>(hits) / q.eyes.size())
+        << "R = " << reranks[b];
+    if (b > 0) {
+      EXPECT_GE(bounds[b].recall_bound, bounds[b - 1].recall_bound);
+    }
+  }
+  EXPECT_LT(bounds.front().recall_bound, 1.0) << "8 dimensions lose some nearest rows";
+  EXPECT_EQ(bounds.back().recall_bound, 1.0);
+  for (const auto& p : {src_path, jit_path, q_path}) fs::remove(p);
 }
 
 }  // namespace

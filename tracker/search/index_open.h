@@ -15,10 +15,23 @@
 
 namespace gazebank::tracker {
 
+// What the tracking commands (`track`, `live`, `calibrate`, `bench track`, the Python Tracker)
+// search with unless told otherwise, chosen by `bench knn` and the clips
+// (docs/results/search-speed.md): hnswlib's graph with 64 candidates re-ranked by the exact SAD
+// (hnswlib widens its search list to the candidates asked for, so efSearch is then 64 too).
+inline constexpr const char* kTrackingIndex = "hnsw";
+inline constexpr int kTrackingRerank = 64;
+inline AnnOptions TrackingAnnOptions() {
+  AnnOptions o;
+  o.kind = kTrackingIndex;
+  o.rerank = kTrackingRerank;
+  return o;
+}
+
 struct IndexChoice {
-  std::string kind = "faiss-ivf";  // exact, or one of AnnKinds()
-  AnnOptions ann;                  // the approximate index's options (its kind is `kind`)
-  int threads = 0;                 // <= 0: all hardware threads
+  std::string kind = kTrackingIndex;      // exact, or one of AnnKinds()
+  AnnOptions ann = TrackingAnnOptions();  // the approximate index's options (its kind is `kind`)
+  int threads = 0;                        // <= 0: all hardware threads
   // A saved index to load (refused unless it was built for this bank); empty: BANK.<kind> when
   // that exists and was built with these options (any options with any_saved_build), else a
   // fresh build.

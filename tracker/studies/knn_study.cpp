@@ -2,6 +2,7 @@
 #include "tracker/studies/knn_study.h"
 
 #include <malloc.h>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -13,10 +14,12 @@
 #include <fmt/format.h>
 
 #include "core/angles.h"
+#include "core/check.h"
 #include "core/log.h"
 #include "core/progress.h"
 #include "core/random.h"
 #include "tracker/gaze/gaze.h"
+#include "tracker/search/reduction.h"
 
 namespace gazebank::tracker {
 
@@ -29,10 +32,18 @@ double Median(std::vector<double> v) {
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
-// Median wall time of searching `batch` queries at once, over `rounds` different batches.
+// Median wall time of searching `batch` queries at once, over `rounds` different batches, after
+// an untimed pass over the same batches (the first setting timed after a 1M-row hnsw build
+// measured 1.8-2.5x the same search timed next; a pass over 100 queries was not enough).
 double TimeSearch(const KnnIndex& index, const GazeQueries& q, int batch, int rounds) {
   std::vector<double> ms;
   const size_t n = q.eyes.size();
+  for (int r = 0; r < rounds; ++r) {
+    std::vector<const uint8_t*> ptrs;
+    for (int b = 0; b < batch; ++b) ptrs.push_back(q.eyes[(r * batch + b) % n].match_data());
+    std::vector<std::vector<Neighbor>> out;
+    index.Search(ptrs, 1, &out);
+  }
   for (int r = 0; r < rounds; ++r) {
     std::vector<const uint8_t*> ptrs;
     for (int b = 0; b < batch; ++b) ptrs.push_back(q.eyes[(r * batch + b) % n].match_data());
@@ -89,10 +100,151 @@ void AddAccuracyRows(const Bank& bank, const GazeQueries& q,
   }
 }
 
+// The frame and curves both study plots draw: a 900x560 canvas, grid lines with labels at the
+// given ticks (pixel positions), a box, an axis label, a heading and a title; curves as dots
+// joined by lines, each with an optional label per dot and a legend entry.
+struct StudyPlot {
+  static constexpr int W = 900, H = 560, L = 70, R = 230, T = 40, B = 60;
+  cv::Mat img = cv::Mat(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  int curves = 0;
+
+  void Frame(const std::vector<std::pair<int, std::string>>& xticks,
+             const std::vector<std::pair<int, std::string>>& yticks, const std::string& xlabel,
+             const std::string& heading, const std::string& title, int title_x) {
+    const cv::Scalar black(0, 0, 0), grey(210, 210, 210);
+    for (const auto& [x, label] : xticks) {
+      cv::line(img, {x, T}, {x, H - B}, grey);
+      cv::putText(img, label, {x - 12, H - B + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1,
+                  cv::LINE_AA);
+    }
+    for (const auto& [y, label] : yticks) {
+      cv::line(img, {L, y}, {W - R, y}, grey);
+      cv::putText(img, label, {L - 40, y + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1,
+                  cv::LINE_AA);
+    }
+    cv::rectangle(img, {L, T}, {W - R, H - B}, black);
+    const int label_w = cv::getTextSize(xlabel, cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, nullptr).width;
+    cv::putText(img, xlabel, {L + (W - L - R - label_w) / 2, H - 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                black, 1, cv::LINE_AA);
+    cv::putText(img, heading, {8, T - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
+    cv::putText(img, title, {title_x, T - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1,
+                cv::LINE_AA);
+  }
+
+  void Curve(const std::string& name, const std::vector<cv::Point>& points,
+             const std::vector<std::string>& labels) {
+    static const cv::Scalar palette[] = {{0, 0, 0},     {200, 60, 20},  {20, 140, 20},
+                                         {20, 20, 200}, {160, 20, 160}, {20, 150, 180},
+                                         {120, 120, 0}, {80, 80, 80}};
+    const cv::Scalar c = palette[curves % 8];
+    for (size_t i = 0; i < points.size(); ++i) {
+      cv::circle(img, points[i], 4, c, cv::FILLED, cv::LINE_AA);
+      if (i > 0) cv::line(img, points[i - 1], points[i], c, 2, cv::LINE_AA);
+      if (i < labels.size() && !labels[i].empty())
+        cv::putText(img, labels[i], points[i] + cv::Point(5, -6), cv::FONT_HERSHEY_SIMPLEX, 0.35, c,
+                    1, cv::LINE_AA);
+    }
+    const int ly = T + 18 + 20 * curves;
+    cv::line(img, {W - R + 12, ly - 4}, {W - R + 32, ly - 4}, c, 2, cv::LINE_AA);
+    cv::putText(img, name, {W - R + 38, ly}, cv::FONT_HERSHEY_SIMPLEX, 0.45, c, 1, cv::LINE_AA);
+    ++curves;
+  }
+};
+
 }  // namespace
 
+std::vector<RerankBoundRow> RerankBounds(const Bank& bank, const GazeQueries& q,
+                                         const std::vector<uint64_t>& nearest, int pca_dims,
+                                         int pca_sample, const std::vector<int>& reranks) {
+  GB_CHECK(nearest.size() == q.eyes.size());
+  const Reduction red = Reduction::Fit(bank, pca_dims, pca_sample);
+  const int d = red.dims();
+  const uint64_t n_rows = bank.size();
+  // Every row reduced once, in chunks (the same projection for a query's nearest row as for the
+  // rows it is compared with).
+  std::vector<float> rows(n_rows * d);
+  constexpr uint64_t kChunk = 1 << 14;
+  cv::parallel_for_(cv::Range(0, static_cast<int>((n_rows + kChunk - 1) / kChunk)),
+                    [&](const cv::Range& r) {
+                      for (int c = r.start; c < r.end; ++c) {
+                        const uint64_t a = c * kChunk, b = std::min(n_rows, a + kChunk);
+                        red.ProjectRows(bank, a, b, rows.data() + a * d);
+                      }
+                    });
+  std::vector<const uint8_t*> ptrs;
+  for (const PreparedEye& e : q.eyes) ptrs.push_back(e.match_data());
+  const cv::Mat1f queries = red.ProjectQueries(ptrs.data(), ptrs.size());
+  auto dist = [&](int qi, uint64_t row) {
+    const float* a = queries.ptr<float>(qi);
+    const float* b = rows.data() + row * d;
+    float s = 0;
+    for (int j = 0; j < d; ++j) s += (a[j] - b[j]) * (a[j] - b[j]);
+    return s;
+  };
+  // For each query, how many rows are nearer than its exact nearest row in the reduced space.
+  std::vector<uint64_t> nearer(q.eyes.size(), 0);
+  cv::parallel_for_(cv::Range(0, static_cast<int>(q.eyes.size())), [&](const cv::Range& r) {
+    for (int qi = r.start; qi < r.end; ++qi) {
+      const float target = dist(qi, nearest[qi]);
+      uint64_t count = 0;
+      for (uint64_t row = 0; row < n_rows; ++row) count += dist(qi, row) < target;
+      nearer[qi] = count;
+    }
+  });
+  std::vector<RerankBoundRow> out;
+  for (int rerank : reranks) {
+    size_t hits = 0;
+    for (uint64_t c : nearer) hits += c < static_cast<uint64_t>(rerank);
+    out.push_back(
+        {n_rows, d, rerank, nearer.empty() ? 0.0 : static_cast<double>(hits) / nearer.size()});
+  }
+  return out;
+}
+
+std::string RerankBoundCsv(const std::vector<RerankBoundRow>& rows) {
+  std::string out = "bank_size,pca_dims,rerank,recall_at_1_bound\n";
+  for (const auto& r : rows)
+    out += fmt::format("{},{},{},{:.4f}\n", r.bank_size, r.pca_dims, r.rerank, r.recall_bound);
+  return out;
+}
+
+cv::Mat RerankBoundPlot(const std::vector<RerankBoundRow>& rows, const std::string& title) {
+  std::map<std::string, std::vector<const RerankBoundRow*>> curves;
+  double xmax = 1, ymin = 1;
+  for (const auto& r : rows) {
+    curves[fmt::format("{}k rows, pca{}", r.bank_size / 1000, r.pca_dims)].push_back(&r);
+    xmax = std::max(xmax, std::log2(std::max(1, r.rerank)));
+    ymin = std::min(ymin, r.recall_bound);
+  }
+  StudyPlot plot;
+  using P = StudyPlot;
+  if (curves.empty()) return plot.img;
+  xmax = std::ceil(xmax);
+  ymin = std::min(0.9, std::floor(ymin * 10) / 10);
+  auto px = [&](int rerank, double y) {
+    const double fx = std::log2(std::max(1, rerank)) / xmax;
+    const double fy = (y - ymin) / (1.0 - ymin);
+    return cv::Point(P::L + static_cast<int>(fx * (P::W - P::L - P::R)),
+                     P::H - P::B - static_cast<int>(fy * (P::H - P::T - P::B)));
+  };
+  std::vector<std::pair<int, std::string>> xticks, yticks;
+  for (int e = 0; e <= static_cast<int>(xmax); ++e)
+    xticks.push_back({px(1 << e, ymin).x, std::to_string(1 << e)});
+  for (double y = ymin; y <= 1.0 + 1e-9; y += 0.1)
+    yticks.push_back({px(1, y).y, fmt::format("{:.1f}", y)});
+  plot.Frame(xticks, yticks, "candidates re-ranked exactly (log)",
+             "recall@1 bound of the reduced space", title, P::L + 360);
+  for (const auto& [name, pts] : curves) {
+    std::vector<cv::Point> points;
+    for (const RerankBoundRow* r : pts) points.push_back(px(r->rerank, r->recall_bound));
+    plot.Curve(name, points, {});
+  }
+  return plot.img;
+}
+
 std::vector<KnnStudyRow> RunKnnStudy(const Bank& full, const GazeQueries& q,
-                                     const KnnStudyOptions& o, bool timing_only) {
+                                     const KnnStudyOptions& o, bool timing_only,
+                                     std::vector<RerankBoundRow>* bounds) {
   std::vector<uint64_t> sizes = o.sizes;
   if (sizes.empty()) {
     for (uint64_t s : {10000ull, 30000ull, 100000ull, 300000ull, 1000000ull})
@@ -120,6 +272,15 @@ std::vector<KnnStudyRow> RunKnnStudy(const Bank& full, const GazeQueries& q,
     if (!timing_only) {
       exact_found = SearchAll(exact, q, kmax, 128);
       AddAccuracyRows(*bank, q, exact_found, nullptr, base, o.ks, &rows);
+      if (bounds) {
+        std::vector<uint64_t> nearest;
+        for (const auto& f : exact_found) nearest.push_back(f.empty() ? 0 : f[0].row);
+        for (int dims : o.pca_dims) {
+          auto b = RerankBounds(*bank, q, nearest, dims, o.build.pca_sample, o.bound_reranks);
+          GB_LOG_INFO("bank {}: recall bound of pca{} computed", size, dims);
+          bounds->insert(bounds->end(), b.begin(), b.end());
+        }
+      }
     } else {
       rows.push_back(base);
     }
@@ -208,9 +369,9 @@ cv::Mat KnnStudyPlot(const std::vector<KnnStudyRow>& rows, uint64_t bank_size,
     ymin = std::min(ymin, value(r));
     ymax = std::max(ymax, value(r));
   }
-  const int W = 900, H = 560, L = 70, R = 230, T = 40, B = 60;
-  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
-  if (curves.empty()) return img;
+  StudyPlot plot;
+  using P = StudyPlot;
+  if (curves.empty()) return plot.img;
   xmin = std::floor(xmin), xmax = std::max(xmin + 1, std::ceil(xmax));
   double ystep = 1;
   if (recall) {
@@ -222,52 +383,30 @@ cv::Mat KnnStudyPlot(const std::vector<KnnStudyRow>& rows, uint64_t bank_size,
   auto px = [&](double ms, double y) {
     const double fx = (std::log10(std::max(1e-3, ms)) - xmin) / (xmax - xmin);
     const double fy = (y - ymin) / (ymax - ymin);
-    return cv::Point(L + static_cast<int>(fx * (W - L - R)),
-                     H - B - static_cast<int>(fy * (H - T - B)));
+    return cv::Point(P::L + static_cast<int>(fx * (P::W - P::L - P::R)),
+                     P::H - P::B - static_cast<int>(fy * (P::H - P::T - P::B)));
   };
-  const cv::Scalar black(0, 0, 0), grey(210, 210, 210);
-  for (double e = xmin; e <= xmax + 1e-9; e += 1) {
-    const cv::Point p = px(std::pow(10, e), ymin);
-    cv::line(img, {p.x, T}, {p.x, H - B}, grey);
-    cv::putText(img, fmt::format("{:g}", std::pow(10, e)), {p.x - 12, H - B + 18},
-                cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
-  }
-  for (double y = ymin; y <= ymax + 1e-9; y += ystep) {
-    const cv::Point p = px(std::pow(10, xmin), y);
-    cv::line(img, {L, p.y}, {W - R, p.y}, grey);
-    cv::putText(img, fmt::format("{:g}", y), {L - 40, p.y + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
-                black, 1, cv::LINE_AA);
-  }
-  cv::rectangle(img, {L, T}, {W - R, H - B}, black);
-  cv::putText(img, "ms per query (log)", {L + (W - L - R) / 2 - 70, H - 20},
-              cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
-  cv::putText(img,
-              fmt::format("{}, {}k rows", recall ? "recall@1" : "median gaze error (deg), k=1",
-                          bank_size / 1000),
-              {8, T - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
-  cv::putText(img, title, {L + 300, T - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
-  const cv::Scalar palette[] = {{0, 0, 0},      {200, 60, 20},  {20, 140, 20}, {20, 20, 200},
-                                {160, 20, 160}, {20, 150, 180}, {120, 120, 0}, {80, 80, 80}};
-  int ci = 0;
+  std::vector<std::pair<int, std::string>> xticks, yticks;
+  for (double e = xmin; e <= xmax + 1e-9; e += 1)
+    xticks.push_back({px(std::pow(10, e), ymin).x, fmt::format("{:g}", std::pow(10, e))});
+  for (double y = ymin; y <= ymax + 1e-9; y += ystep)
+    yticks.push_back({px(std::pow(10, xmin), y).y, fmt::format("{:g}", y)});
+  plot.Frame(xticks, yticks, "ms per query (log)",
+             fmt::format("{}, {}k rows", recall ? "recall@1" : "median gaze error (deg), k=1",
+                         bank_size / 1000),
+             title, P::L + 300);
   for (const auto& [name, pts] : curves) {
-    const cv::Scalar c = palette[ci % 8];
     std::vector<const KnnStudyRow*> sorted = pts;
     std::sort(sorted.begin(), sorted.end(), [](auto* a, auto* b) { return a->effort < b->effort; });
-    for (size_t i = 0; i < sorted.size(); ++i) {
-      const cv::Point p = px(sorted[i]->ms_per_query, value(*sorted[i]));
-      cv::circle(img, p, 4, c, cv::FILLED, cv::LINE_AA);
-      if (i > 0)
-        cv::line(img, px(sorted[i - 1]->ms_per_query, value(*sorted[i - 1])), p, c, 2, cv::LINE_AA);
-      if (!sorted[i]->knob.empty())
-        cv::putText(img, std::to_string(sorted[i]->effort), p + cv::Point(5, -6),
-                    cv::FONT_HERSHEY_SIMPLEX, 0.35, c, 1, cv::LINE_AA);
+    std::vector<cv::Point> points;
+    std::vector<std::string> labels;
+    for (const KnnStudyRow* r : sorted) {
+      points.push_back(px(r->ms_per_query, value(*r)));
+      labels.push_back(r->knob.empty() ? "" : std::to_string(r->effort));
     }
-    const int ly = T + 18 + 20 * ci;
-    cv::line(img, {W - R + 12, ly - 4}, {W - R + 32, ly - 4}, c, 2, cv::LINE_AA);
-    cv::putText(img, name, {W - R + 38, ly}, cv::FONT_HERSHEY_SIMPLEX, 0.45, c, 1, cv::LINE_AA);
-    ++ci;
+    plot.Curve(name, points, labels);
   }
-  return img;
+  return plot.img;
 }
 
 double ReadBandwidthGBps(const Bank& bank, int threads) {

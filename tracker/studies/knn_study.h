@@ -28,6 +28,8 @@ struct KnnStudyOptions {
   std::map<std::string, std::vector<int>> efforts;
   AnnOptions build;  // build options (branching, nlist, hnsw_m, pq_m, seed) of every index
   int rerank = 32;
+  // Re-rank depths the reduced space's recall bound is reported at (RerankBounds).
+  std::vector<int> bound_reranks = {1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024};
   int threads = 0;
   int timed_queries = 60;  // queries timed one by one (and in pairs)
   // The same for exact search (0: timed_queries): on a bank larger than RAM each exact query
@@ -58,8 +60,32 @@ struct KnnStudyRow {
   std::string Name() const;       // "exact", "faiss-ivf pca64 nprobe16"
 };
 
+// The recall@1 the reduced space allows (issue 32). Every approximate index finds candidates by
+// L2 distance in the reduced space (tracker/search/reduction.h) and re-ranks `rerank` of them by
+// the exact SAD; an index that found the reduced space's true `rerank` nearest rows would find the
+// exact nearest row whenever that row ranks below `rerank` there. So the share of queries whose
+// exact nearest row (full descriptor) has fewer than R rows nearer in the reduced space bounds
+// every index's recall@1 at re-rank depth R: what PCA and the re-rank depth cost, apart from the
+// graph or cells.
+struct RerankBoundRow {
+  uint64_t bank_size = 0;
+  int pca_dims = 0, rerank = 0;
+  double recall_bound = 0;
+};
+
+// `bounds`, when given, receives the bound for each bank size, options.pca_dims and each of
+// options.bound_reranks (not for timing-only banks).
 std::vector<KnnStudyRow> RunKnnStudy(const Bank& bank, const GazeQueries& queries,
-                                     const KnnStudyOptions& options, bool timing_only = false);
+                                     const KnnStudyOptions& options, bool timing_only = false,
+                                     std::vector<RerankBoundRow>* bounds = nullptr);
+// The bound for one bank (all its rows) and PCA size, from each query's exact nearest row.
+std::vector<RerankBoundRow> RerankBounds(const Bank& bank, const GazeQueries& queries,
+                                         const std::vector<uint64_t>& exact_nearest_rows,
+                                         int pca_dims, int pca_sample,
+                                         const std::vector<int>& reranks);
+std::string RerankBoundCsv(const std::vector<RerankBoundRow>& rows);
+// One curve per (bank size, PCA size): the bound against the re-rank depth (log).
+cv::Mat RerankBoundPlot(const std::vector<RerankBoundRow>& rows, const std::string& title);
 
 std::string KnnStudyCsv(const std::vector<KnnStudyRow>& rows);
 // One curve per method (kind and PCA size) through its search-knob values, at one bank size,
