@@ -31,7 +31,7 @@ using nlohmann::json;
 
 class LocalSource : public SampleSource {
  public:
-  static StatusOr<std::unique_ptr<SampleSource>> Open(const BankJobOptions& o) {
+  static StatusOr<std::unique_ptr<LocalSource>> Open(const BankJobOptions& o) {
     std::unique_ptr<LocalSource> s(new LocalSource(o));
     GB_ASSIGN_OR_RETURN(s->setup_, OpenRenderSetup(o.assets_dir, o.hdr_dir, o.preset));
     SampleSourceInfo& i = s->info_;
@@ -40,7 +40,7 @@ class LocalSource : public SampleSource {
     i.pack_why = s->setup_.pack_why;
     i.environment_names = s->setup_.renderer->environment_names();
     i.gl_description = s->setup_.renderer->gl_description();
-    return std::unique_ptr<SampleSource>(std::move(s));
+    return s;
   }
   const SampleSourceInfo& info() const override { return info_; }
   Status Render(const IndexSet& set, const Sink& sink) override {
@@ -120,7 +120,7 @@ bool SendFrame(int fd, FrameKind kind, uint64_t index, const void* a, size_t a_b
   };
   auto local = LocalSource::Open(o);
   if (!local.ok()) fail(local.status().message());
-  auto& source = static_cast<LocalSource&>(**local);
+  LocalSource& source = **local;
   const SampleSourceInfo& info = source.info();
   const std::string hello = json{
       {"pack_name", info.pack_name},
@@ -280,8 +280,9 @@ StatusOr<std::unique_ptr<SampleSource>> OpenSampleSource(const BankJobOptions& o
         processes);
     processes = 1;
   }
-  if (processes <= 1) return LocalSource::Open(o);
-  return ProcessSource::Open(o, processes);
+  if (processes > 1) return ProcessSource::Open(o, processes);
+  GB_ASSIGN_OR_RETURN(std::unique_ptr<LocalSource> local, LocalSource::Open(o));
+  return std::unique_ptr<SampleSource>(std::move(local));
 }
 
 }  // namespace gazebank::synth

@@ -162,7 +162,7 @@ struct Renderer::Impl {
   // ---- Create's stages ----
 
   Status CompilePrograms(const RenderOptions& o) {
-    auto compile = [](const char* fs, std::vector<std::string> defines,
+    auto compile = [](const char* fs, const std::vector<std::string>& defines,
                       const char* name) -> StatusOr<GLuint> {
       return Program(shaders::kMeshVertex, WithDefines(fs, defines).c_str(), name);
     };
